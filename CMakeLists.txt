@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(jenga VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# warnings on everywhere, and the build stays clean of them
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+option(JENGA_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(JENGA_BUILD_BENCH "Build the benchmarks (run on demand)" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+
+# where the data lives; the binary also looks next to itself and in $JENGA_ASSETS
+set(JENGA_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
+add_compile_definitions(JENGA_ASSETS_DIR="${JENGA_ASSETS_DIR}")
+
+# layers: dependencies point down only (see README)
+add_subdirectory(robots)
+foreach(layer planners engine game web)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt")
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+add_subdirectory(app)
+
+if(JENGA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(JENGA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,208 @@
+// Closed-form IK for the UR3 geometry (seed III.B.2: we return every solution
+// and choose on purpose rather than at random). The derivation works in a
+// basis with ex along the parallel axes 2-4 and ez along joint 1:
+//   R(q) = Rz(q1) Rx(q2 + q3 + q4) Rz(q5) Rx(q6) R_M
+//   - q1 from the wrist point (axes 5 and 6 meet there), whose ex-offset from
+//     joint 1 is fixed: c1 Px + s1 Py = d
+//   - q5 from the joint-6 axis direction: cos q5 = u(q1) . a6(q)
+//   - q6 and q2+q3+q4 from the remaining rotation
+//   - q2, q3, q4 from the planar 3R chain in the (ey, ez) plane.
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "robots/ik.h"
+#include "robots/kinematics.h"
+#include "robots/lie.h"
+
+namespace jenga {
+
+namespace {
+
+constexpr double kParallelTol = 1e-9;  // structural checks on unit axes
+constexpr double kAcosSlack = 1e-10;   // clamp acos arguments this close to +-1 (rounding)
+constexpr double kDuplicateTol = 1e-9; // rad, solutions closer than this are one
+
+Eigen::Matrix3d rot_x(double c, double s) {
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, c, -s, 0, s, c;
+  return R;
+}
+Eigen::Matrix3d rot_z(double c, double s) {
+  Eigen::Matrix3d R;
+  R << c, -s, 0, s, c, 0, 0, 0, 1;
+  return R;
+}
+Eigen::Vector2d rot2(double a, const Eigen::Vector2d& v) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+double angle_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
+
+// wraps q into (-pi, pi], then into the limits by multiples of 2 pi; false if impossible
+bool wrap_into_limits(const ArmModel& model, JointVector& q) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  for (int i = 0; i < kNumJoints; ++i) {
+    double a = wrap_to_pi(q[i]);
+    const JointLimits& lim = model.limits[i];
+    while (a < lim.lower) a += two_pi;
+    while (a > lim.upper) a -= two_pi;
+    if (a < lim.lower) return false;
+    q[i] = a;
+  }
+  return true;
+}
+
+bool same_solution(const JointVector& a, const JointVector& b) {
+  for (int i = 0; i < kNumJoints; ++i)
+    if (std::abs(wrap_to_pi(a[i] - b[i])) > kDuplicateTol) return false;
+  return true;
+}
+
+}  // namespace
+
+AnalyticIk::AnalyticIk(const ArmModel& model) : model_(model) {
+  const auto& a = model.joint_axis;
+  const auto& p = model.joint_point;
+  auto require = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("analytic IK: model is not UR-like: ") + what);
+  };
+  require(std::abs(a[0].dot(a[1])) < kParallelTol, "joint 2 not perpendicular to joint 1");
+  require((a[2] - a[1]).norm() < kParallelTol && (a[3] - a[1]).norm() < kParallelTol,
+          "joints 2, 3, 4 not parallel (same direction)");
+  require(a[4].cross(a[0]).norm() < kParallelTol, "joint 5 not parallel to joint 1 at home");
+  require(a[5].cross(a[1]).norm() < kParallelTol, "joint 6 not parallel to joint 2 at home");
+  require((p[0] - p[0].dot(a[0]) * a[0]).norm() < kParallelTol,
+          "joint 1 axis does not pass through the base origin");
+  sign5_ = a[4].dot(a[0]) > 0 ? 1.0 : -1.0;
+  sign6_ = a[5].dot(a[1]) > 0 ? 1.0 : -1.0;
+
+  const Eigen::Vector3d ex = a[1], ez = a[0], ey = ez.cross(ex);
+  B_.col(0) = ex;
+  B_.col(1) = ey;
+  B_.col(2) = ez;
+
+  // the wrist point: where the joint-5 axis (through p5 along ez) meets joint 6 (through p6 along ex)
+  const Eigen::Vector3d p5 = B_.transpose() * p[4], p6 = B_.transpose() * p[5];
+  require(std::abs(p5.y() - p6.y()) < kParallelTol, "axes 5 and 6 do not intersect");
+  const Eigen::Vector3d w0(p5.x(), p5.y(), p6.z());  // local coordinates of the wrist point
+
+  // the flange must lie on the joint-6 axis with z along it
+  const Eigen::Vector3d f = B_.transpose() * model.M_flange.translation();
+  require(std::abs(f.y() - w0.y()) < kParallelTol && std::abs(f.z() - w0.z()) < kParallelTol,
+          "flange not on the joint-6 axis");
+  d6_ = f.x() - w0.x();  // along ex (the home joint-6 direction)
+  R_MF_ = B_.transpose() * model.M_flange.linear() * B_;
+  d_ = w0.x();
+
+  auto yz = [](const Eigen::Vector3d& v) { return Eigen::Vector2d(v.y(), v.z()); };
+  const Eigen::Vector3d p2 = B_.transpose() * p[1], p3 = B_.transpose() * p[2],
+                        p4 = B_.transpose() * p[3];
+  J2_ = yz(p2);
+  L1_ = yz(p3 - p2);
+  L2_ = yz(p4 - p3);
+  L3_ = yz(w0 - p4);
+  l1_ = L1_.norm();
+  l2_ = L2_.norm();
+  require(l1_ > 0 && l2_ > 0, "degenerate upper arm or forearm");
+  delta_ = angle_of(L2_) - angle_of(L1_);
+}
+
+AnalyticIkResult AnalyticIk::solve(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT,
+                                   const AnalyticIkOptions& options) const {
+  AnalyticIkResult out;
+  if (!is_valid_pose(X_BT) || !is_valid_pose(X_FT)) {
+    out.status = IkStatus::kInvalidInput;
+    out.message = "target pose is not finite or not a rigid transform";
+    return out;
+  }
+  const Eigen::Isometry3d X_BF = X_BT * X_FT.inverse();
+  const Eigen::Matrix3d W = B_.transpose() * X_BF.linear() * B_ * R_MF_.transpose();
+  // the joint-6 axis now, and the wrist point behind the flange along it
+  const Eigen::Vector3d a6 = W.col(0);
+  const Eigen::Vector3d P = B_.transpose() * X_BF.translation() - d6_ * a6;
+
+  double best_violation = std::numeric_limits<double>::infinity();
+  const double r = std::hypot(P.x(), P.y());
+  if (r < std::abs(d_)) {
+    out.status = IkStatus::kUnreachable;
+    out.distance_outside = std::abs(d_) - r;
+    out.message = "wrist centre is " + std::to_string(out.distance_outside * 1e3) +
+                  " mm too close to the joint-1 axis";
+    return out;
+  }
+  const double psi = std::atan2(P.y(), P.x());
+  const double acos1 = std::acos(std::clamp(d_ / r, -1.0, 1.0));
+
+  std::vector<IkSolution> candidates;
+  for (int b1 = 0; b1 < 2; ++b1) {
+    const double q1 = psi + (b1 ? -acos1 : acos1);
+    const double c1 = std::cos(q1), s1 = std::sin(q1);
+    const Eigen::Matrix3d A = rot_z(c1, -s1) * W;  // Rz(q1)^T W = Rx(phi) Rz(a5) Rx(a6)
+    const double c5 = std::clamp(A(0, 0), -1.0, 1.0);
+    const double acos5 = std::acos(c5);
+    const Eigen::Vector3d Pp = rot_z(c1, -s1) * P;  // wrist point with joint 1 undone
+    for (int b5 = 0; b5 < 2; ++b5) {
+      const double alpha5 = b5 ? -acos5 : acos5;
+      const double s5 = std::sin(alpha5);
+      double alpha6;
+      if (std::abs(s5) < 1e-12) {
+        // wrist singularity: axes 4 and 6 line up, only their sum is fixed
+        alpha6 = sign6_ * options.wrist_singular_q6;
+      } else {
+        alpha6 = std::atan2(A(0, 2) / s5, -A(0, 1) / s5);
+      }
+      const Eigen::Matrix3d Bm =
+          A * rot_x(std::cos(alpha6), -std::sin(alpha6)) * rot_z(c5, -s5);  // = Rx(phi)
+      const double phi = std::atan2(Bm(2, 1), Bm(1, 1));
+
+      // planar 3R: E = J2 + R(q2) L1 + R(q2+q3) L2 + R(phi) L3
+      const Eigen::Vector2d E(Pp.y(), Pp.z());
+      const Eigen::Vector2d W2 = E - J2_ - rot2(phi, L3_);
+      const double w2 = W2.norm();
+      const double c3 = (w2 * w2 - l1_ * l1_ - l2_ * l2_) / (2.0 * l1_ * l2_);
+      if (std::abs(c3) > 1.0 + kAcosSlack) {
+        const double violation = c3 > 0 ? w2 - (l1_ + l2_) : std::abs(l1_ - l2_) - w2;
+        best_violation = std::min(best_violation, violation);
+        continue;
+      }
+      const double acos3 = std::acos(std::clamp(c3, -1.0, 1.0));
+      for (int b3 = 0; b3 < 2; ++b3) {
+        const double q3 = (b3 ? -acos3 : acos3) - delta_;
+        const Eigen::Vector2d V = L1_ + rot2(q3, L2_);
+        const double q2 = angle_of(W2) - angle_of(V);
+        const double q4 = phi - q2 - q3;
+        IkSolution sol;
+        sol.q << q1, q2, q3, q4, sign5_ * alpha5, sign6_ * alpha6;
+        candidates.push_back(sol);
+      }
+    }
+  }
+
+  for (IkSolution& sol : candidates) {
+    if (!wrap_into_limits(model_, sol.q)) continue;
+    bool duplicate = false;
+    for (const IkSolution& kept : out.solutions) duplicate = duplicate || same_solution(kept.q, sol.q);
+    if (duplicate) continue;
+    if (options.verify_fk) {
+      sol.residual = pose_error(X_BT, fk(model_, sol.q, X_FT));
+      if (!(sol.residual <= options.fk_tolerance)) continue;
+      sol.sigma_min = min_singular_value(jacobian_space(model_, sol.q));
+      sol.singular = sol.sigma_min < kSingularSigma;
+    }
+    out.solutions.push_back(sol);
+  }
+  if (out.solutions.empty()) {
+    out.status = IkStatus::kUnreachable;
+    out.distance_outside = std::isfinite(best_violation) ? std::max(best_violation, 0.0) : 0.0;
+    out.message = "target is " + std::to_string(out.distance_outside * 1e3) +
+                  " mm outside the reach of the elbow";
+    return out;
+  }
+  out.only_singular = options.verify_fk;
+  for (const IkSolution& s : out.solutions) out.only_singular = out.only_singular && s.singular;
+  if (out.only_singular) out.message = "every solution is singular";
+  return out;
+}
+
+}  // namespace jenga

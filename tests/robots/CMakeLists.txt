@@ -1,0 +1,6 @@
+jenga_add_test(lie_test lie_test.cpp jenga_robots)
+jenga_add_test(kinematics_test kinematics_test.cpp jenga_robots jenga_robots_io)
+jenga_add_test(ik_analytic_test ik_analytic_test.cpp jenga_robots jenga_robots_io)
+jenga_add_test(ik_newton_test ik_newton_test.cpp jenga_robots jenga_robots_io)
+jenga_add_test(model_io_test model_io_test.cpp jenga_robots jenga_robots_io)
+jenga_add_test(arm_model_test arm_model_test.cpp jenga_robots jenga_robots_io)
