@@ -1,0 +1,5 @@
+foreach(part physics imaging render vision)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt" AND TARGET jenga_${part})
+    add_subdirectory(${part})
+  endif()
+endforeach()
