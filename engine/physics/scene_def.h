@@ -1,0 +1,142 @@
+// Definitions of the physical scene, free of ODE so that planners, the
+// renderer and the game can use them without the simulator:
+//  - SceneDef: the world layout and the simulation settings from
+//    assets/scene.json (table, pedestal, arm bases, contacts, solver, sleep,
+//    servo, suction);
+//  - TowerDef: the tower to build (Box2D-style definition with defaults);
+//  - the nominal and the toleranced tower layouts (pure functions).
+// World frame W: origin at the centre of the table top, z up, SI units.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "robots/types.h"
+
+namespace jenga {
+
+// a bad scene file or definition; the message names the field,
+// e.g. "scene.json: physics.dt: must be positive (got -0.001)"
+class SceneError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// friction and softness of one kind of contact (ODE surface parameters)
+struct ContactDef {
+  double mu = 0.4;         // Coulomb friction coefficient
+  double bounce = 0.0;     // restitution
+  double soft_erp = 0.2;   // error reduction of the contact
+  double soft_cfm = 1e-6;  // constraint force mixing (softness), m/N-ish
+};
+
+struct PhysicsDef {
+  double dt = 0.002;       // s, fixed step
+  int iterations = 30;     // QuickStep iterations
+  double sor_w = 1.3;      // QuickStep over-relaxation
+  double gravity = 9.81;   // m/s^2, along -z
+  double erp = 0.2;        // global joint error reduction
+  double cfm = 1e-9;       // global constraint force mixing
+  int max_contacts = 4;    // contact points per geom pair
+  ContactDef block_block;  // wood on wood
+  ContactDef block_table;  // wood on the table / pedestal
+  ContactDef tool_block;   // stick or cup on wood
+  ContactDef arm_any;      // any other arm link contact
+  // sleeping: a block whose speeds stay below these for `sleep_steps` steps
+  // is disabled; a contact with an awake body wakes it
+  double sleep_linear = 0.03;  // m/s
+  double sleep_angular = 0.5;  // rad/s
+  int sleep_steps = 10;
+  // guard: a body faster than this, or beyond the bounds, is "exploding"
+  double guard_max_speed = 20.0;    // m/s
+  double guard_max_distance = 5.0;  // m from the world origin
+  int guard_snapshot_every = 250;   // steps between good snapshots
+};
+
+struct ServoDef {
+  double kp = 50.0;  // 1/s: v_cmd = v_ref + kp (q_ref - q)
+  // fraction of the UR3 torque limit the motor may use (1 = data sheet)
+  double torque_scale = 1.0;
+};
+
+struct SuctionDef {
+  double hold_force = 15.0;        // N: the grip breaks above this force
+  double engage_distance = 0.002;  // m: the cup face must be this close to a block face
+};
+
+struct ArmDef {
+  std::string name;  // "pusher" or "stacker"
+  std::string tool;  // a tool of the arm model: "stick", "suction"
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // base pose
+  JointVector q_home = JointVector::Zero();                // rad
+};
+
+// Box2D-style definition of a tower with documented defaults (standard Jenga)
+struct TowerDef {
+  int levels = 18;
+  double length = 0.075;  // m, long axis
+  double width = 0.025;   // m
+  double height = 0.015;  // m
+  double mass = 0.016;    // kg, nominal; each block scales with its volume
+  // manufacturing tolerances: each dimension is drawn uniformly in
+  // nominal +- amplitude, as real blocks vary by a few tenths of a mm
+  double height_tolerance = 0.00015;  // m
+  double width_tolerance = 0.0001;    // m
+  // nominal gap between neighbouring blocks of a level; must cover the
+  // width tolerance so that toleranced blocks never start interpenetrating
+  double lateral_gap = 0.0005;  // m
+  uint64_t seed = 1;            // of the tolerance draw (std::mt19937_64)
+};
+
+struct SceneDef {
+  Eigen::Vector3d table_size{1.2, 0.9, 0.04};  // m, full extents
+  double table_top_z = 0.0;                    // m
+  Eigen::Vector3d pedestal_size{0.14, 0.14, 0.06};
+  Eigen::Vector2d pedestal_center{0.0, 0.0};
+  int max_levels = 23;       // highest tower both arms reach (checked with the IK)
+  TowerDef tower;            // the scene's default tower
+  std::vector<ArmDef> arms;  // [0] pusher, [1] stacker
+  PhysicsDef physics;
+  ServoDef servo;
+  SuctionDef suction;
+
+  double pedestal_top_z() const { return table_top_z + pedestal_size.z(); }
+};
+
+// reads and validates a scene file; throws SceneError naming the field
+SceneDef load_scene_def(const std::string& path);
+SceneDef parse_scene_def(const std::string& json_text, const std::string& source);
+// assets/scene.json (see asset_path)
+SceneDef default_scene_def();
+
+// throws SceneError naming the field (prefix "tower.") when the tower has
+// non-finite or non-positive sizes, more levels than the scene allows, or
+// does not fit on the pedestal / table
+void validate_tower(const TowerDef& tower, const SceneDef& scene);
+
+struct BlockPose {
+  uint32_t id = 0;                                         // level * 3 + slot
+  int level = 0;                                           // 0 = bottom
+  int slot = 0;                                            // 0..2 along the level's cross axis
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // block centre, x = long axis
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();          // length, width, height (m)
+};
+
+constexpr int kBlocksPerLevel = 3;
+
+// the ideal tower: nominal sizes, levels stacked exactly. Even levels have
+// the long axis along world x and slots along y; odd levels are crosswise.
+// Validates the tower (SceneError).
+std::vector<BlockPose> nominal_tower_layout(const TowerDef& tower, const SceneDef& scene);
+
+// the tower as built: each block's size drawn from the tolerances with
+// std::mt19937_64(tower.seed), levels stacked on the tallest block below so
+// that no block starts interpenetrating. Validates the tower (SceneError).
+std::vector<BlockPose> toleranced_tower_layout(const TowerDef& tower, const SceneDef& scene);
+
+// mass of a block of `size` from the tower's nominal mass and volume
+double block_mass(const TowerDef& tower, const Eigen::Vector3d& size);
+
+}  // namespace jenga

@@ -1,0 +1,1 @@
+jenga_add_test(scene_def_test scene_def_test.cpp jenga_physics_defs)
