@@ -6,6 +6,8 @@
 //    every solution (up to 8), each checked by FK.
 #pragma once
 
+#include <limits>
+#include <array>
 #include <optional>
 #include <random>
 #include <string>
@@ -22,15 +24,23 @@ enum class IkStatus {
 };
 const char* to_string(IkStatus s);
 
-// a solution is "singular" when the smallest singular value of J_s is below this:
-// the arm loses a direction of motion there (m or rad per rad)
+// Newton: a solution is "singular" when the smallest singular value of J_s is
+// below this: the arm loses a direction of motion there (m or rad per rad)
 constexpr double kSingularSigma = 1e-3;
+// closed form: singular when one of the UR arm's three determinant factors
+// vanishes (det J_s is proportional to their product): |sin q5| (wrist),
+// |sin| of the elbow angle (arm stretched or folded), and the wrist point's
+// reach in the arm plane over 0.1 m (shoulder, wrist point over the joint-1 axis)
+constexpr double kSingularFactor = 1e-3;
 
 struct IkSolution {
   JointVector q = JointVector::Zero();
-  double residual = 0.0;   // ||log(X_target^-1 FK(q))||, rad + m
-  double sigma_min = 0.0;  // smallest singular value of J_s at q
-  bool singular = false;   // sigma_min < kSingularSigma
+  double residual = 0.0;  // ||log(X_target^-1 FK(q))||, rad + m (0 when not verified)
+  // smallest singular value of J_s at q; NaN unless computed (newton always,
+  // analytic when AnalyticIkOptions::compute_sigma_min)
+  double sigma_min = std::numeric_limits<double>::quiet_NaN();
+  double singularity = 0.0;  // closed form: the smallest determinant factor (see above)
+  bool singular = false;
 };
 
 struct AnalyticIkResult {
@@ -50,6 +60,7 @@ struct AnalyticIkOptions {
   // value for joint 6 (and hence joint 4) at a wrist singularity, where only
   // their sum is determined
   double wrist_singular_q6 = 0.0;
+  bool compute_sigma_min = false;  // an SVD of J_s per solution (about 4 us each)
 };
 
 // closed form for a UR-type arm: joint 1 vertical through the base origin, joints
@@ -70,8 +81,13 @@ class AnalyticIk {
   double d_ = 0.0;           // offset of the joint-5 axis plane from joint 1 along a2
   double d6_ = 0.0;          // flange distance from the 5/6 axis intersection along a6
   Eigen::Vector2d J2_, L1_, L2_, L3_;  // planar chain (y, z) of joints 2-4 to the wrist point
-  double l1_ = 0.0, l2_ = 0.0, delta_ = 0.0;
+  double l1_ = 0.0, l2_ = 0.0, delta_ = 0.0, cos_delta_ = 1.0, sin_delta_ = 0.0;
   double sign5_ = 1.0, sign6_ = 1.0;  // a5 = sign5 a1, a6 = sign6 a2
+  // FK in the solver's basis, where every axis is ex or ez: an independent
+  // forward pass that checks each solution at a fraction of the PoE's cost
+  Eigen::Isometry3d fk_local(const JointVector& q) const;
+  std::array<Eigen::Vector3d, kNumJoints> p_local_;  // joint points in the basis
+  Eigen::Isometry3d M_local_;                        // home flange in the basis
 };
 
 // among `solutions`, the index of the one nearest `q_near` (Euclidean in joint space,

@@ -7,6 +7,7 @@
 //   - q5 from the joint-6 axis direction: cos q5 = u(q1) . a6(q)
 //   - q6 and q2+q3+q4 from the remaining rotation
 //   - q2, q3, q4 from the planar 3R chain in the (ey, ez) plane.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -21,7 +22,9 @@ namespace {
 
 constexpr double kParallelTol = 1e-9;  // structural checks on unit axes
 constexpr double kAcosSlack = 1e-10;   // clamp acos arguments this close to +-1 (rounding)
-constexpr double kDuplicateTol = 1e-9; // rad, solutions closer than this are one
+constexpr double kDuplicateTol = 1e-9; // rad, branches closer than this are one
+constexpr double kWristEpsilon = 1e-12; // |sin q5| below this: q6 is free (exact singularity)
+constexpr double kShoulderScale = 0.1;  // m, turns the shoulder reach into a factor near 1
 
 Eigen::Matrix3d rot_x(double c, double s) {
   Eigen::Matrix3d R;
@@ -33,17 +36,21 @@ Eigen::Matrix3d rot_z(double c, double s) {
   R << c, -s, 0, s, c, 0, 0, 0, 1;
   return R;
 }
-Eigen::Vector2d rot2(double a, const Eigen::Vector2d& v) {
-  const double c = std::cos(a), s = std::sin(a);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
 double angle_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
+
+// angles here come from atan2/acos sums within a few pi: loops beat fmod
+double wrap_small(double a) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  while (a > std::numbers::pi) a -= two_pi;
+  while (a <= -std::numbers::pi) a += two_pi;
+  return a;
+}
 
 // wraps q into (-pi, pi], then into the limits by multiples of 2 pi; false if impossible
 bool wrap_into_limits(const ArmModel& model, JointVector& q) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
   for (int i = 0; i < kNumJoints; ++i) {
-    double a = wrap_to_pi(q[i]);
+    double a = wrap_small(q[i]);
     const JointLimits& lim = model.limits[i];
     while (a < lim.lower) a += two_pi;
     while (a > lim.upper) a -= two_pi;
@@ -53,10 +60,21 @@ bool wrap_into_limits(const ArmModel& model, JointVector& q) {
   return true;
 }
 
-bool same_solution(const JointVector& a, const JointVector& b) {
-  for (int i = 0; i < kNumJoints; ++i)
-    if (std::abs(wrap_to_pi(a[i] - b[i])) > kDuplicateTol) return false;
-  return true;
+// the second branch of +-acos(x) is the same angle when acos(x) is 0 or pi
+bool branch_is_duplicate(double acos_value) {
+  return acos_value < kDuplicateTol || std::numbers::pi - acos_value < kDuplicateTol;
+}
+
+// R <- R Rx(c, s) and R <- R Rz(c, s): column rotations, 12 products instead of 27
+void post_rot_x(Eigen::Matrix3d& R, double c, double s) {
+  const Eigen::Vector3d y = R.col(1), z = R.col(2);
+  R.col(1) = c * y + s * z;
+  R.col(2) = -s * y + c * z;
+}
+void post_rot_z(Eigen::Matrix3d& R, double c, double s) {
+  const Eigen::Vector3d x = R.col(0), y = R.col(1);
+  R.col(0) = c * x + s * y;
+  R.col(1) = -s * x + c * y;
 }
 
 }  // namespace
@@ -106,6 +124,36 @@ AnalyticIk::AnalyticIk(const ArmModel& model) : model_(model) {
   l2_ = L2_.norm();
   require(l1_ > 0 && l2_ > 0, "degenerate upper arm or forearm");
   delta_ = angle_of(L2_) - angle_of(L1_);
+  cos_delta_ = std::cos(delta_);
+  sin_delta_ = std::sin(delta_);
+  for (int i = 0; i < kNumJoints; ++i) p_local_[i] = B_.transpose() * p[i];
+  M_local_.linear() = R_MF_;
+  M_local_.translation() = f;
+}
+
+Eigen::Isometry3d AnalyticIk::fk_local(const JointVector& q) const {
+  // X = prod_i [R_i, (I - R_i) p_i] M, every R_i about ex (joints 2, 3, 4, 6) or ez (1, 5)
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  const double sign[kNumJoints] = {1.0, 1.0, 1.0, 1.0, sign5_, sign6_};
+  for (int i = 0; i < kNumJoints; ++i) {
+    const double c = std::cos(q[i]), s = sign[i] * std::sin(q[i]);
+    const Eigen::Vector3d& p = p_local_[i];
+    Eigen::Vector3d Rp;  // R_i p
+    if (i == 0 || i == 4) {
+      Rp << c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z();
+      t += R * (p - Rp);
+      post_rot_z(R, c, s);
+    } else {
+      Rp << p.x(), c * p.y() - s * p.z(), s * p.y() + c * p.z();
+      t += R * (p - Rp);
+      post_rot_x(R, c, s);
+    }
+  }
+  Eigen::Isometry3d X;
+  X.linear() = R * M_local_.linear();
+  X.translation() = R * M_local_.translation() + t;
+  return X;
 }
 
 AnalyticIkResult AnalyticIk::solve(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT,
@@ -131,66 +179,88 @@ AnalyticIkResult AnalyticIk::solve(const Eigen::Isometry3d& X_BT, const Eigen::I
                   " mm too close to the joint-1 axis";
     return out;
   }
+  // q1 = psi +- acos(d / r); sines and cosines by angle sums, trig only for the angles
   const double psi = std::atan2(P.y(), P.x());
-  const double acos1 = std::acos(std::clamp(d_ / r, -1.0, 1.0));
+  const double cpsi = P.x() / r, spsi = P.y() / r;
+  const double ca1 = std::clamp(d_ / r, -1.0, 1.0), sa1 = std::sqrt(1.0 - ca1 * ca1);
+  const double acos1 = std::acos(ca1);
 
-  std::vector<IkSolution> candidates;
-  for (int b1 = 0; b1 < 2; ++b1) {
-    const double q1 = psi + (b1 ? -acos1 : acos1);
-    const double c1 = std::cos(q1), s1 = std::sin(q1);
+  // the flange target in the basis, for the check of each solution
+  Eigen::Isometry3d X_local;
+  X_local.linear() = B_.transpose() * X_BF.linear() * B_;
+  X_local.translation() = B_.transpose() * X_BF.translation();
+  // shoulder factor: the wrist point's reach in the arm plane (r sin(acos(d/r)))
+  const double shoulder = r * sa1 / kShoulderScale;
+
+  out.solutions.reserve(8);
+  const int n1 = branch_is_duplicate(acos1) ? 1 : 2;
+  for (int b1 = 0; b1 < n1; ++b1) {
+    const double sgn1 = b1 ? -1.0 : 1.0;
+    const double q1 = psi + sgn1 * acos1;
+    const double c1 = cpsi * ca1 - spsi * sgn1 * sa1, s1 = spsi * ca1 + cpsi * sgn1 * sa1;
     const Eigen::Matrix3d A = rot_z(c1, -s1) * W;  // Rz(q1)^T W = Rx(phi) Rz(a5) Rx(a6)
     const double c5 = std::clamp(A(0, 0), -1.0, 1.0);
-    const double acos5 = std::acos(c5);
+    const double acos5 = std::acos(c5), sin5 = std::sqrt(1.0 - c5 * c5);
     const Eigen::Vector3d Pp = rot_z(c1, -s1) * P;  // wrist point with joint 1 undone
-    for (int b5 = 0; b5 < 2; ++b5) {
+    const int n5 = branch_is_duplicate(acos5) ? 1 : 2;
+    for (int b5 = 0; b5 < n5; ++b5) {
       const double alpha5 = b5 ? -acos5 : acos5;
-      const double s5 = std::sin(alpha5);
-      double alpha6;
-      if (std::abs(s5) < 1e-12) {
+      const double s5 = b5 ? -sin5 : sin5;
+      double c6, s6;
+      if (std::abs(s5) < kWristEpsilon) {
         // wrist singularity: axes 4 and 6 line up, only their sum is fixed
-        alpha6 = sign6_ * options.wrist_singular_q6;
+        c6 = std::cos(sign6_ * options.wrist_singular_q6);
+        s6 = std::sin(sign6_ * options.wrist_singular_q6);
       } else {
-        alpha6 = std::atan2(A(0, 2) / s5, -A(0, 1) / s5);
+        // row x of A is (c5, -s5 c6, s5 s6)
+        const Eigen::Vector2d cs(-A(0, 1) / s5, A(0, 2) / s5);
+        const double n = cs.norm();
+        c6 = cs.x() / n;
+        s6 = cs.y() / n;
       }
-      const Eigen::Matrix3d Bm =
-          A * rot_x(std::cos(alpha6), -std::sin(alpha6)) * rot_z(c5, -s5);  // = Rx(phi)
-      const double phi = std::atan2(Bm(2, 1), Bm(1, 1));
+      const double alpha6 = std::atan2(s6, c6);
+      const Eigen::Matrix3d Bm = A * rot_x(c6, -s6) * rot_z(c5, -s5);  // = Rx(phi)
+      const double cphi = Bm(1, 1), sphi = Bm(2, 1);
+      const double phi = std::atan2(sphi, cphi);
 
       // planar 3R: E = J2 + R(q2) L1 + R(q2+q3) L2 + R(phi) L3
       const Eigen::Vector2d E(Pp.y(), Pp.z());
-      const Eigen::Vector2d W2 = E - J2_ - rot2(phi, L3_);
-      const double w2 = W2.norm();
-      const double c3 = (w2 * w2 - l1_ * l1_ - l2_ * l2_) / (2.0 * l1_ * l2_);
+      const Eigen::Vector2d W2 =
+          E - J2_ - Eigen::Vector2d(cphi * L3_.x() - sphi * L3_.y(), sphi * L3_.x() + cphi * L3_.y());
+      const double w2_sq = W2.squaredNorm();
+      const double c3 = (w2_sq - l1_ * l1_ - l2_ * l2_) / (2.0 * l1_ * l2_);
       if (std::abs(c3) > 1.0 + kAcosSlack) {
+        const double w2 = std::sqrt(w2_sq);
         const double violation = c3 > 0 ? w2 - (l1_ + l2_) : std::abs(l1_ - l2_) - w2;
         best_violation = std::min(best_violation, violation);
         continue;
       }
-      const double acos3 = std::acos(std::clamp(c3, -1.0, 1.0));
-      for (int b3 = 0; b3 < 2; ++b3) {
-        const double q3 = (b3 ? -acos3 : acos3) - delta_;
-        const Eigen::Vector2d V = L1_ + rot2(q3, L2_);
-        const double q2 = angle_of(W2) - angle_of(V);
+      const double c3c = std::clamp(c3, -1.0, 1.0);
+      const double acos3 = std::acos(c3c), sin3 = std::sqrt(1.0 - c3c * c3c);
+      const int n3 = branch_is_duplicate(acos3) ? 1 : 2;
+      for (int b3 = 0; b3 < n3; ++b3) {
+        const double sgn3 = b3 ? -1.0 : 1.0;
+        const double q3 = sgn3 * acos3 - delta_;
+        // R(q3) with q3 = +-acos3 - delta, by angle sums
+        const double cq3 = c3c * cos_delta_ + sgn3 * sin3 * sin_delta_;
+        const double sq3 = sgn3 * sin3 * cos_delta_ - c3c * sin_delta_;
+        const Eigen::Vector2d V = L1_ + Eigen::Vector2d(cq3 * L2_.x() - sq3 * L2_.y(), sq3 * L2_.x() + cq3 * L2_.y());
+        // q2 turns V onto W2
+        const double q2 = std::atan2(V.x() * W2.y() - V.y() * W2.x(), V.dot(W2));
         const double q4 = phi - q2 - q3;
         IkSolution sol;
         sol.q << q1, q2, q3, q4, sign5_ * alpha5, sign6_ * alpha6;
-        candidates.push_back(sol);
+        if (!wrap_into_limits(model_, sol.q)) continue;
+        if (options.verify_fk) {
+          sol.residual = pose_error(X_local, fk_local(sol.q));
+          if (!(sol.residual <= options.fk_tolerance)) continue;
+        }
+        sol.singularity = std::min({sin5, sin3, shoulder});
+        sol.singular = sol.singularity < kSingularFactor;
+        if (options.compute_sigma_min) sol.sigma_min = min_singular_value(jacobian_space(model_, sol.q));
+        out.solutions.push_back(sol);
       }
     }
-  }
-
-  for (IkSolution& sol : candidates) {
-    if (!wrap_into_limits(model_, sol.q)) continue;
-    bool duplicate = false;
-    for (const IkSolution& kept : out.solutions) duplicate = duplicate || same_solution(kept.q, sol.q);
-    if (duplicate) continue;
-    if (options.verify_fk) {
-      sol.residual = pose_error(X_BT, fk(model_, sol.q, X_FT));
-      if (!(sol.residual <= options.fk_tolerance)) continue;
-      sol.sigma_min = min_singular_value(jacobian_space(model_, sol.q));
-      sol.singular = sol.sigma_min < kSingularSigma;
-    }
-    out.solutions.push_back(sol);
   }
   if (out.solutions.empty()) {
     out.status = IkStatus::kUnreachable;
@@ -199,7 +269,7 @@ AnalyticIkResult AnalyticIk::solve(const Eigen::Isometry3d& X_BT, const Eigen::I
                   " mm outside the reach of the elbow";
     return out;
   }
-  out.only_singular = options.verify_fk;
+  out.only_singular = true;
   for (const IkSolution& s : out.solutions) out.only_singular = out.only_singular && s.singular;
   if (out.only_singular) out.message = "every solution is singular";
   return out;

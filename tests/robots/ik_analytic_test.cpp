@@ -73,7 +73,7 @@ TEST(AnalyticIk, FindsExactlyTheSolutionsThatNewtonFindsFromManyStarts) {
     const JointVector q = random_q(rng);
     const Eigen::Isometry3d X = fk_flange(model, q);
     const AnalyticIkResult r = ik.solve(X, Eigen::Isometry3d::Identity());
-    if (r.solutions.front().sigma_min < 0.01) continue;  // clusters blur near singularities
+    if (r.solutions.front().singularity < 0.01) continue;  // clusters blur near singularities
     std::vector<JointVector> newton;
     NewtonIkOptions opt;
     opt.max_restarts = 0;
