@@ -1,0 +1,1 @@
+jenga_add_test(tower_rules_test tower_rules_test.cpp jenga_game)
