@@ -1,4 +1,13 @@
 # game: rules, turns, skills, sessions. Where robots, planners and engine meet.
-add_library(jenga_game STATIC tower_rules.cpp)
+find_package(Git QUIET)
+set(JENGA_BUILD_ID "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE JENGA_BUILD_ID
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+
+add_library(jenga_game STATIC tower_rules.cpp session.cpp)
 target_include_directories(jenga_game PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(jenga_game PUBLIC jenga_physics_defs)
+target_link_libraries(jenga_game PUBLIC jenga_physics_defs nlohmann_json::nlohmann_json)
+set_source_files_properties(session.cpp PROPERTIES COMPILE_DEFINITIONS "JENGA_BUILD_ID=\"${JENGA_BUILD_ID}\"")

@@ -1,1 +1,2 @@
 jenga_add_test(tower_rules_test tower_rules_test.cpp jenga_game)
+jenga_add_test(session_test session_test.cpp jenga_game)
