@@ -1,0 +1,130 @@
+#include "planners/arm_checker.h"
+
+namespace jenga::planners {
+
+ArmChecker::ArmChecker(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB, const CollisionWorld& world,
+                       double inflation)
+    : arm_(arm), X_WB_(X_WB), world_(world), inflation_(inflation) {}
+
+bool ArmChecker::is_valid(const JointVector& q) const {
+  count_check();
+  return !check(q).collision();
+}
+
+CollisionReport ArmChecker::first_collision(const JointVector& q) const { return check(q); }
+
+CollisionReport ArmChecker::check(const JointVector& q) const {
+  CollisionReport rep;
+  const ArmModel& model = *arm_.model;
+  for (int i = 0; i < kNumJoints; ++i) {
+    if (!(q[i] >= model.limits[i].lower && q[i] <= model.limits[i].upper)) {
+      rep.kind = CollisionReport::Kind::kJointLimit;
+      rep.body = i;
+      return rep;
+    }
+  }
+  const BodyFrames f = body_frames(model, X_WB_, q);
+  const double infl = inflation_;
+
+  // world spheres, transformed on first use per body; plain storage left
+  // uninitialised (a zeroed 512-sphere array cost more than the whole check)
+  struct Raw {
+    Eigen::Vector3d c;
+    double r;
+  };
+  constexpr int kMaxBalls = 256;
+  Raw local[kMaxBalls];
+  std::vector<Raw> heap;
+  if (arm_.balls.size() > kMaxBalls) heap.resize(arm_.balls.size());
+  Raw* w = heap.empty() ? local : heap.data();
+  std::array<bool, kNumBodies> ready{};
+  std::array<Ball, kNumBodies> bound;
+  for (int b = 0; b < kNumBodies; ++b) {
+    const Body& body = arm_.bodies[b];
+    bound[b] = {f.apply(body.joints, body.bound.c), body.bound.r + infl};
+  }
+  auto transform = [&](int b) {
+    if (ready[b]) return;
+    const Body& body = arm_.bodies[b];
+    const Eigen::Matrix3d& R = f.R[body.joints];
+    const Eigen::Vector3d& p = f.p[body.joints];
+    for (int s = body.first; s < body.first + body.count; ++s) w[s] = {R * arm_.balls[s].c + p, arm_.balls[s].r + infl};
+    ready[b] = true;
+  };
+
+  // against the world: distal bodies first, they meet obstacles most often.
+  // The base stands on the table and never moves: it meets other arms only.
+  for (int b = kToolBody; b >= 0; --b) {
+    const Body& body = arm_.bodies[b];
+    const bool boxes = b > 0 && world_.may_touch_box(bound[b].c, bound[b].r) &&
+                       world_.first_box_hit(bound[b].c, bound[b].r) >= 0;
+    const bool arms = world_.may_touch_arm(bound[b].c, bound[b].r);
+    if (!boxes && !arms) continue;
+    transform(b);
+    for (int s = body.first; s < body.first + body.count; ++s) {
+      if (boxes) {
+        const int hit = world_.first_box_hit(w[s].c, w[s].r);
+        if (hit >= 0) {
+          rep.kind = CollisionReport::Kind::kBox;
+          rep.body = b;
+          rep.other = hit;
+          return rep;
+        }
+      }
+      if (arms) {
+        const auto hit = world_.first_arm_hit(w[s].c, w[s].r);
+        if (hit[0] >= 0) {
+          rep.kind = CollisionReport::Kind::kArm;
+          rep.body = b;
+          rep.other = hit[0];
+          rep.other_body = hit[1];
+          return rep;
+        }
+      }
+    }
+  }
+
+  // self-collision between the non-adjacent pairs (arm_spheres.h)
+  for (const auto& [a, b] : arm_.self_pairs) {
+    const double s = bound[a].r + bound[b].r;
+    if ((bound[a].c - bound[b].c).squaredNorm() >= s * s) continue;
+    transform(a);
+    transform(b);
+    const Body& A = arm_.bodies[a];
+    const Body& B = arm_.bodies[b];
+    for (int i = A.first; i < A.first + A.count; ++i)
+      for (int j = B.first; j < B.first + B.count; ++j) {
+        const double t = w[i].r + w[j].r;
+        if ((w[i].c - w[j].c).squaredNorm() < t * t) {
+          rep.kind = CollisionReport::Kind::kSelf;
+          rep.body = a;
+          rep.other = b;
+          return rep;
+        }
+      }
+  }
+  return rep;
+}
+
+std::string describe(const CollisionReport& r, const ArmModel& model, const CollisionWorld& world) {
+  auto body_name = [&](int b) { return b == kToolBody ? std::string("tool") : model.links[b].name; };
+  switch (r.kind) {
+    case CollisionReport::Kind::kNone:
+      return "no collision";
+    case CollisionReport::Kind::kJointLimit:
+      return "joint " + std::to_string(r.body + 1) + " outside its limits";
+    case CollisionReport::Kind::kSelf:
+      return body_name(r.body) + " against " + body_name(r.other);
+    case CollisionReport::Kind::kBox: {
+      const ObstacleBox& b = world.boxes()[r.other];
+      return body_name(r.body) + " against box '" + (b.name.empty() ? std::to_string(b.id) : b.name) + "'";
+    }
+    case CollisionReport::Kind::kArm: {
+      const ObstacleArm& a = world.arms()[r.other];
+      return body_name(r.body) + " against arm '" + a.name + "' body " + std::to_string(r.other_body);
+    }
+  }
+  return "unknown";
+}
+
+}  // namespace jenga::planners

@@ -1,0 +1,52 @@
+// The configuration check of one arm (seed IV.A.1: spheres against spheres,
+// here also against boxes): joint limits, the arm's bodies against the world's
+// boxes and other arms, and non-adjacent bodies against each other. Broadphase
+// per body (its bounding sphere against the box tree's root and the other
+// arms' bound), then sphere by sphere, each answer the first hit found.
+#pragma once
+
+#include <string>
+
+#include "planners/collision_world.h"
+#include "planners/validity.h"
+
+namespace jenga::planners {
+
+struct CollisionReport {
+  enum class Kind { kNone, kJointLimit, kSelf, kBox, kArm };
+  Kind kind = Kind::kNone;
+  int body = -1;        // this arm's body (0 base .. 6 wrist 3, 7 tool), or the joint for kJointLimit
+  int other = -1;       // kSelf: the other body; kBox: index into world.boxes(); kArm: arm index
+  int other_body = -1;  // kArm: the other arm's body
+  bool collision() const { return kind != Kind::kNone; }
+};
+
+// e.g. "tool against box 'block 17'", "wrist_3 against upper_arm"
+std::string describe(const CollisionReport& report, const ArmModel& model, const CollisionWorld& world);
+
+class ArmChecker final : public ValidityChecker {
+ public:
+  // every sphere is grown by `inflation` (m): the motion validator's margin / 2
+  // makes its sampled checks safe for the continuous motion (motion_validator.h)
+  ArmChecker(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB, const CollisionWorld& world,
+             double inflation);
+
+  bool is_valid(const JointVector& q) const override;
+  // the first colliding pair found (same order as is_valid), for diagnostics
+  CollisionReport first_collision(const JointVector& q) const;
+
+  const ArmSpheres& arm() const { return arm_; }
+  const Eigen::Isometry3d& X_WB() const { return X_WB_; }
+  const CollisionWorld& world() const { return world_; }
+  double inflation() const { return inflation_; }
+
+ private:
+  CollisionReport check(const JointVector& q) const;
+
+  const ArmSpheres& arm_;
+  Eigen::Isometry3d X_WB_;
+  const CollisionWorld& world_;
+  double inflation_;
+};
+
+}  // namespace jenga::planners

@@ -1,0 +1,164 @@
+#include "planners/arm_spheres.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace jenga::planners {
+
+namespace {
+
+// two sphere centres closer than this are merged into one (capsules of a link
+// share end points); keeps the larger radius, so coverage is unchanged
+constexpr double kSameCentre = 1e-9;  // m
+
+// Rodrigues' rotation about a unit axis (Modern Robotics eq. 3.51)
+Eigen::Matrix3d rotation(const Eigen::Vector3d& a, double theta) {
+  const double s = std::sin(theta), c = std::cos(theta), v = 1.0 - c;
+  Eigen::Matrix3d R;
+  R << c + a.x() * a.x() * v, a.x() * a.y() * v - a.z() * s, a.x() * a.z() * v + a.y() * s,
+      a.y() * a.x() * v + a.z() * s, c + a.y() * a.y() * v, a.y() * a.z() * v - a.x() * s,
+      a.z() * a.x() * v - a.y() * s, a.z() * a.y() * v + a.x() * s, c + a.z() * a.z() * v;
+  return R;
+}
+
+void add_unique(std::vector<Ball>& balls, int first, const Ball& b) {
+  for (size_t i = first; i < balls.size(); ++i) {
+    if ((balls[i].c - b.c).norm() < kSameCentre) {
+      balls[i].r = std::max(balls[i].r, b.r);
+      return;
+    }
+  }
+  balls.push_back(b);
+}
+
+// the smallest sphere about the centroid of the centres that encloses them all
+Ball enclosing(const std::vector<Ball>& balls, int first, int count) {
+  Ball out;
+  if (count == 0) return out;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i = 0; i < count; ++i) c += balls[first + i].c;
+  c /= count;
+  double r = 0.0;
+  for (int i = 0; i < count; ++i) r = std::max(r, (balls[first + i].c - c).norm() + balls[first + i].r);
+  out.c = c;
+  out.r = r;
+  return out;
+}
+
+}  // namespace
+
+std::vector<Ball> cover_capsule(const Capsule& capsule, const SphereOptions& options) {
+  const double r = capsule.radius;
+  const Eigen::Vector3d d = capsule.b - capsule.a;
+  const double length = d.norm();
+  const double excess = std::max(options.excess_ratio * r, options.min_excess);
+  // the largest spacing for which sqrt(r^2 + (h/2)^2) <= r + excess
+  const double h_max = 2.0 * std::sqrt((r + excess) * (r + excess) - r * r);
+  const int intervals = std::max(1, static_cast<int>(std::ceil(length / h_max)));
+  const double h = length / intervals;
+  const double radius = std::sqrt(r * r + 0.25 * h * h);
+  std::vector<Ball> out;
+  if (length == 0.0) {
+    out.push_back({capsule.a, r});
+    return out;
+  }
+  for (int k = 0; k <= intervals; ++k)
+    out.push_back({capsule.a + d * (static_cast<double>(k) / intervals), radius});
+  return out;
+}
+
+ArmSpheres build_arm_spheres(const ArmModel& model, const std::string& tool_name,
+                             const std::vector<Capsule>& attached, const SphereOptions& options) {
+  ArmSpheres arm;
+  arm.model = &model;
+  const ToolDef& tool = model.tool(tool_name);
+  for (int b = 0; b < kNumBodies; ++b) {
+    Body& body = arm.bodies[b];
+    body.first = static_cast<int>(arm.balls.size());
+    body.joints = std::min(b, kNumJoints);
+    // capsules in the body's frame, and that frame's home pose in the base frame
+    std::vector<Capsule> capsules;
+    Eigen::Isometry3d M;
+    if (b < kToolBody) {
+      capsules = model.links[b].collision;
+      M = model.M_link[b];
+    } else {
+      capsules = tool.collision;
+      capsules.insert(capsules.end(), attached.begin(), attached.end());
+      M = model.M_flange;
+    }
+    for (const Capsule& cap : capsules) {
+      for (const Ball& ball : cover_capsule(cap, options)) add_unique(arm.balls, body.first, {M * ball.c, ball.r});
+    }
+    body.count = static_cast<int>(arm.balls.size()) - body.first;
+    body.bound = enclosing(arm.balls, body.first, body.count);
+  }
+
+  // lever arms: chain p_i -> p_{i+1} -> ... -> p_{k-1} -> centre for a body moved by joints 1..k
+  for (int i = 0; i < kNumJoints; ++i) {
+    double lever = 0.0;
+    for (int b = i + 1; b < kNumBodies; ++b) {
+      const Body& body = arm.bodies[b];
+      double chain = 0.0;
+      for (int j = i; j + 1 < body.joints; ++j) chain += (model.joint_point[j + 1] - model.joint_point[j]).norm();
+      const Eigen::Vector3d& last = model.joint_point[body.joints - 1];
+      for (int s = 0; s < body.count; ++s)
+        lever = std::max(lever, chain + (arm.balls[body.first + s].c - last).norm());
+    }
+    arm.lever[i] = lever;
+  }
+
+  // self-collision pairs: non-adjacent bodies that do not already touch at the
+  // home configuration (there they are neighbours by construction, like the
+  // wrist links around joint 5; MoveIt's setup assistant drops such
+  // "default collision" pairs the same way)
+  for (int a = 0; a < kNumBodies; ++a) {
+    for (int b = a + 2; b < kNumBodies; ++b) {
+      bool touch = false;
+      const Body& A = arm.bodies[a];
+      const Body& B = arm.bodies[b];
+      for (int i = 0; i < A.count && !touch; ++i)
+        for (int j = 0; j < B.count && !touch; ++j) {
+          const Ball& x = arm.balls[A.first + i];
+          const Ball& y = arm.balls[B.first + j];
+          touch = (x.c - y.c).squaredNorm() < (x.r + y.r) * (x.r + y.r);
+        }
+      if (!touch) arm.self_pairs.push_back({a, b});
+    }
+  }
+  return arm;
+}
+
+BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, const JointVector& q) {
+  BodyFrames f;
+  f.R[0] = X_WB.linear();
+  f.p[0] = X_WB.translation();
+  for (int i = 0; i < kNumJoints; ++i) {
+    // e^[S]q for a revolute joint about axis a through point x: [R, x - R x]
+    const Eigen::Matrix3d R = rotation(model.joint_axis[i], q[i]);
+    const Eigen::Vector3d& x = model.joint_point[i];
+    f.R[i + 1] = f.R[i] * R;
+    f.p[i + 1] = f.R[i] * (x - R * x) + f.p[i];
+  }
+  return f;
+}
+
+std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB,
+                              const JointVector& q) {
+  const BodyFrames f = body_frames(*arm.model, X_WB, q);
+  std::vector<Ball> out(arm.balls.size());
+  for (const Body& body : arm.bodies)
+    for (int s = 0; s < body.count; ++s) {
+      const Ball& b = arm.balls[body.first + s];
+      out[body.first + s] = {f.apply(body.joints, b.c), b.r};
+    }
+  return out;
+}
+
+double travel_bound(const ArmSpheres& arm, const JointVector& dq) {
+  double d = 0.0;
+  for (int i = 0; i < kNumJoints; ++i) d += std::abs(dq[i]) * arm.lever[i];
+  return d;
+}
+
+}  // namespace jenga::planners

@@ -1,0 +1,85 @@
+// The planner's collision model of one UR3: every link's capsules (and the
+// tool's) covered by spheres, the seed's sphere test (IV.A.1) made
+// conservative. Spheres are stored at the home configuration in the base
+// frame, so a configuration moves them with the products of exponentials
+// P_k = e^[S1]q1 ... e^[Sk]qk alone (seed IV.A.1: q_k = P_{k-1} p_k).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "robots/arm_model.h"
+
+namespace jenga::planners {
+
+// bodies of one arm: 0 base, 1..6 the links moved by joints 1..i, 7 the tool
+constexpr int kNumBodies = kNumJoints + 2;
+constexpr int kToolBody = kNumJoints + 1;
+
+// a sphere as four doubles: centre x y z, radius (flat, cache friendly)
+struct Ball {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double r = 0.0;
+};
+
+struct SphereOptions {
+  // a capsule of radius r is covered by spheres of radius at most
+  // r + max(excess_ratio * r, min_excess): fewer spheres against a tighter fit
+  double excess_ratio = 0.25;
+  double min_excess = 0.002;  // m; keeps the 4 mm stick from needing 60 spheres
+};
+
+// spheres that cover the capsule a-b of radius r: centres evenly spaced by h
+// along the segment, both ends included, radius sqrt(r^2 + (h/2)^2). Any point
+// of the capsule lies within r of its nearest axis point t, and t within h/2
+// of a centre along the axis, orthogonally, so it lies inside that sphere.
+std::vector<Ball> cover_capsule(const Capsule& capsule, const SphereOptions& options = {});
+
+struct Body {
+  int first = 0;       // index of its first sphere in ArmSpheres::balls
+  int count = 0;       // number of spheres
+  int joints = 0;      // number of joints that move it (0 for the base, 6 for wrist 3 and tool)
+  Ball bound;          // a sphere enclosing all of the body's spheres, home base frame
+};
+
+// one arm's spheres. Built once per model and tool; shared by both arms.
+struct ArmSpheres {
+  const ArmModel* model = nullptr;
+  std::array<Body, kNumBodies> bodies;
+  std::vector<Ball> balls;  // at q = 0, in the base frame
+  // lever[i]: an upper bound, over every configuration, on the distance of any
+  // sphere centre moved by joint i from joint i's axis. Built from the chain of
+  // joint points p_i -> p_{i+1} -> ... -> centre, whose legs are each fixed in
+  // one rigid link, so the triangle inequality gives a configuration-free bound.
+  std::array<double, kNumJoints> lever{};
+  // non-adjacent body pairs that are checked for self-collision
+  std::vector<std::array<int, 2>> self_pairs;
+};
+
+// builds the spheres of `model` with tool `tool_name` plus optional capsules
+// attached to the flange (e.g. a carried block), in the flange frame
+ArmSpheres build_arm_spheres(const ArmModel& model, const std::string& tool_name,
+                             const std::vector<Capsule>& attached = {},
+                             const SphereOptions& options = {});
+
+// the products of exponentials X_WB P_k for k = 0..6: body b moves with frame
+// [bodies[b].joints]. A faster form of robots/ fk for the collision check:
+// rotations by Rodrigues on unit axes, no 4x4 products.
+struct BodyFrames {
+  std::array<Eigen::Matrix3d, kNumJoints + 1> R;
+  std::array<Eigen::Vector3d, kNumJoints + 1> p;
+  Eigen::Vector3d apply(int k, const Eigen::Vector3d& x) const { return R[k] * x + p[k]; }
+};
+BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, const JointVector& q);
+
+// the world spheres of one arm at q
+std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB,
+                              const JointVector& q);
+
+// the bound on sphere-centre travel along the straight segment dq (seed IV.A.2
+// made safe): sum_i |dq_i| lever_i. Along a straight joint segment every
+// centre's speed is at most sum_i |qd_i| lever_i, since joint i turns it about
+// an axis at most lever_i away; integrating gives this bound.
+double travel_bound(const ArmSpheres& arm, const JointVector& dq);
+
+}  // namespace jenga::planners

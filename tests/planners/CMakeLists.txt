@@ -1,0 +1,1 @@
+jenga_add_test(arm_spheres_test arm_spheres_test.cpp jenga_planners jenga_robots_io)
