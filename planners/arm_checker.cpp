@@ -58,7 +58,8 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
     const Body& body = arm_.bodies[b];
     const bool boxes = b > 0 && world_.may_touch_box(bound[b].c, bound[b].r) &&
                        world_.first_box_hit(bound[b].c, bound[b].r) >= 0;
-    const bool arms = world_.may_touch_arm(bound[b].c, bound[b].r);
+    const uint64_t groups = world_.may_touch_arm(bound[b].c, bound[b].r) ? world_.arm_groups(bound[b].c, bound[b].r) : 0;
+    const bool arms = groups != 0;
     if (!boxes && !arms) continue;
     transform(b);
     for (int s = body.first; s < body.first + body.count; ++s) {
@@ -72,7 +73,7 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
         }
       }
       if (arms) {
-        const auto hit = world_.first_arm_hit(w[s].c, w[s].r);
+        const auto hit = world_.first_arm_hit(w[s].c, w[s].r, groups);
         if (hit[0] >= 0) {
           rep.kind = CollisionReport::Kind::kArm;
           rep.body = b;
@@ -92,7 +93,10 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
     transform(b);
     const Body& A = arm_.bodies[a];
     const Body& B = arm_.bodies[b];
-    for (int i = A.first; i < A.first + A.count; ++i)
+    for (int i = A.first; i < A.first + A.count; ++i) {
+      // the sphere against the other body's bound before its spheres
+      const double u = w[i].r + bound[b].r;
+      if ((w[i].c - bound[b].c).squaredNorm() >= u * u) continue;
       for (int j = B.first; j < B.first + B.count; ++j) {
         const double t = w[i].r + w[j].r;
         if ((w[i].c - w[j].c).squaredNorm() < t * t) {
@@ -102,6 +106,7 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
           return rep;
         }
       }
+    }
   }
   return rep;
 }

@@ -134,11 +134,25 @@ BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, con
   f.R[0] = X_WB.linear();
   f.p[0] = X_WB.translation();
   for (int i = 0; i < kNumJoints; ++i) {
-    // e^[S]q for a revolute joint about axis a through point x: [R, x - R x]
-    const Eigen::Matrix3d R = rotation(model.joint_axis[i], q[i]);
+    // e^[S]q for a revolute joint about axis a through point x is [R, x - R x],
+    // so P_i+1 = P_i e^[S]q has p_i+1 = p_i + R_i x - R_i+1 x
+    const Eigen::Vector3d& a = model.joint_axis[i];
     const Eigen::Vector3d& x = model.joint_point[i];
-    f.R[i + 1] = f.R[i] * R;
-    f.p[i + 1] = f.R[i] * (x - R * x) + f.p[i];
+    int k = -1;
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(a[j]) == 1.0) k = j;
+    if (k >= 0) {
+      // an axis along +-e_k (every UR3 joint): R_i+1 keeps column k of R_i and
+      // turns the other two, 12 products instead of a 3x3 product and Rodrigues
+      const double s = std::sin(a[k] * q[i]), c = std::cos(q[i]);
+      const int u = (k + 1) % 3, v = (k + 2) % 3;
+      f.R[i + 1].col(k) = f.R[i].col(k);
+      f.R[i + 1].col(u) = c * f.R[i].col(u) + s * f.R[i].col(v);
+      f.R[i + 1].col(v) = c * f.R[i].col(v) - s * f.R[i].col(u);
+    } else {
+      f.R[i + 1] = f.R[i] * rotation(a, q[i]);
+    }
+    f.p[i + 1] = f.p[i] + f.R[i] * x - f.R[i + 1] * x;
   }
   return f;
 }

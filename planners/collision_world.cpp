@@ -12,6 +12,10 @@ constexpr int kLeafSize = 2;
 // a box whose largest half extent exceeds this many times the median one is
 // "big" and kept out of the tree (the table is 16x a block's)
 constexpr double kBigFactor = 4.0;
+// a rotation within this of a signed permutation (e.g. a block turned by
+// M_PI / 2, whose cosine is 6e-17) is treated as axis-aligned: the bounds then
+// differ from the box by under 1e-13 m for boxes under 10 m
+constexpr double kAlignedTol = 1e-14;
 
 // squared distance from c to the axis-aligned box [lo, hi]
 double aabb_distance2(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const Eigen::Vector3d& c) {
@@ -24,8 +28,15 @@ double aabb_distance2(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, cons
 CollisionWorld::CollisionWorld(std::vector<ObstacleBox> boxes, const std::vector<ObstacleArm>& arms)
     : boxes_(std::move(boxes)), arms_(arms) {
   flat_.reserve(boxes_.size());
-  for (const ObstacleBox& b : boxes_)
-    flat_.push_back({b.X_WO.linear().transpose(), b.X_WO.translation(), b.half_extents});
+  for (const ObstacleBox& b : boxes_) {
+    FlatBox f{b.X_WO.linear().transpose(), b.X_WO.translation(), b.half_extents, false, {}, {}};
+    const Eigen::Matrix3d A = f.R_OW.cwiseAbs();
+    f.aligned = ((A.array() < kAlignedTol) || (A.array() > 1.0 - kAlignedTol)).all();
+    const Eigen::Vector3d e = A.transpose() * f.h;
+    f.lo = f.c - e;
+    f.hi = f.c + e;
+    flat_.push_back(f);
+  }
   std::vector<double> sizes;
   for (const ObstacleBox& b : boxes_) sizes.push_back(b.half_extents.maxCoeff());
   if (!sizes.empty()) {
@@ -71,10 +82,8 @@ int CollisionWorld::build(int first, int count) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (int i = first; i < first + count; ++i) {
     const FlatBox& b = flat_[order_[i]];
-    // half extents of the box's world AABB: |R_WO| h
-    const Eigen::Vector3d e = b.R_OW.transpose().cwiseAbs() * b.h;
-    lo = lo.cwiseMin(b.c - e);
-    hi = hi.cwiseMax(b.c + e);
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
   }
   nodes_[index].lo = lo;
   nodes_[index].hi = hi;
@@ -97,6 +106,7 @@ int CollisionWorld::build(int first, int count) {
 }
 
 bool CollisionWorld::sphere_box(const FlatBox& b, const Eigen::Vector3d& c, double r2) const {
+  if (b.aligned) return aabb_distance2(b.lo, b.hi, c) < r2;
   // distance from the centre to the box, in the box frame (Ericson, RTCD 5.1.4)
   const Eigen::Vector3d p = b.R_OW * (c - b.c);
   const Eigen::Vector3d d = (p.cwiseAbs() - b.h).cwiseMax(0.0);
@@ -137,8 +147,20 @@ int CollisionWorld::first_box_hit(const Eigen::Vector3d& c, double r) const {
   return -1;
 }
 
-std::array<int, 2> CollisionWorld::first_arm_hit(const Eigen::Vector3d& c, double r) const {
-  for (const ArmGroup& g : groups_) {
+uint64_t CollisionWorld::arm_groups(const Eigen::Vector3d& c, double r) const {
+  if (groups_.size() > 64) return ~0ull;
+  uint64_t mask = 0;
+  for (size_t g = 0; g < groups_.size(); ++g) {
+    const double s = r + groups_[g].bound.r;
+    if ((c - groups_[g].bound.c).squaredNorm() < s * s) mask |= 1ull << g;
+  }
+  return mask;
+}
+
+std::array<int, 2> CollisionWorld::first_arm_hit(const Eigen::Vector3d& c, double r, uint64_t groups) const {
+  for (size_t gi = 0; gi < groups_.size(); ++gi) {
+    if (gi < 64 && !(groups >> gi & 1)) continue;
+    const ArmGroup& g = groups_[gi];
     const double s = r + g.bound.r;
     if ((c - g.bound.c).squaredNorm() >= s * s) continue;
     for (int i = g.first; i < g.first + g.count; ++i) {

@@ -4,6 +4,7 @@
 // physics scene into them (DESIGN.md).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,8 +35,12 @@ class CollisionWorld {
 
   // the index (into boxes()) of a box that the sphere (c, r) overlaps, or -1
   int first_box_hit(const Eigen::Vector3d& c, double r) const;
-  // (arm index, body) of another arm's sphere that (c, r) overlaps, or {-1, -1}
-  std::array<int, 2> first_arm_hit(const Eigen::Vector3d& c, double r) const;
+  // (arm index, body) of another arm's sphere that (c, r) overlaps, or {-1, -1};
+  // only the other arms' bodies in `groups` (a bit per body, from arm_groups)
+  std::array<int, 2> first_arm_hit(const Eigen::Vector3d& c, double r, uint64_t groups = ~0ull) const;
+  // the other arms' bodies whose bounds (c, r) overlaps, one bit each (all
+  // bits when there are more than 64 bodies)
+  uint64_t arm_groups(const Eigen::Vector3d& c, double r) const;
   // cheap broadphase: might (c, r) touch anything at all? (for the tree: its root bound)
   bool may_touch_box(const Eigen::Vector3d& c, double r) const;
   bool may_touch_arm(const Eigen::Vector3d& c, double r) const;
@@ -49,6 +54,8 @@ class CollisionWorld {
     Eigen::Matrix3d R_OW;
     Eigen::Vector3d c;
     Eigen::Vector3d h;
+    bool aligned = false;   // axes along the world's (up to order and sign): an AABB test
+    Eigen::Vector3d lo, hi;  // its world bounds
   };
   // axis-aligned bounding-volume tree over the boxes; a node is a leaf when count > 0
   struct Node {

@@ -1,0 +1,277 @@
+// bench/planning_bench: the game's fixed planning problems (bench/planning_problems.h)
+// solved by our RRT-Connect (planners/rrt_connect.h) and by OMPL's RRTConnect,
+// both with our configuration check (OMPL StateValidityChecker wrapping
+// ArmChecker) and our motion validator (OMPL MotionValidator wrapping
+// SphereMotionValidator: the same resolution, the same guarantee), the same
+// sampling box and the same range. Each problem is run with kRuns seeds.
+// Reports success rate, median and 95th percentile planning time, and
+// configuration checks per second, per planner, and the configuration check
+// cost on the game scene. `--benchmark_format=json` works (the machine is in
+// the context).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+#include <random>
+#include <sys/utsname.h>
+#include <time.h>
+#include <thread>
+
+#include "bench/planning_problems.h"
+#include "planners/motion_validator.h"
+#include "planners/rrt_connect.h"
+#include "robots/model_io.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace jenga::bench {
+namespace {
+
+constexpr int kRuns = 20;               // seeds per problem and planner
+constexpr double kMargin = planners::kDefaultMargin;
+constexpr int kIterationBudget = 20000;  // ours: RRT-Connect iterations
+constexpr double kOmplTimeLimit = 2.0;   // s; OMPL counts no iterations, so a time limit stands in
+
+std::string machine() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line, model;
+  int cpus = 0;
+  while (std::getline(f, line)) {
+    if (line.rfind("model name", 0) == 0 && model.empty()) model = line.substr(line.find(':') + 2);
+    if (line.rfind("processor", 0) == 0) ++cpus;
+  }
+  utsname u{};
+  uname(&u);
+  return model + " x " + std::to_string(cpus) + " logical cpus, " + u.sysname + " " + u.release;
+}
+
+struct Setup {
+  GameArms arms{default_arm_model()};
+  std::vector<ObstacleBox> boxes = planners::scene_boxes();
+  std::vector<Problem> problems;
+  Setup() { problems = game_problems(arms, boxes, 0.5 * kMargin); }
+};
+Setup& setup() {
+  static Setup s;
+  return s;
+}
+
+// one problem's world, checker and validator, built once per problem
+struct Instance {
+  CollisionWorld world;
+  ArmChecker checker;
+  planners::SphereMotionValidator motion;
+  Instance(const Setup& s, const Problem& p)
+      : world(problem_world(s.arms, s.boxes, p)),
+        checker(s.arms.spheres(p.arm), GameArms::base(p.arm), world, 0.5 * kMargin),
+        motion(checker, kMargin) {}
+};
+
+// this thread's CPU time (s): the machine is shared, and wall time counts the
+// other processes' slices; both planners are timed the same way
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+struct Run {
+  bool solved = false;
+  double seconds = 0.0;
+  uint64_t checks = 0;
+};
+std::map<std::string, std::vector<Run>> g_runs;  // planner -> runs
+
+planners::RrtOptions our_options(bool direct) {
+  planners::RrtOptions o;
+  o.max_iterations = kIterationBudget;
+  o.try_direct = direct;
+  return o;
+}
+
+// --- OMPL adapters: our checks behind OMPL's interfaces ---------------------
+JointVector to_q(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+  JointVector q;
+  for (int i = 0; i < kNumJoints; ++i) q[i] = v->values[i];
+  return q;
+}
+
+class OmplChecker : public ob::StateValidityChecker {
+ public:
+  OmplChecker(const ob::SpaceInformationPtr& si, const ArmChecker& c) : ob::StateValidityChecker(si), c_(c) {}
+  bool isValid(const ob::State* s) const override { return c_.is_valid(to_q(s)); }
+
+ private:
+  const ArmChecker& c_;
+};
+
+class OmplMotion : public ob::MotionValidator {
+ public:
+  OmplMotion(const ob::SpaceInformationPtr& si, const planners::SphereMotionValidator& m) : ob::MotionValidator(si), m_(m) {}
+  bool checkMotion(const ob::State* a, const ob::State* b) const override {
+    const bool ok = m_.check_motion(to_q(a), to_q(b));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* a, const ob::State* b, std::pair<ob::State*, double>& last) const override {
+    // RRTConnect does not use the last valid state; report none
+    last.second = 0.0;
+    return checkMotion(a, b);
+  }
+
+ private:
+  const planners::SphereMotionValidator& m_;
+};
+
+Run run_ompl(const Problem& p, Instance& inst) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(kNumJoints);
+  const planners::RrtOptions o = our_options(true);
+  ob::RealVectorBounds bounds(kNumJoints);
+  for (int i = 0; i < kNumJoints; ++i) {
+    bounds.setLow(i, o.lower[i]);
+    bounds.setHigh(i, o.upper[i]);
+  }
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<OmplChecker>(si, inst.checker));
+  si->setMotionValidator(std::make_shared<OmplMotion>(si, inst.motion));
+  si->setup();
+  ob::ScopedState<> start(space), goal(space);
+  for (int i = 0; i < kNumJoints; ++i) {
+    start[i] = p.start[i];
+    goal[i] = p.goal[i];
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal);
+  auto planner = std::make_shared<og::RRTConnect>(si);
+  planner->setRange(o.range);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const uint64_t c0 = inst.checker.checks();
+  const double t0 = cpu_seconds();
+  const ob::PlannerStatus st = planner->solve(ob::timedPlannerTerminationCondition(kOmplTimeLimit));
+  Run r;
+  r.seconds = cpu_seconds() - t0;
+  r.solved = st == ob::PlannerStatus::EXACT_SOLUTION;
+  r.checks = inst.checker.checks() - c0;
+  return r;
+}
+
+Run run_ours(const Problem& p, Instance& inst, uint64_t seed, bool direct) {
+  std::mt19937_64 rng(seed);
+  const double t0 = cpu_seconds();
+  const planners::RrtResult r = planners::rrt_connect(p.start, p.goal, inst.checker, inst.motion, our_options(direct), rng);
+  return {r.status == planners::RrtStatus::kSolved, cpu_seconds() - t0, r.stats.checks};
+}
+
+void BM_Plan(benchmark::State& state, const std::string& planner, int index) {
+  const Problem& p = setup().problems[index];
+  Instance inst(setup(), p);
+  int k = 0, solved = 0;
+  uint64_t checks = 0;
+  for (auto _ : state) {
+    const uint64_t seed = 1000 + k++;
+    const Run r = planner == "ompl" ? run_ompl(p, inst) : run_ours(p, inst, seed, planner == "ours");
+    state.SetIterationTime(r.seconds);
+    g_runs[planner].push_back(r);
+    solved += r.solved;
+    checks += r.checks;
+  }
+  state.counters["success"] = static_cast<double>(solved) / k;
+  state.counters["checks"] = static_cast<double>(checks) / k;
+  state.SetLabel(p.name);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+// the aggregate over all problems and seeds; failures count at their time
+void BM_Summary(benchmark::State& state, const std::string& planner) {
+  const std::vector<Run>& runs = g_runs[planner];
+  std::vector<double> t;
+  double total = 0.0, checks = 0.0;
+  int solved = 0;
+  for (const Run& r : runs) {
+    t.push_back(r.seconds);
+    total += r.seconds;
+    checks += static_cast<double>(r.checks);
+    solved += r.solved;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(t.data());
+  state.counters["runs"] = static_cast<double>(runs.size());
+  state.counters["success_rate"] = runs.empty() ? 0.0 : static_cast<double>(solved) / runs.size();
+  state.counters["median_ms"] = 1e3 * percentile(t, 0.5);
+  state.counters["p95_ms"] = 1e3 * percentile(t, 0.95);
+  state.counters["checks_per_s"] = total > 0 ? checks / total : 0.0;
+  state.counters["us_per_check"] = checks > 0 ? 1e6 * total / checks : 0.0;
+}
+
+// the configuration check alone on the game scene: configurations drawn from
+// the problems' straight start-goal segments and from uniform samples, fixed seed
+void BM_ConfigurationCheck(benchmark::State& state, bool uniform) {
+  const Setup& s = setup();
+  std::vector<std::unique_ptr<Instance>> inst;
+  for (const Problem& p : s.problems) inst.push_back(std::make_unique<Instance>(s, p));
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI), unit(0.0, 1.0);
+  std::vector<std::pair<int, JointVector>> qs;
+  for (int k = 0; k < 4096; ++k) {
+    const int i = static_cast<int>(k % s.problems.size());
+    JointVector q;
+    if (uniform) {
+      for (int j = 0; j < kNumJoints; ++j) q[j] = u(rng);
+    } else {
+      q = s.problems[i].start + unit(rng) * (s.problems[i].goal - s.problems[i].start);
+    }
+    qs.push_back({i, q});
+  }
+  size_t k = 0;
+  int valid = 0;
+  for (auto _ : state) {
+    const auto& [i, q] = qs[k++ & 4095];
+    valid += inst[i]->checker.is_valid(q);
+  }
+  state.counters["valid_fraction"] = static_cast<double>(valid) / std::max<size_t>(k, 1);
+}
+
+}  // namespace
+}  // namespace jenga::bench
+
+int main(int argc, char** argv) {
+  using namespace jenga::bench;
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  benchmark::Initialize(&argc, argv);
+  benchmark::AddCustomContext("machine", machine());
+  benchmark::AddCustomContext("problems", std::to_string(setup().problems.size()));
+  benchmark::AddCustomContext("motion_margin_m", std::to_string(kMargin));
+  benchmark::RegisterBenchmark("check/segment_configs", BM_ConfigurationCheck, false);
+  benchmark::RegisterBenchmark("check/uniform_configs", BM_ConfigurationCheck, true);
+  for (const std::string planner : {"ours", "ours_no_direct", "ompl"}) {
+    for (size_t i = 0; i < setup().problems.size(); ++i)
+      benchmark::RegisterBenchmark(("plan/" + planner + "/" + std::to_string(i)).c_str(), BM_Plan, planner, static_cast<int>(i))
+          ->Iterations(kRuns)
+          ->UseManualTime()
+          ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("summary/" + planner).c_str(), BM_Summary, planner)->Iterations(1);
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
