@@ -1,0 +1,104 @@
+// jenga render: a picture of the default scene (nominal tower, arms ready).
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "app/command.h"
+#include "engine/imaging/jpeg.h"
+#include "engine/imaging/png_codec.h"
+#include "engine/render/default_scene.h"
+#include "engine/render/renderer.h"
+
+namespace jenga::app {
+
+namespace {
+
+struct RenderArgs {
+  int levels = 18;
+  uint64_t seed = 0;
+  std::string camera;  // AZ,EL,DIST in degrees and metres
+  std::string size = "1280x720";
+  std::string out;
+  std::vector<uint32_t> highlight;
+  bool stream = false;
+  bool no_shadows = false;
+};
+
+std::vector<double> numbers(const std::string& s, char sep, size_t count, const char* what) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep)) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw BadInput(std::string(what) + ": '" + item + "' is not a number");
+    }
+    if (!std::isfinite(v.back())) throw BadInput(std::string(what) + ": values must be finite");
+  }
+  if (v.size() != count) throw BadInput(std::string(what) + ": expected " + std::to_string(count) + " values");
+  return v;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::function<int()> setup_render(CLI::App& cmd) {
+  auto args = std::make_shared<RenderArgs>();
+  cmd.add_option("--levels", args->levels, "tower levels")->check(CLI::Range(0, 40))->capture_default_str();
+  cmd.add_option("--seed", args->seed, "seed of the grain variation (added to block ids)")->capture_default_str();
+  cmd.add_option("--camera", args->camera, "orbit camera AZ,EL,DIST (degrees, degrees, metres)");
+  cmd.add_option("--size", args->size, "image size WxH")->capture_default_str();
+  cmd.add_option("--out", args->out, "output file, .png or .jpg")->required();
+  cmd.add_option("--highlight", args->highlight, "block ids to highlight");
+  cmd.add_flag("--stream", args->stream, "the stream's fast settings (post-process AA, 2 PCF taps) instead of a still's");
+  cmd.add_flag("--no-shadows", args->no_shadows, "no shadow map");
+  return [args] {
+    const auto wh = numbers(args->size, 'x', 2, "--size");
+    if (wh[0] < 16 || wh[1] < 16 || wh[0] > kMaxImageSide || wh[1] > kMaxImageSide)
+      throw BadInput("--size: each side must be 16.." + std::to_string(kMaxImageSide));
+    OrbitView view;
+    if (!args->camera.empty()) {
+      const auto c = numbers(args->camera, ',', 3, "--camera");
+      view.azimuth = c[0] * M_PI / 180.0;
+      view.elevation = c[1] * M_PI / 180.0;
+      view.distance = c[2];
+      try {
+        view.validate();
+      } catch (const std::invalid_argument& e) {
+        throw BadInput(std::string("--camera: ") + e.what());
+      }
+    }
+    if (!ends_with(args->out, ".png") && !ends_with(args->out, ".jpg") && !ends_with(args->out, ".jpeg"))
+      throw BadInput("--out: must end in .png or .jpg");
+    const Camera camera = orbit_camera(view, static_cast<int>(wh[0]), static_cast<int>(wh[1]));
+    DefaultSceneOptions opts;
+    opts.levels = args->levels;
+    SceneInput input = default_scene_input(opts, camera);
+    input.highlighted = args->highlight;
+    RenderScene scene = build_scene(input);
+    for (Drawable& d : scene.drawables)
+      if (d.material.wood) d.material.grain_seed += static_cast<uint32_t>(args->seed);
+    RenderOptions ro = args->stream ? RenderOptions{} : RenderOptions::still();
+    ro.shadows = !args->no_shadows;
+    Renderer renderer(ro);
+    const Image img = renderer.render(scene);
+    if (ends_with(args->out, ".png"))
+      write_png(args->out, img);
+    else
+      write_file(args->out, encode_jpeg(img));
+    std::cout << "{\"out\": \"" << args->out << "\", \"width\": " << img.width << ", \"height\": " << img.height
+              << "}\n";
+    return kExitOk;
+  };
+}
+
+const bool kRender = register_command({"render", "a picture of the default scene (PNG or JPEG)", 40, setup_render});
+
+}  // namespace
+
+}  // namespace jenga::app

@@ -1,0 +1,81 @@
+// Render + JPEG encode of the full default scene (54 blocks, two arms with
+// tools) on llvmpipe, shaded (Blinn-Phong, PCF shadow map, 4x MSAA, wood) and
+// as the fixed-function anchor, in the same run. Targets (issue 5): median
+// <= 8 ms at 640x480 and <= 16 ms at 1280x720 for the shaded path.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "bench/machine.h"
+#include "engine/imaging/jpeg.h"
+#include "engine/render/default_scene.h"
+#include "engine/render/renderer.h"
+
+namespace {
+
+using namespace jenga;
+
+RenderScene scene_at(int w, int h) {
+  const Camera cam = orbit_camera(OrbitView{}, w, h);
+  return build_scene(default_scene_input(DefaultSceneOptions{}, cam));
+}
+
+Renderer& renderer() {
+  static Renderer r;  // one context for the whole run, as the render thread has
+  return r;
+}
+
+void BM_Shaded(benchmark::State& state) {
+  const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  JpegEncoder jpeg;
+  size_t bytes = 0;
+  for (auto _ : state) {
+    const FrameView f = renderer().render_frame(scene);
+    bytes = jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).size();
+  }
+  state.counters["jpeg_KB"] = static_cast<double>(bytes) / 1024.0;
+}
+
+void BM_ShadedRenderOnly(benchmark::State& state) {
+  const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  for (auto _ : state) benchmark::DoNotOptimize(renderer().render_frame(scene).rgba);
+}
+
+void BM_Baseline(benchmark::State& state) {
+  const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  JpegEncoder jpeg;
+  size_t bytes = 0;
+  for (auto _ : state) {
+    const FrameView f = renderer().render_baseline_frame(scene);
+    bytes = jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).size();
+  }
+  state.counters["jpeg_KB"] = static_cast<double>(bytes) / 1024.0;
+}
+
+void BM_IdPass(benchmark::State& state) {
+  const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  for (auto _ : state) benchmark::DoNotOptimize(renderer().render_ids(scene).ids.data());
+}
+
+void sizes(benchmark::internal::Benchmark* b) {
+  b->Args({640, 480})->Args({1280, 720});
+  b->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->MinTime(0.5);
+  b->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+}
+
+BENCHMARK(BM_Shaded)->Apply(sizes);
+BENCHMARK(BM_ShadedRenderOnly)->Apply(sizes);
+BENCHMARK(BM_Baseline)->Apply(sizes);
+BENCHMARK(BM_IdPass)->Apply(sizes);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::printf("machine: %s\nrenderer: %s\n", jenga::bench::machine_description().c_str(),
+              renderer().gl_renderer().c_str());
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

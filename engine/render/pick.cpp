@@ -1,0 +1,69 @@
+#include "engine/render/pick.h"
+
+#include <cmath>
+#include <limits>
+
+namespace jenga {
+
+std::optional<RayHit> ray_box(const Ray& ray, const BlockBox& box) {
+  // the ray in the box frame, where the box is axis-aligned
+  const Eigen::Matrix3d R_BW = box.X_WB.linear().transpose();
+  const Eigen::Vector3d o = R_BW * (ray.origin_W - box.X_WB.translation());
+  const Eigen::Vector3d d = R_BW * ray.direction_W;
+  const Eigen::Vector3d half = 0.5 * box.size;
+  double t_enter = -std::numeric_limits<double>::infinity(), t_exit = std::numeric_limits<double>::infinity();
+  int enter_axis = -1;
+  double enter_sign = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    if (d[k] == 0.0) {  // parallel to this slab: inside it or a miss
+      if (std::abs(o[k]) > half[k]) return std::nullopt;
+      continue;
+    }
+    double t0 = (-half[k] - o[k]) / d[k], t1 = (half[k] - o[k]) / d[k];
+    double sign = -1.0;  // entering through the -k face
+    if (t0 > t1) {
+      std::swap(t0, t1);
+      sign = 1.0;
+    }
+    if (t0 > t_enter) {
+      t_enter = t0;
+      enter_axis = k;
+      enter_sign = sign;
+    }
+    t_exit = std::min(t_exit, t1);
+    if (t_enter > t_exit) return std::nullopt;
+  }
+  if (t_exit < 0.0 || enter_axis < 0) return std::nullopt;
+  // a ray starting inside the box hits it at its origin
+  const double t = std::max(t_enter, 0.0);
+  RayHit hit;
+  hit.id = box.id;
+  hit.distance = t;
+  hit.point_W = ray.origin_W + t * ray.direction_W;
+  Eigen::Vector3d n_B = Eigen::Vector3d::Zero();
+  n_B[enter_axis] = enter_sign;
+  hit.normal_W = box.X_WB.linear() * n_B;
+  return hit;
+}
+
+std::optional<RayHit> ray_pick(const Ray& ray, const std::vector<BlockBox>& boxes) {
+  std::optional<RayHit> best;
+  for (const BlockBox& b : boxes) {
+    const auto hit = ray_box(ray, b);
+    if (hit && (!best || hit->distance < best->distance)) best = hit;
+  }
+  return best;
+}
+
+std::optional<RayHit> pick_block(const Camera& camera, double u, double v, const std::vector<BlockBox>& boxes) {
+  return ray_pick(camera.pixel_to_ray(u, v), boxes);
+}
+
+std::vector<BlockBox> block_boxes(const std::vector<BlockInput>& blocks) {
+  std::vector<BlockBox> out;
+  out.reserve(blocks.size());
+  for (const BlockInput& b : blocks) out.push_back({b.id, b.X_WB, b.size});
+  return out;
+}
+
+}  // namespace jenga

@@ -1,0 +1,337 @@
+#include "engine/render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <stdexcept>
+
+#include "engine/render/post_aa.h"
+#include "engine/render/renderer_impl.h"
+#include "engine/render/shaders.h"
+
+namespace jenga {
+
+namespace {
+
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+// world -> light clip space for an orthographic key light that encloses `bounds`
+Mat4f light_viewproj(const DirectionalLight& light, const Eigen::AlignedBox3d& bounds) {
+  const Eigen::Vector3d z = light.towards_light_W.normalized();
+  const Eigen::Vector3d helper = std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d x = helper.cross(z).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d R_LW;  // rows: the light frame's axes in world coordinates
+  R_LW.row(0) = x;
+  R_LW.row(1) = y;
+  R_LW.row(2) = z;
+  Eigen::AlignedBox3d b_L;
+  for (int k = 0; k < 8; ++k) b_L.extend(R_LW * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+  const Eigen::Vector3d lo = b_L.min(), hi = b_L.max();
+  // GL orthographic: eye looks down -z, so near/far are -hi.z / -lo.z
+  Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
+  P(0, 0) = 2.0 / (hi.x() - lo.x());
+  P(0, 3) = -(hi.x() + lo.x()) / (hi.x() - lo.x());
+  P(1, 1) = 2.0 / (hi.y() - lo.y());
+  P(1, 3) = -(hi.y() + lo.y()) / (hi.y() - lo.y());
+  P(2, 2) = 2.0 / (hi.z() - lo.z());  // eye z = +hi (nearest the light) maps to ndc -1
+  P(2, 3) = -(hi.z() + lo.z()) / (hi.z() - lo.z());
+  P.row(2) *= -1.0;
+  Eigen::Matrix4d V = Eigen::Matrix4d::Identity();
+  V.topLeftCorner<3, 3>() = R_LW;
+  return (P * V).cast<float>();
+}
+
+// texture coordinates and depth in [0, 1] from light clip space
+Mat4f bias_matrix() {
+  Mat4f B = Mat4f::Identity() * 0.5f;
+  B(3, 3) = 1.0f;
+  B.block<3, 1>(0, 3).setConstant(0.5f);
+  return B;
+}
+
+}  // namespace
+
+
+Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.options = options;
+  if (options.shadow_map_size < 16 || options.shadow_map_size > 8192)
+    throw std::invalid_argument("RenderOptions.shadow_map_size: must be 16..8192");
+  if (options.pcf_taps != 1 && options.pcf_taps != 2 && options.pcf_taps != 4)
+    throw std::invalid_argument("RenderOptions.pcf_taps: must be 1, 2 or 4");
+  const int attribs[] = {OSMESA_FORMAT,     OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+  m.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (m.ctx == nullptr) throw std::runtime_error("OSMesaCreateContextAttribs failed (GL 3.3 compat)");
+  m.dummy.assign(4 * 4 * 4, 0);
+  m.make_current();
+  m.depth = gl::make_program("depth", gl::shaders::kDepthVertex, gl::shaders::kDepthFragment);
+  m.id = gl::make_program("id", gl::shaders::kIdVertex, gl::shaders::kIdFragment);
+  m.background = gl::make_program("background", gl::shaders::kBackgroundVertex, gl::shaders::kBackgroundFragment);
+  glGenVertexArrays(1, &m.empty_vao);
+  m.meshes = gl::make_meshes();
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  m.options.msaa_samples = std::clamp(options.msaa_samples, 0, static_cast<int>(max_samples));
+  m.targets.create_shadow(m.options.shadow_map_size);
+  gl::check("Renderer()");
+}
+
+Renderer::~Renderer() {
+  Impl& m = *impl_;
+  if (m.ctx == nullptr) return;
+  m.make_current();
+  m.targets.destroy();
+  for (auto& mesh : m.meshes) gl::destroy(mesh);
+  glDeleteVertexArrays(1, &m.empty_vao);
+  for (auto& [variant, p] : m.lit) glDeleteProgram(p);
+  for (GLuint p : {m.depth, m.id, m.background}) glDeleteProgram(p);
+  OSMesaDestroyContext(m.ctx);
+}
+
+const RenderOptions& Renderer::options() const { return impl_->options; }
+
+std::string Renderer::gl_renderer() const {
+  impl_->make_current();
+  return reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+}
+
+GLuint Renderer::Impl::lit_program(int variant) {
+  auto it = lit.find(variant);
+  if (it != lit.end()) return it->second;
+  const std::string prefix = "#version 330 core\n#define WOOD " + std::to_string((variant & kVariantWood) ? 1 : 0) +
+                             "\n#define SHADOWS " + std::to_string((variant & kVariantShadows) ? 1 : 0) +
+                             "\n#define UNLIT " + std::to_string((variant & kVariantUnlit) ? 1 : 0) +
+                             "\n#define NUM_LIGHTS " + std::to_string(variant >> kVariantLightShift) +
+                             "\n#define PCF_TAPS " + std::to_string(options.pcf_taps) + "\n";
+  const std::string fragment = prefix + gl::shaders::kLitFragment;
+  const GLuint p = gl::make_program(("lit/" + std::to_string(variant)).c_str(), gl::shaders::kLitVertex, fragment.c_str());
+  lit.emplace(variant, p);
+  return p;
+}
+
+void Renderer::Impl::sort_instances(const RenderScene& scene) {
+  for (auto& [variant, lists] : opaque)
+    for (auto& v : lists) v.clear();
+  translucent.clear();
+  for (auto& v : casters) v.clear();
+  const int num_lights = std::min<int>(static_cast<int>(scene.lights.size()), gl::shaders::kMaxLights);
+  const bool shadows = options.shadows && num_lights > 0 && scene.lights[0].casts_shadow;
+  std::map<int, std::array<std::vector<std::pair<double, gl::Instance>>, 3>> back_to_front;
+  auto add = [&](const Drawable& d) {
+    const int k = static_cast<int>(d.kind);
+    const gl::Instance inst = gl::make_instance(d);
+    const int variant = d.material.unlit ? kVariantUnlit
+                                         : ((d.material.wood ? kVariantWood : 0) | (shadows ? kVariantShadows : 0) |
+                                            (num_lights << kVariantLightShift));
+    if (d.material.alpha < 1.0f)
+      back_to_front[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()), inst);
+    else
+      opaque[variant][k].push_back(inst);
+    if (d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f) casters[k].push_back(inst);
+  };
+  for (const Drawable& d : scene.drawables) add(d);
+  // a polyline is a chain of unlit tubes with round joints
+  for (const Polyline& line : scene.polylines) {
+    Material m;
+    m.base_color = line.color;
+    m.alpha = line.alpha;
+    m.unlit = true;
+    for (size_t i = 0; i < line.points_W.size(); ++i) {
+      Drawable joint;
+      joint.kind = ShapeKind::kSphere;
+      joint.X_WS.translation() = line.points_W[i];
+      joint.size.setConstant(2 * line.radius);
+      joint.material = m;
+      joint.casts_shadow = false;
+      add(joint);
+      if (i + 1 == line.points_W.size()) break;
+      const Eigen::Vector3d a = line.points_W[i], b = line.points_W[i + 1];
+      if ((b - a).norm() <= 0.0) continue;
+      Drawable seg;
+      seg.kind = ShapeKind::kCylinder;
+      seg.X_WS.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), b - a).toRotationMatrix();
+      seg.X_WS.translation() = 0.5 * (a + b);
+      seg.size = Eigen::Vector3d(2 * line.radius, 2 * line.radius, (b - a).norm());
+      seg.material = m;
+      seg.casts_shadow = false;
+      add(seg);
+    }
+  }
+  for (auto& [variant, lists] : back_to_front)
+    for (int k = 0; k < 3; ++k) {
+      auto& v = lists[k];
+      std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      for (auto& [depth_m, inst] : v) translucent[variant][k].push_back(inst);
+    }
+}
+
+void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
+  glBindFramebuffer(GL_FRAMEBUFFER, targets.shadow_fbo);
+  glViewport(0, 0, options.shadow_map_size, options.shadow_map_size);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  // both faces: the closed shapes cast from their back faces too, which keeps
+  // acne off the lit sides without a large bias
+  glDisable(GL_CULL_FACE);
+  glUseProgram(depth);
+  set_mat4(depth, "u_viewproj", light_vp);
+  for (int k = 0; k < 3; ++k) gl::draw_instanced(meshes[k], casters[k]);
+}
+
+void Renderer::Impl::set_lit_uniforms(GLuint prog, const RenderScene& scene, const Mat4f& light_vp) {
+  const Camera& cam = scene.camera;
+  const Mat4f vp = (cam.projection_gl() * cam.view_gl()).cast<float>();
+  set_mat4(prog, "u_viewproj", vp);
+  set_mat4(prog, "u_shadow_matrix", bias_matrix() * light_vp);
+  const Eigen::Vector3f eye = cam.position_W().cast<float>();
+  glUniform3fv(glGetUniformLocation(prog, "u_eye_W"), 1, eye.data());
+  const int n = std::min<int>(static_cast<int>(scene.lights.size()), gl::shaders::kMaxLights);
+  std::vector<float> dirs, cols;
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3f d = scene.lights[k].towards_light_W.normalized().cast<float>();
+    Eigen::Vector3f c;
+    for (int i = 0; i < 3; ++i) c[i] = srgb_to_linear(std::min(1.0f, scene.lights[k].color[i])) * scene.lights[k].intensity;
+    dirs.insert(dirs.end(), d.data(), d.data() + 3);
+    cols.insert(cols.end(), c.data(), c.data() + 3);
+  }
+  if (n > 0) {
+    glUniform3fv(glGetUniformLocation(prog, "u_light_dir"), n, dirs.data());
+    glUniform3fv(glGetUniformLocation(prog, "u_light_color"), n, cols.data());
+  }
+  glUniform3fv(glGetUniformLocation(prog, "u_ambient_sky"), 1, scene.ambient_sky.data());
+  glUniform3fv(glGetUniformLocation(prog, "u_ambient_ground"), 1, scene.ambient_ground.data());
+  glUniform1f(glGetUniformLocation(prog, "u_shadow_radius"),
+              options.shadow_softness / static_cast<float>(options.shadow_map_size));
+  const Eigen::Vector3f hl(srgb_to_linear(1.0f), srgb_to_linear(0.78f), srgb_to_linear(0.25f));
+  glUniform3fv(glGetUniformLocation(prog, "u_highlight"), 1, hl.data());
+  glUniform1i(glGetUniformLocation(prog, "u_shadow_map"), 0);
+}
+
+void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp) {
+  const Camera& cam = scene.camera;
+  glBindFramebuffer(GL_FRAMEBUFFER, targets.color_fbo);
+  glViewport(0, 0, cam.width, cam.height);
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+  glClear(GL_DEPTH_BUFFER_BIT);
+
+  // the gradient first, without depth
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(background);
+  glUniform3fv(glGetUniformLocation(background, "u_top"), 1, scene.background.top.data());
+  glUniform3fv(glGetUniformLocation(background, "u_bottom"), 1, scene.background.bottom.data());
+  glUniform1f(glGetUniformLocation(background, "u_height"), static_cast<float>(cam.height));
+  glBindVertexArray(empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, targets.shadow_tex);
+  for (auto& [variant, lists] : opaque) {
+    const GLuint prog = lit_program(variant);
+    glUseProgram(prog);
+    set_lit_uniforms(prog, scene, light_vp);
+    for (int k = 0; k < 3; ++k) gl::draw_instanced(meshes[k], lists[k]);
+  }
+
+  // translucent shapes last, back to front, without writing depth
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+  for (auto& [variant, lists] : translucent) {
+    const GLuint prog = lit_program(variant);
+    glUseProgram(prog);
+    set_lit_uniforms(prog, scene, light_vp);
+    for (int k = 0; k < 3; ++k) gl::draw_instanced(meshes[k], lists[k]);
+  }
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+}
+
+void Renderer::Impl::read_back(GLuint fbo, int w, int h) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  pixels.resize(static_cast<size_t>(w) * h * 4);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
+}
+
+FrameView Renderer::render_frame(const RenderScene& scene) {
+  Impl& m = *impl_;
+  scene.camera.validate();
+  m.make_current();
+  const int w = scene.camera.width, h = scene.camera.height;
+  m.targets.ensure_size(w, h, m.options.msaa_samples);
+  m.sort_instances(scene);
+  Mat4f light_vp = Mat4f::Identity();
+  if (!scene.lights.empty()) light_vp = light_viewproj(scene.lights[0], scene.shadow_bounds_W);
+  if (m.options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow) m.shadow_pass(scene, light_vp);
+  m.shaded_pass(scene, light_vp);
+  // resolve the samples into the single-sample target and read it
+  if (m.targets.color_fbo != m.targets.resolve_fbo) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.targets.color_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.targets.resolve_fbo);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+  m.read_back(m.targets.resolve_fbo, w, h);
+  gl::check("render_frame");
+  if (m.options.post_aa) post_aa(m.pixels.data(), w, h, m.aa_scratch);
+  return {w, h, m.pixels.data()};
+}
+
+Image Renderer::render(const RenderScene& scene) { return to_image(render_frame(scene)); }
+
+IdImage Renderer::render_ids(const RenderScene& scene) {
+  Impl& m = *impl_;
+  scene.camera.validate();
+  m.make_current();
+  const int w = scene.camera.width, h = scene.camera.height;
+  m.targets.ensure_size(w, h, m.options.msaa_samples);
+  m.sort_instances(scene);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.targets.id_fbo);
+  glViewport(0, 0, w, h);
+  glClearColor(0, 0, 0, 0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glUseProgram(m.id);
+  set_mat4(m.id, "u_viewproj", (scene.camera.projection_gl() * scene.camera.view_gl()).cast<float>());
+  // only what occludes: opaque shaded shapes (overlays and ghosts are see-through)
+  std::array<std::vector<gl::Instance>, 3> solid;
+  for (const Drawable& d : scene.drawables)
+    if (d.material.alpha >= 1.0f && !d.material.unlit)
+      solid[static_cast<int>(d.kind)].push_back(gl::make_instance(d));
+  for (int k = 0; k < 3; ++k) gl::draw_instanced(m.meshes[k], solid[k]);
+  m.read_back(m.targets.id_fbo, w, h);
+  gl::check("render_ids");
+  IdImage out{w, h, std::vector<uint32_t>(static_cast<size_t>(w) * h)};
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* src = &m.pixels[static_cast<size_t>(h - 1 - y) * w * 4];
+    for (int x = 0; x < w; ++x, src += 4)
+      out.ids[static_cast<size_t>(y) * w + x] =
+          uint32_t(src[0]) | uint32_t(src[1]) << 8 | uint32_t(src[2]) << 16 | uint32_t(src[3]) << 24;
+  }
+  return out;
+}
+
+Image Renderer::render_baseline(const RenderScene& scene) { return to_image(render_baseline_frame(scene)); }
+
+Image to_image(const FrameView& f) {
+  Image img(f.width, f.height);
+  for (int y = 0; y < f.height; ++y) {
+    const uint8_t* src = f.rgba + static_cast<size_t>(f.height - 1 - y) * f.width * 4;
+    uint8_t* dst = img.row(y);
+    for (int x = 0; x < f.width; ++x, src += 4, dst += 3) std::memcpy(dst, src, 3);
+  }
+  return img;
+}
+
+}  // namespace jenga

@@ -1,0 +1,87 @@
+// The OSMesa renderer: draws a RenderScene offscreen at any size. One
+// Renderer owns one OSMesa context (llvmpipe) and is used from one thread.
+//
+// The shaded pass (render, render_frame): per-pixel Blinn-Phong with a
+// hemisphere ambient and three directional lights, a PCF-filtered shadow map
+// from the key light, procedural wood, MSAA, translucent ghosts and unlit
+// overlays. The id pass (render_ids) draws every opaque shape in the flat
+// colour of its pick id, for hover and for tests. The baseline pass is plain
+// fixed-function GL lighting, the anchor of the benchmark.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/imaging/image.h"
+#include "engine/render/render_scene.h"
+
+namespace jenga {
+
+// The defaults are the stream's: they meet the frame budget on llvmpipe.
+// still() trades time for the best picture (MSAA, more PCF taps).
+struct RenderOptions {
+  int msaa_samples = 0;         // 0 or 1: no multisampling (llvmpipe's MSAA costs more than a frame)
+  bool post_aa = true;          // CPU FXAA-style pass on the read-back (post_aa.h)
+  bool shadows = true;
+  int pcf_taps = 2;             // 1, 2 or 4 bilinear shadow-map taps a pixel
+  int shadow_map_size = 1024;   // texels a side over the table (about 1.3 mm a texel)
+  float shadow_softness = 1.5f; // PCF kernel radius in texels: the penumbra width
+
+  static RenderOptions still() {
+    RenderOptions o;
+    o.msaa_samples = 4;
+    o.post_aa = false;
+    o.pcf_taps = 4;
+    o.shadow_map_size = 2048;
+    o.shadow_softness = 2.5f;
+    return o;
+  }
+};
+
+// pixels owned by the renderer, valid until its next call: RGBA8 rows
+// bottom-up, as GL reads them (the JPEG encoder takes them as they are)
+struct FrameView {
+  int width = 0;
+  int height = 0;
+  const uint8_t* rgba = nullptr;
+};
+
+// per-pixel pick ids, rows top-down; kPickNone where no pickable shape is seen
+struct IdImage {
+  int width = 0;
+  int height = 0;
+  std::vector<uint32_t> ids;
+  uint32_t at(int x, int y) const { return ids[static_cast<size_t>(y) * width + x]; }
+};
+
+class Renderer {
+ public:
+  // creates the OSMesa context and the GL objects; throws std::runtime_error
+  explicit Renderer(const RenderOptions& options = {});
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  // the shaded picture, at scene.camera's size
+  FrameView render_frame(const RenderScene& scene);
+  Image render(const RenderScene& scene);  // the same as an RGB image, rows top-down
+  IdImage render_ids(const RenderScene& scene);
+  // fixed-function lighting, no shadows, no AA: the benchmark's anchor
+  FrameView render_baseline_frame(const RenderScene& scene);
+  Image render_baseline(const RenderScene& scene);
+
+  const RenderOptions& options() const;
+  std::string gl_renderer() const;  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// RGBA bottom-up to an RGB Image top-down
+Image to_image(const FrameView& frame);
+
+}  // namespace jenga
