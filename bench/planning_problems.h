@@ -64,25 +64,29 @@ inline ArmPose pre_push(const SceneBoxesDef& d, int level, int slot) {
           tool_frame(p, z, -Eigen::Vector3d::UnitZ())};
 }
 
-// the stacker's cup facing the protruding end of the pushed block, kApproach off it
+// the stacker's cup pointing down, kApproach above the middle of the pushed
+// block's protruding end; the tool's x (toward the cup from the flange, for
+// the L-shaped suction tool) points at the tower, so the wrist stays outside it
 inline ArmPose pre_pull(const SceneBoxesDef& d, int level, int slot) {
   const double off = (slot - 1) * d.block.y();
-  const double end = 0.5 * d.block.x() + kProtrusion + kApproach;
+  const double along = 0.5 * d.block.x() + 0.5 * kProtrusion;
   const bool along_x = level % 2 == 0;
-  const Eigen::Vector3d p = along_x ? Eigen::Vector3d(end, off, level_z(d, level)) : Eigen::Vector3d(off, end, level_z(d, level));
-  const Eigen::Vector3d z = along_x ? -Eigen::Vector3d::UnitX() : -Eigen::Vector3d::UnitY();
+  const double z = level_z(d, level) + 0.5 * d.block.z() + kApproach;
+  const Eigen::Vector3d p = along_x ? Eigen::Vector3d(along, off, z) : Eigen::Vector3d(off, along, z);
+  const Eigen::Vector3d toward_tower = along_x ? -Eigen::Vector3d::UnitX() : -Eigen::Vector3d::UnitY();
   return {Arm::kStacker, "pre-pull L" + std::to_string(level) + "s" + std::to_string(slot),
-          tool_frame(p, z, -Eigen::Vector3d::UnitZ())};
+          tool_frame(p, -Eigen::Vector3d::UnitZ(), toward_tower)};
 }
 
-// the stacker above the next slot of the top, the cup pointing down, `clearance` above it
-inline ArmPose pre_place(const SceneBoxesDef& d, int slot, double clearance = 0.05) {
+// the stacker above the next slot of the top, the cup pointing down, `clearance`
+// above it, the tool's x pointing away from the stacker's base
+inline ArmPose pre_place(const SceneBoxesDef& d, int slot, double clearance = 0.03) {
   const int level = d.levels;
   const double off = (slot - 1) * d.block.y();
   const bool along_x = level % 2 == 0;
   const double top = level_z(d, level) + 0.5 * d.block.z() + clearance;
   const Eigen::Vector3d p = along_x ? Eigen::Vector3d(0, off, top) : Eigen::Vector3d(off, 0, top);
-  return {Arm::kStacker, "pre-place s" + std::to_string(slot), tool_frame(p, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX())};
+  return {Arm::kStacker, "pre-place s" + std::to_string(slot), tool_frame(p, -Eigen::Vector3d::UnitZ(), Eigen::Vector3d(-1, -1, 0))};
 }
 
 // a resting pose off to the arm's outer side

@@ -4,6 +4,7 @@
 
 #include "robots/ik.h"
 #include "robots/kinematics.h"
+#include "robots/lie.h"
 
 namespace jenga::planners {
 
@@ -59,27 +60,51 @@ CartesianResult plan_cartesian(const ArmModel& model, const Eigen::Isometry3d& X
   r.path.push_back(q_start);
   r.u.push_back(0.0);
   if (checker && !checker->is_valid(q_start)) return fail(r, CartesianStatus::kCollision, 0, "start in collision");
+  // det J_s is the product of the arm's singular factors (for this geometry
+  // sin q3, sin q5 and the shoulder term): a sign change between two samples
+  // means the line crossed a singularity between them, even if neither sample
+  // came near it
+  double det_prev = jacobian_space(model, q_start).determinant();
   for (int k = 1; k <= n; ++k) {
     const double s = static_cast<double>(k) / n;
     Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
     X_WT.linear() = r0.slerp(s, r1).toRotationMatrix();
     X_WT.translation() = p0 + s * (p1 - p0);
     if (k == n) X_WT = X_WT_goal;
-    AnalyticIkResult sol = ik.solve(X_BW * X_WT, X_FT);
+    const AnalyticIkResult sol = ik.solve(X_BW * X_WT, X_FT);
     if (sol.solutions.empty()) return fail(r, CartesianStatus::kUnreachable, k, "no IK solution");
-    const auto best = nearest_solution(model, sol.solutions, r.path.back());
-    const IkSolution& q = sol.solutions[*best];
-    const double jump = (q.q - r.path.back()).cwiseAbs().maxCoeff();
-    if (!model.within_limits(q.q)) return fail(r, CartesianStatus::kJointLimit, k, "nearest solution outside the joint limits");
+    // each solution shifted by 2 pi per joint toward the previous sample, with
+    // no regard for the limits (a limit in the way must show as a limit)
+    const JointVector& prev = r.path.back();
+    int best = -1;
+    double best_d = 1e300;
+    JointVector best_q;
+    for (size_t j = 0; j < sol.solutions.size(); ++j) {
+      JointVector q = sol.solutions[j].q;
+      for (int i = 0; i < kNumJoints; ++i) q[i] = prev[i] + wrap_to_pi(q[i] - prev[i]);
+      const double d = (q - prev).norm();
+      if (d < best_d) {
+        best_d = d;
+        best = static_cast<int>(j);
+        best_q = q;
+      }
+    }
+    const IkSolution& q = sol.solutions[best];
+    const double jump = (best_q - prev).cwiseAbs().maxCoeff();
+    if (jump > options.max_joint_step)
+      return fail(r, CartesianStatus::kJump, k, "a joint moves " + std::to_string(jump) + " rad in one sample (a branch change)");
+    if (!model.within_limits(best_q)) return fail(r, CartesianStatus::kJointLimit, k, "a joint leaves its limits");
     if (q.sigma_min < options.min_sigma)
       return fail(r, CartesianStatus::kSingular, k, "sigma_min " + std::to_string(q.sigma_min) + " below " + std::to_string(options.min_sigma));
-    if (jump > options.max_joint_step)
-      return fail(r, CartesianStatus::kJump, k, "a joint moves " + std::to_string(jump) + " rad in one sample");
-    if (motion && !motion->check_motion(r.path.back(), q.q))
+    const double det = jacobian_space(model, best_q).determinant();
+    if (det * det_prev < 0.0)
+      return fail(r, CartesianStatus::kSingular, k, "the line crosses a singularity (det J_s changes sign)");
+    det_prev = det;
+    if (motion && !motion->check_motion(prev, best_q))
       return fail(r, CartesianStatus::kCollision, k, "segment in collision");
-    if (!motion && checker && !checker->is_valid(q.q))
+    if (!motion && checker && !checker->is_valid(best_q))
       return fail(r, CartesianStatus::kCollision, k, "sample in collision");
-    r.path.push_back(q.q);
+    r.path.push_back(best_q);
     r.u.push_back(s * (dist + kAngleWeight * angle));
   }
   const double length = r.u.back();

@@ -98,6 +98,23 @@ double Trajectory::limit_ratio(const ArmModel& model) const {
   return ratio;
 }
 
+JointVector Trajectory::max_speeds() const {
+  JointVector v = JointVector::Zero();
+  for (const TrajectoryKnot& k : knots_) v = v.cwiseMax(k.qd.cwiseAbs());
+  for (size_t k = 1; k < knots_.size(); ++k) {
+    const TrajectoryKnot& a = knots_[k - 1];
+    const TrajectoryKnot& b = knots_[k];
+    const TrajectorySample s0 = hermite(a, b, a.t), s1 = hermite(a, b, b.t);
+    for (int i = 0; i < kNumJoints; ++i) {
+      if ((s0.qdd[i] < 0) != (s1.qdd[i] < 0)) {
+        const double f = s0.qdd[i] / (s0.qdd[i] - s1.qdd[i]);
+        v[i] = std::max(v[i], std::abs(hermite(a, b, a.t + f * (b.t - a.t)).qd[i]));
+      }
+    }
+  }
+  return v;
+}
+
 Trajectory Trajectory::stretched(double factor) const {
   std::vector<TrajectoryKnot> k = knots_;
   for (TrajectoryKnot& x : k) {

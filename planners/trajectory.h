@@ -42,6 +42,8 @@ class Trajectory {
   // exact for cubic pieces (velocity extremes at the ends or the vertex,
   // acceleration is linear within a piece)
   double limit_ratio(const ArmModel& model) const;
+  // the largest |qd_i| of each joint over the whole trajectory (exact, as above)
+  JointVector max_speeds() const;
   // the same trajectory run `factor` times slower
   Trajectory stretched(double factor) const;
 

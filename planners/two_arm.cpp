@@ -7,25 +7,36 @@ namespace jenga::planners {
 
 namespace {
 
-// the largest speed of any sphere centre of the arm (m/s), from the joint speed limits
-double sphere_speed_bound(const ArmSpheres& arm) {
-  double v = 0.0;
-  for (int i = 0; i < kNumJoints; ++i) v += arm.model->limits[i].velocity * arm.lever[i];
-  return v;
-}
-
 JointVector position_at(const TimedArm& arm, double t) { return arm.trajectory->sample(t - arm.start_time).q; }
 
-std::optional<std::array<int, 2>> overlap(const ArmSpheres& sa, const std::vector<Ball>& wa,
-                                          const ArmSpheres& sb, const std::vector<Ball>& wb, double infl) {
+// the spheres of one arm at q, with each body's bound, in the world
+struct Posed {
+  std::vector<Ball> balls;
+  std::array<Ball, kNumBodies> bound;
+};
+Posed pose(const TimedArm& arm, const JointVector& q) {
+  Posed p;
+  p.balls = world_balls(*arm.spheres, arm.X_WB, q);
+  const BodyFrames f = body_frames(*arm.spheres->model, arm.X_WB, q);
+  for (int b = 0; b < kNumBodies; ++b) {
+    const Body& body = arm.spheres->bodies[b];
+    p.bound[b] = {f.apply(body.joints, body.bound.c), body.bound.r};
+  }
+  return p;
+}
+
+std::optional<std::array<int, 2>> overlap(const ArmSpheres& sa, const Posed& a, const ArmSpheres& sb, const Posed& b,
+                                          double infl) {
   for (int ba = 0; ba < kNumBodies; ++ba)
     for (int bb = 0; bb < kNumBodies; ++bb) {
+      const double rb = a.bound[ba].r + b.bound[bb].r + 2.0 * infl;
+      if ((a.bound[ba].c - b.bound[bb].c).squaredNorm() >= rb * rb) continue;
       const Body& A = sa.bodies[ba];
       const Body& B = sb.bodies[bb];
       for (int i = A.first; i < A.first + A.count; ++i)
         for (int j = B.first; j < B.first + B.count; ++j) {
-          const double r = wa[i].r + wb[j].r + 2.0 * infl;
-          if ((wa[i].c - wb[j].c).squaredNorm() < r * r) return std::array<int, 2>{ba, bb};
+          const double r = a.balls[i].r + b.balls[j].r + 2.0 * infl;
+          if ((a.balls[i].c - b.balls[j].c).squaredNorm() < r * r) return std::array<int, 2>{ba, bb};
         }
     }
   return std::nullopt;
@@ -37,14 +48,14 @@ std::optional<ArmConflict> first_conflict(const TimedArm& a, const TimedArm& b, 
   const double t0 = std::min(a.start_time, b.start_time);
   const double t1 = std::max(a.start_time + a.trajectory->duration(), b.start_time + b.trajectory->duration());
   // between samples each arm's spheres move at most margin / 2
-  const double vmax = std::max(sphere_speed_bound(*a.spheres), sphere_speed_bound(*b.spheres));
-  const double dt = 0.5 * margin / vmax;
-  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / dt)));
+  const double vmax = std::max(travel_bound(*a.spheres, a.trajectory->max_speeds()),
+                               travel_bound(*b.spheres, b.trajectory->max_speeds()));
+  const int n = vmax > 0.0 ? std::max(1, static_cast<int>(std::ceil((t1 - t0) * vmax / (0.5 * margin)))) : 1;
   for (int k = 0; k <= n; ++k) {
     const double t = t0 + (t1 - t0) * k / n;
-    const std::vector<Ball> wa = world_balls(*a.spheres, a.X_WB, position_at(a, t));
-    const std::vector<Ball> wb = world_balls(*b.spheres, b.X_WB, position_at(b, t));
-    if (const auto hit = overlap(*a.spheres, wa, *b.spheres, wb, 0.5 * margin)) return ArmConflict{t, (*hit)[0], (*hit)[1]};
+    const Posed pa = pose(a, position_at(a, t));
+    const Posed pb = pose(b, position_at(b, t));
+    if (const auto hit = overlap(*a.spheres, pa, *b.spheres, pb, 0.5 * margin)) return ArmConflict{t, (*hit)[0], (*hit)[1]};
   }
   return std::nullopt;
 }

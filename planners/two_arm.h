@@ -1,8 +1,8 @@
 // Two arms moving at once: a plan is checked against the other arm's timed
 // trajectory. Both trajectories are sampled at a common time step chosen so
 // that between samples no sphere of either arm moves more than margin / 2
-// (each arm's sphere speed is at most sum_i |qd_i| lever_i, bounded by the
-// joint speed limits), so the distance of any pair changes by at most
+// (each arm's sphere speed is at most sum_i max|qd_i| lever_i, with max|qd_i|
+// exact over the trajectory's cubic pieces), so the distance of any pair changes by at most
 // `margin`; every sphere is inflated by margin / 2 at the samples, hence a
 // clean sampled check means the continuous motions never meet.
 #pragma once
