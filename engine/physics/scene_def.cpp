@@ -38,6 +38,8 @@ PhysicsDef read_physics(const JsonReader& r) {
   if (p.erp > 1.0) r.at("erp").fail("must be in (0, 1]");
   r.read_non_negative("cfm", p.cfm);
   r.read_int("max_contacts", p.max_contacts, 1, 16);
+  r.read_non_negative("surface_layer", p.surface_layer);
+  r.read_positive("max_correcting_vel", p.max_correcting_vel);
   if (r.has("contacts")) {
     const JsonReader c = r.at("contacts");
     if (c.has("block_block")) p.block_block = read_contact(c.at("block_block"), p.block_block);
@@ -49,7 +51,10 @@ PhysicsDef read_physics(const JsonReader& r) {
     const JsonReader s = r.at("sleep");
     s.read_non_negative("linear", p.sleep_linear);
     s.read_non_negative("angular", p.sleep_angular);
+    s.read_non_negative("distance", p.sleep_distance);
+    s.read_non_negative("angle", p.sleep_angle);
     s.read_int("steps", p.sleep_steps, 1, 100000);
+    s.read_int("arm_steps", p.arm_sleep_steps, 1, 100000);
   }
   if (r.has("guard")) {
     const JsonReader g = r.at("guard");
@@ -57,6 +62,7 @@ PhysicsDef read_physics(const JsonReader& r) {
     g.read_positive("max_distance", p.guard_max_distance);
     g.read_int("snapshot_every", p.guard_snapshot_every, 1, 1000000);
   }
+  r.read_non_negative("settle_max_time", p.settle_max_time);
   return p;
 }
 
@@ -248,6 +254,8 @@ SceneDef parse_scene_def(const std::string& text, const std::string& source) {
   if (root.has("servo")) {
     const JsonReader r = root.at("servo");
     r.read_positive("kp", s.servo.kp);
+    r.read_non_negative("ki", s.servo.ki);
+    r.read_positive("integral_limit", s.servo.integral_limit);
     r.read_positive("torque_scale", s.servo.torque_scale);
   }
   if (root.has("suction")) {

@@ -33,37 +33,59 @@ struct ContactDef {
 };
 
 struct PhysicsDef {
-  double dt = 0.002;       // s, fixed step
-  int iterations = 30;     // QuickStep iterations
-  double sor_w = 1.3;      // QuickStep over-relaxation
-  double gravity = 9.81;   // m/s^2, along -z
-  double erp = 0.2;        // global joint error reduction
-  double cfm = 1e-9;       // global constraint force mixing
-  int max_contacts = 4;    // contact points per geom pair
-  ContactDef block_block;  // wood on wood
-  ContactDef block_table;  // wood on the table / pedestal
-  ContactDef tool_block;   // stick or cup on wood
-  ContactDef arm_any;      // any other arm link contact
-  // sleeping: a block whose speeds stay below these for `sleep_steps` steps
-  // is disabled; a contact with an awake body wakes it
-  double sleep_linear = 0.03;  // m/s
-  double sleep_angular = 0.5;  // rad/s
-  int sleep_steps = 10;
+  double dt = 0.002;      // s, fixed step
+  int iterations = 30;    // QuickStep iterations
+  double sor_w = 1.3;     // QuickStep over-relaxation
+  double gravity = 9.81;  // m/s^2, along -z
+  double erp = 0.2;       // global joint error reduction
+  double cfm = 1e-9;      // global constraint force mixing
+  int max_contacts = 4;   // contact points per geom pair
+  // resting contacts may sink this deep without correction: a contact that
+  // flickers between touching and not touching makes a tower jitter
+  double surface_layer = 1e-4;      // m
+  double max_correcting_vel = 0.1;  // m/s, how fast penetration is pushed out
+  ContactDef block_block;           // wood on wood
+  ContactDef block_table;           // wood on the table / pedestal
+  ContactDef tool_block;            // stick or cup on wood
+  ContactDef arm_any;               // any other arm link contact
+  // sleeping: a block is idle while it stays within sleep_distance and
+  // sleep_angle of where it was `sleep_steps` steps ago and is slower than
+  // the speed caps. The solver makes resting blocks rattle (zero-mean, up to
+  // ~1 rad/s at 2 ms), so the test is on motion over a window, not on the
+  // instantaneous speed. A contact island sleeps when all its blocks are idle.
+  double sleep_linear = 0.03;    // m/s, speed cap
+  double sleep_angular = 2.0;    // rad/s, speed cap
+  double sleep_distance = 3e-4;  // m over the window
+  double sleep_angle = 5e-3;     // rad over the window
+  int sleep_steps = 25;
+  // an arm holding a still reference sleeps after this many steps on it;
+  // a new command or a touch wakes it
+  int arm_sleep_steps = 50;
   // guard: a body faster than this, or beyond the bounds, is "exploding"
   double guard_max_speed = 20.0;    // m/s
   double guard_max_distance = 5.0;  // m from the world origin
-  int guard_snapshot_every = 250;   // steps between good snapshots
+  int guard_snapshot_every = 250;
+  // the tower settles (until asleep, at most this long) before time 0
+  double settle_max_time = 3.0;  // s   // steps between good snapshots
 };
 
 struct ServoDef {
-  double kp = 50.0;  // 1/s: v_cmd = v_ref + kp (q_ref - q)
+  // v_cmd = v_ref + kp (q_ref - q) + ki integral(q_ref - q): the motor's
+  // target velocity. The integral removes the steady sag the iterative solver
+  // leaves on a gravity-loaded chain (1.5 mrad with kp alone at 50 1/s).
+  // kp^2 / 4 = ki places both poles at -kp/2 (critically damped).
+  double kp = 100.0;             // 1/s
+  double ki = 2500.0;            // 1/s^2
+  double integral_limit = 0.01;  // rad s, anti-windup bound of the integral
   // fraction of the UR3 torque limit the motor may use (1 = data sheet)
   double torque_scale = 1.0;
 };
 
 struct SuctionDef {
-  double hold_force = 15.0;        // N: the grip breaks above this force
-  double engage_distance = 0.002;  // m: the cup face must be this close to a block face
+  double hold_force = 15.0;  // N: the grip breaks above this force
+  // m: the tool frame (cup lip) must be this close to a block face; the cup
+  // sphere reaches 2.5 mm beyond it, so a cup resting on a face is in range
+  double engage_distance = 0.004;
 };
 
 struct ArmDef {

@@ -1,0 +1,203 @@
+// Contacts and sleeping. Candidate pairs from the space are sorted by the
+// geoms' creation order before contacts are made, so the solver sees the same
+// constraints in the same order whatever the space's internal lists look like
+// (they change with every dGeomMoved): that is what makes restore exact.
+// Sleeping is per island (Box2D's rule): blocks connected by contacts fall
+// asleep together once all of them have been slow for `sleep_steps` steps; a
+// contact with an awake body (an arm, a moving block) wakes a sleeping block,
+// because ODE enables every body it reaches through a joint from an awake one.
+#include <algorithm>
+#include <numeric>
+
+#include "engine/physics/world_impl.h"
+
+namespace jenga::physics_detail {
+
+namespace {
+
+const GeomTag& tag(dGeomID g) {
+  return *static_cast<const GeomTag*>(dGeomGetData(g));
+}
+
+bool is_static(const GeomTag& t) {
+  return t.kind == GeomKind::kTable || t.kind == GeomKind::kPedestal ||
+         t.kind == GeomKind::kArmBase;
+}
+bool is_arm(const GeomTag& t) {
+  return t.kind == GeomKind::kArmBase || t.kind == GeomKind::kArmLink || t.kind == GeomKind::kTool;
+}
+
+// may these two geoms touch at all this step?
+bool wanted(const World::Impl& w, dGeomID a, dGeomID b) {
+  const GeomTag& ta = tag(a);
+  const GeomTag& tb = tag(b);
+  if (is_static(ta) && is_static(tb)) return false;
+  dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+  if (ba && ba == bb) return false;
+  if (is_arm(ta) && is_arm(tb) && ta.arm == tb.arm)
+    return !w.arms[static_cast<size_t>(ta.arm)]
+                .self_skip[static_cast<size_t>(ta.link)][static_cast<size_t>(tb.link)];
+  // a held block does not collide with the arm holding it
+  auto held_by = [&](const GeomTag& arm_tag, const GeomTag& block_tag) {
+    return is_arm(arm_tag) && block_tag.kind == GeomKind::kBlock &&
+           w.arms[static_cast<size_t>(arm_tag.arm)].held == block_tag.block;
+  };
+  if (held_by(ta, tb) || held_by(tb, ta)) return false;
+  // nothing to do between sleeping blocks, or a sleeping block and the ground
+  const bool awake_a = ba && dBodyIsEnabled(ba);
+  const bool awake_b = bb && dBodyIsEnabled(bb);
+  return awake_a || awake_b;
+}
+
+void near_callback(void* data, dGeomID a, dGeomID b) {
+  auto& w = *static_cast<World::Impl*>(data);
+  if (!wanted(w, a, b)) return;
+  if (tag(a).order > tag(b).order) std::swap(a, b);
+  w.pairs.emplace_back(a, b);
+}
+
+const ContactDef& surface_for(const PhysicsDef& p, const GeomTag& a, const GeomTag& b) {
+  const bool block_a = a.kind == GeomKind::kBlock, block_b = b.kind == GeomKind::kBlock;
+  if (block_a && block_b) return p.block_block;
+  if ((a.kind == GeomKind::kTool && block_b) || (b.kind == GeomKind::kTool && block_a))
+    return p.tool_block;
+  if (is_arm(a) || is_arm(b)) return p.arm_any;
+  return p.block_table;
+}
+
+TouchKind touch_kind(const GeomTag& t) {
+  switch (t.kind) {
+    case GeomKind::kTable:
+      return TouchKind::kTable;
+    case GeomKind::kPedestal:
+      return TouchKind::kPedestal;
+    case GeomKind::kBlock:
+      return TouchKind::kBlock;
+    case GeomKind::kTool:
+      return TouchKind::kTool;
+    default:
+      return TouchKind::kArmLink;
+  }
+}
+
+void record_touch(World::Impl& w, const GeomTag& block, const GeomTag& other) {
+  Touch t;
+  t.block = BlockId{static_cast<uint32_t>(block.block)};
+  t.other = touch_kind(other);
+  if (other.kind == GeomKind::kBlock) t.other_block = BlockId{static_cast<uint32_t>(other.block)};
+  t.arm = other.arm;
+  t.link = other.link;
+  w.touches.push_back(t);
+}
+
+}  // namespace
+
+void collide(World::Impl& w) {
+  const PhysicsDef& p = w.scene.physics;
+  w.pairs.clear();
+  w.tool_contacts.clear();
+  w.touches.clear();
+  dSpaceCollide(w.space, &w, &near_callback);
+  std::sort(w.pairs.begin(), w.pairs.end(), [](const auto& x, const auto& y) {
+    const int xa = tag(x.first).order, ya = tag(y.first).order;
+    return xa != ya ? xa < ya : tag(x.second).order < tag(y.second).order;
+  });
+  std::vector<dContact> contacts(static_cast<size_t>(p.max_contacts));
+  for (const auto& [a, b] : w.pairs) {
+    const int n = dCollide(a, b, p.max_contacts, &contacts[0].geom, sizeof(dContact));
+    if (n <= 0) continue;
+    const GeomTag& ta = tag(a);
+    const GeomTag& tb = tag(b);
+    const ContactDef& s = surface_for(p, ta, tb);
+    if (ta.kind == GeomKind::kBlock) record_touch(w, ta, tb);
+    if (tb.kind == GeomKind::kBlock) record_touch(w, tb, ta);
+    const bool tool_block = (ta.kind == GeomKind::kTool && tb.kind == GeomKind::kBlock) ||
+                            (tb.kind == GeomKind::kTool && ta.kind == GeomKind::kBlock);
+    for (int i = 0; i < n; ++i) {
+      dContact& c = contacts[static_cast<size_t>(i)];
+      c.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+      if (s.bounce > 0.0) c.surface.mode |= dContactBounce;
+      c.surface.mu = s.mu;
+      c.surface.bounce = s.bounce;
+      c.surface.bounce_vel = 0.01;
+      c.surface.soft_erp = s.soft_erp;
+      c.surface.soft_cfm = s.soft_cfm;
+      dJointID j = dJointCreateContact(w.world, w.contact_group, &c);
+      dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+      if (tool_block) {
+        // the tool's "feel": keep the force of every tool-block contact
+        w.tool_contacts.push_back({});
+        ToolContact& tc = w.tool_contacts.back();
+        tc.tool_is_body1 = ta.kind == GeomKind::kTool;
+        tc.arm = tc.tool_is_body1 ? ta.arm : tb.arm;
+        dJointSetFeedback(j, &tc.fb);
+      }
+    }
+  }
+}
+
+void read_contacts_after_step(World::Impl& w) {
+  for (Arm& arm : w.arms) arm.tool_force_W.setZero();
+  for (const ToolContact& tc : w.tool_contacts) {
+    const dReal* f = tc.tool_is_body1 ? tc.fb.f1 : tc.fb.f2;
+    w.arms[static_cast<size_t>(tc.arm)].tool_force_W += Eigen::Vector3d(f[0], f[1], f[2]);
+  }
+}
+
+void update_sleep(World::Impl& w) {
+  const PhysicsDef& p = w.scene.physics;
+  const size_t n = w.blocks.size();
+  // islands of blocks through the contacts of this step (union-find)
+  std::vector<size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), size_t{0});
+  auto find = [&](size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::vector<bool> pinned(n, false);  // touched or held by an arm: never sleeps
+  for (const Touch& t : w.touches) {
+    if (t.other == TouchKind::kBlock) parent[find(t.block.index)] = find(t.other_block.index);
+    if (t.other == TouchKind::kArmLink || t.other == TouchKind::kTool) pinned[t.block.index] = true;
+  }
+  for (const Arm& arm : w.arms)
+    if (arm.held >= 0) pinned[static_cast<size_t>(arm.held)] = true;
+
+  // an island may sleep when every awake block in it has been slow long enough
+  std::vector<bool> island_ready(n, true);
+  for (size_t i = 0; i < n; ++i) {
+    Block& b = w.blocks[i];
+    if (!dBodyIsEnabled(b.body)) continue;
+    const dReal* v = dBodyGetLinearVel(b.body);
+    const dReal* a = dBodyGetAngularVel(b.body);
+    const double v2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+    const double a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    const dReal* pos = dBodyGetPosition(b.body);
+    const dReal* q = dBodyGetQuaternion(b.body);
+    const Eigen::Vector3d p_now(pos[0], pos[1], pos[2]);
+    const Eigen::Quaterniond q_now(q[0], q[1], q[2], q[3]);
+    const bool still = (p_now - b.anchor_pos).norm() <= p.sleep_distance &&
+                       b.anchor_quat.angularDistance(q_now) <= p.sleep_angle;
+    const bool slow =
+        v2 <= p.sleep_linear * p.sleep_linear && a2 <= p.sleep_angular * p.sleep_angular;
+    if (still && slow && b.idle_steps > 0) {
+      ++b.idle_steps;
+    } else {
+      // a new window starts here
+      b.idle_steps = 1;
+      b.anchor_pos = p_now;
+      b.anchor_quat = q_now;
+    }
+    if (b.idle_steps < p.sleep_steps || pinned[i]) island_ready[find(i)] = false;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    Block& b = w.blocks[i];
+    if (!dBodyIsEnabled(b.body) || !island_ready[find(i)]) continue;
+    // asleep at rest: the small residual velocity would kick it on waking
+    dBodySetLinearVel(b.body, 0, 0, 0);
+    dBodySetAngularVel(b.body, 0, 0, 0);
+    dBodyDisable(b.body);
+    b.idle_steps = 0;  // a woken block starts a new window
+  }
+}
+
+}  // namespace jenga::physics_detail
