@@ -68,7 +68,7 @@ PhysicsDef read_physics(const JsonReader& r) {
 
 TowerDef read_tower(const JsonReader& r) {
   TowerDef t;
-  r.read_int("levels", t.levels, 1, 1000);
+  r.read_int("levels", t.levels, 0, 1000);
   if (r.has("block")) {
     const JsonReader b = r.at("block");
     b.read_positive("length", t.length);
@@ -133,8 +133,8 @@ Eigen::Isometry3d slot_pose(const TowerDef& t, const SceneDef& s, int level, int
 }  // namespace
 
 void validate_tower(const TowerDef& t, const SceneDef& s) {
-  if (t.levels < 1)
-    throw SceneError("tower.levels: must be at least 1 (got " + std::to_string(t.levels) + ")");
+  if (t.levels < 0)
+    throw SceneError("tower.levels: must not be negative (got " + std::to_string(t.levels) + ")");
   if (t.levels > s.max_levels)
     throw SceneError("tower.levels: " + std::to_string(t.levels) +
                      " levels do not fit the scene (max_levels " + std::to_string(s.max_levels) +

@@ -97,7 +97,7 @@ struct ArmDef {
 
 // Box2D-style definition of a tower with documented defaults (standard Jenga)
 struct TowerDef {
-  int levels = 18;
+  int levels = 18;        // 0 = no tower (build mode: blocks start on the table)
   double length = 0.075;  // m, long axis
   double width = 0.025;   // m
   double height = 0.015;  // m

@@ -73,10 +73,8 @@ void update_suction_before_step(World::Impl& w, Arm& arm) {
   dBodyID cup = arm.body[kNumJoints - 1];
   dBodyID blk = w.blocks[static_cast<size_t>(block)].body;
   // canonical states first, so that a restore can rebuild this very joint
-  canonicalize_body(cup);
-  canonicalize_body(blk);
-  arm.grip_cup = read_body(cup);
-  arm.grip_block = read_body(blk);
+  arm.grip_cup = capture_body(cup);
+  arm.grip_block = capture_body(blk);
   make_grip(w, arm, block);
   w.suction_log.push_back({w.step, static_cast<ArmId>(&arm - &w.arms[0]),
                            BlockId{static_cast<uint32_t>(block)}, SuctionEvent::kGripped, 0.0});

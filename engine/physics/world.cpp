@@ -91,10 +91,27 @@ void check_arm_tools(const ArmModel& model, const SceneDef& scene) {
 
 }  // namespace
 
-World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower) {
+World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower,
+             const std::vector<BlockPose>& loose) {
   // validate everything before any ODE object exists: nothing half-built
   auto layout = toleranced_tower_layout(tower, scene);
   check_arm_tools(model, scene);
+  for (size_t i = 0; i < loose.size(); ++i) {
+    const std::string field = "loose[" + std::to_string(i) + "]";
+    const BlockPose& b = loose[i];
+    if (!b.X_WB.matrix().allFinite()) throw SceneError(field + ".X_WB: not finite");
+    if (!b.size.allFinite() || (b.size.array() <= 0.0).any())
+      throw SceneError(field + ".size: every extent must be finite and positive");
+    const Eigen::Vector3d p = b.X_WB.translation();
+    if (std::abs(p.x()) > 0.5 * scene.table_size.x() ||
+        std::abs(p.y()) > 0.5 * scene.table_size.y())
+      throw SceneError(field + ".X_WB: not over the table");
+    if (p.z() < scene.table_top_z) throw SceneError(field + ".X_WB: below the table top");
+    BlockPose bp = b;
+    bp.id = static_cast<uint32_t>(layout.size());
+    bp.level = bp.slot = -1;
+    layout.push_back(bp);
+  }
   ensure_ode_ready();
 
   impl_ = std::make_unique<Impl>();
@@ -137,7 +154,7 @@ World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower
     // start each block sunk into its supports by the contact layer, where the
     // solver holds resting contacts anyway (level k rests on k + 1 contacts)
     Eigen::Isometry3d X_WB = bp.X_WB;
-    X_WB.translation().z() -= (bp.level + 1) * p.surface_layer;
+    if (bp.level >= 0) X_WB.translation().z() -= (bp.level + 1) * p.surface_layer;
     set_body_pose(b.body, X_WB);
     b.geom = dCreateBox(w.space, bp.size.x(), bp.size.y(), bp.size.z());
     dGeomSetBody(b.geom, b.body);
@@ -153,7 +170,7 @@ World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower
   // a fixed seed of ODE's solver ordering, from the tower seed, so a World
   // does not depend on what ran before it in the process
   w.rand_seed = static_cast<unsigned long>(tower.seed * 2654435761u + 1);
-  w.last_good = capture();
+  capture();
 
   // a real tower settles when the builder lets go: blocks rest on their
   // tallest neighbours below, tilt by a fraction of a millimetre and come to
@@ -165,7 +182,7 @@ World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower
   w.step = 0;
   w.time = 0.0;
   w.guard_events.clear();
-  w.last_good = capture();
+  capture();
 }
 
 World::~World() = default;
@@ -203,8 +220,7 @@ void World::step() {
     w.guard_events.push_back(e);
     return;
   }
-  if (w.step % static_cast<uint64_t>(w.scene.physics.guard_snapshot_every) == 0)
-    w.last_good = capture();
+  if (w.step % static_cast<uint64_t>(w.scene.physics.guard_snapshot_every) == 0) capture();
 }
 
 void World::step(int n) {

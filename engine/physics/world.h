@@ -20,8 +20,12 @@ namespace jenga {
 class World {
  public:
   // validates the scene and tower (SceneError naming the field) and the arm
-  // tools; nothing is built when anything is wrong
-  World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower);
+  // tools; nothing is built when anything is wrong. `loose` blocks (e.g.
+  // scattered on the table for build mode, level = slot = -1) get the ids
+  // after the tower's; each must be finite, of positive size, above the
+  // table top and over the table.
+  World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower,
+        const std::vector<BlockPose>& loose = {});
   ~World();
   World(World&&) noexcept;
   World& operator=(World&&) noexcept;
@@ -76,7 +80,10 @@ class World {
   std::optional<RayHit> ray_pick(const Eigen::Vector3d& origin_W,
                                  const Eigen::Vector3d& direction_W) const;
 
-  // whole-state capture and exact restore (see world_state.h)
+  // whole-state capture and exact restore (see world_state.h). A capture
+  // may change the live state by an ulp (it writes quaternions back, so the
+  // live world equals any restore of it) and becomes the guard's fallback;
+  // the guard also captures every guard_snapshot_every steps.
   WorldState capture();
   void restore(const WorldState& state);
   // 64-bit FNV-1a over the exact bytes of every body's pose and velocity

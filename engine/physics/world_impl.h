@@ -140,7 +140,8 @@ void destroy_grip(Arm& arm);
 // world_state.cpp
 BodyState read_body(dBodyID b);
 void write_body(dBodyID b, const BodyState& s);
-void canonicalize_body(dBodyID b);
+// reads a body's state and writes its quaternion back (see world_state.cpp)
+BodyState capture_body(dBodyID b);
 // true if every body is finite and within the guard's limits; else names it
 bool bodies_sane(const World::Impl& w, std::string& body, std::string& reason);
 

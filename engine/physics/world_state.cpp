@@ -1,11 +1,13 @@
 // Capture, exact restore, state hash and the step guard.
 //
 // Exactness: ODE keeps each body's quaternion normalised, and
-// dBodySetQuaternion normalises again, which may change the last bit. So a
-// capture first rewrites every quaternion until setting it is a no-op (a
-// fixed point of the normalisation, reached in one or two rounds); what is
-// captured is then restored bit for bit. The capture changes the live state
-// by at most an ulp, at the same steps in every run, so runs stay repeatable.
+// dBodySetQuaternion normalises again, which may change the last bit (and
+// normalisation need not have a fixed point: it can flip between two
+// values). So a capture keeps each quaternion as read and writes it back
+// through dBodySetQuaternion: the live world then holds exactly what a
+// restore of the captured values will produce. The capture changes the live
+// state by at most an ulp, at the same steps in every run, so runs stay
+// repeatable.
 #include <cmath>
 #include <cstring>
 
@@ -45,15 +47,13 @@ void write_body(dBodyID b, const BodyState& s) {
     dBodyDisable(b);
 }
 
-void canonicalize_body(dBodyID b) {
-  // normalisation reaches a fixed point within a few rounds
-  constexpr int kMaxRounds = 8;
-  for (int round = 0; round < kMaxRounds; ++round) {
-    dQuaternion before;
-    std::memcpy(before, dBodyGetQuaternion(b), sizeof(dQuaternion));
-    dBodySetQuaternion(b, before);
-    if (std::memcmp(before, dBodyGetQuaternion(b), sizeof(dQuaternion)) == 0) return;
-  }
+BodyState capture_body(dBodyID b) {
+  // keep the quaternion as read (the pre-image) and write it back: the live
+  // body now holds exactly what a restore of this state will produce
+  const BodyState s = read_body(b);
+  const dQuaternion q = {s.quat[0], s.quat[1], s.quat[2], s.quat[3]};
+  dBodySetQuaternion(b, q);
+  return s;
 }
 
 bool bodies_sane(const World::Impl& w, std::string& body, std::string& reason) {
@@ -94,8 +94,7 @@ WorldState World::capture() {
   s.time = w.time;
   s.rand_seed = w.rand_seed;
   for (Block& b : w.blocks) {
-    canonicalize_body(b.body);
-    BodyState bs = read_body(b.body);
+    BodyState bs = capture_body(b.body);
     bs.idle_steps = b.idle_steps;
     bs.anchor_pos = {b.anchor_pos.x(), b.anchor_pos.y(), b.anchor_pos.z()};
     bs.anchor_quat = {b.anchor_quat.w(), b.anchor_quat.x(), b.anchor_quat.y(), b.anchor_quat.z()};
@@ -103,10 +102,7 @@ WorldState World::capture() {
   }
   for (size_t a = 0; a < w.arms.size(); ++a) {
     Arm& arm = w.arms[a];
-    for (dBodyID b : arm.body) {
-      canonicalize_body(b);
-      s.arm_bodies.push_back(read_body(b));
-    }
+    for (dBodyID b : arm.body) s.arm_bodies.push_back(capture_body(b));
     ArmServoState& as = s.arms[a];
     as.q_ref = arm.q_ref;
     as.qd_ref = arm.qd_ref;
@@ -119,6 +115,8 @@ WorldState World::capture() {
     as.grip_cup = arm.grip_cup;
     as.grip_block = arm.grip_block;
   }
+  // a capture is taken after a sane step: the guard's fallback
+  w.last_good = s;
   return s;
 }
 
@@ -128,6 +126,22 @@ void World::restore(const WorldState& s) {
     throw std::invalid_argument("state: captured from a different world (" +
                                 std::to_string(s.blocks.size()) + " blocks, this world has " +
                                 std::to_string(w.blocks.size()) + ")");
+  // a non-finite state would reach ODE's collision code, which aborts on NaN
+  auto finite = [](const BodyState& b) {
+    for (double x : b.pos)
+      if (!std::isfinite(x)) return false;
+    for (double x : b.quat)
+      if (!std::isfinite(x)) return false;
+    for (size_t i = 0; i < 3; ++i)
+      if (!std::isfinite(b.lvel[i]) || !std::isfinite(b.avel[i])) return false;
+    return true;
+  };
+  for (size_t i = 0; i < s.blocks.size(); ++i)
+    if (!finite(s.blocks[i]))
+      throw std::invalid_argument("state: blocks[" + std::to_string(i) + "] is not finite");
+  for (size_t i = 0; i < s.arm_bodies.size(); ++i)
+    if (!finite(s.arm_bodies[i]))
+      throw std::invalid_argument("state: arm_bodies[" + std::to_string(i) + "] is not finite");
   for (const ArmServoState& as : s.arms)
     if (as.held_block >= static_cast<int>(w.blocks.size()))
       throw std::invalid_argument("state: held block " + std::to_string(as.held_block) +
@@ -170,7 +184,7 @@ void World::restore(const WorldState& s) {
   w.time = s.time;
   w.rand_seed = s.rand_seed;
   w.touches.clear();
-  w.last_good = s;
+  // last_good stays: a restored state is not known to be sane until stepped
 }
 
 uint64_t World::state_hash() const {

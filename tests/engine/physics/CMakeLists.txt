@@ -1,1 +1,4 @@
 jenga_add_test(scene_def_test scene_def_test.cpp jenga_physics_defs)
+jenga_add_test(world_test world_test.cpp jenga_physics)
+jenga_add_test(arm_rig_test arm_rig_test.cpp jenga_physics)
+jenga_add_test(world_state_test world_state_test.cpp jenga_physics)

@@ -90,7 +90,7 @@ TEST(SceneDef, BadTowersNameTheField) {
   t.levels = 100;
   expect_error_naming([&] { nominal_tower_layout(t, s); }, "tower.levels");
   t = TowerDef{};
-  t.levels = 0;
+  t.levels = -1;
   expect_error_naming([&] { nominal_tower_layout(t, s); }, "tower.levels");
   t = TowerDef{};
   t.width_tolerance = 0.001;  // larger than the lateral gap
