@@ -1,0 +1,6 @@
+jenga_add_test(camera_test camera_test.cpp jenga_render)
+jenga_add_test(scene_builder_test scene_builder_test.cpp jenga_render jenga_robots_io)
+jenga_add_test(default_scene_test default_scene_test.cpp jenga_render)
+jenga_add_test(pick_test pick_test.cpp jenga_render)
+jenga_add_test(post_aa_test post_aa_test.cpp jenga_render)
+jenga_add_test(renderer_test renderer_test.cpp jenga_render)

@@ -1,0 +1,5 @@
+jenga_add_test(scatter_test scatter_test.cpp jenga_vision)
+jenga_add_test(segmentation_test segmentation_test.cpp jenga_vision)
+jenga_add_test(silhouette_test silhouette_test.cpp jenga_vision)
+jenga_add_test(evaluation_test evaluation_test.cpp jenga_vision)
+jenga_add_test(block_detector_test block_detector_test.cpp jenga_vision)
