@@ -1,2 +1,3 @@
 jenga_add_test(tower_rules_test tower_rules_test.cpp jenga_game)
 jenga_add_test(session_test session_test.cpp jenga_game)
+jenga_add_test(turn_test turn_test.cpp jenga_game jenga_robots_io)

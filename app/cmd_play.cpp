@@ -1,0 +1,128 @@
+// jenga play / jenga replay: headless games and bit-exact replays.
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include "app/command.h"
+#include "game/game.h"
+#include "game/replay.h"
+#include "robots/model_io.h"
+
+namespace jenga::app {
+
+namespace {
+
+struct PlayArgs {
+  int levels = 18;
+  uint64_t seed = 1;
+  bool autoplay = false;
+  int turns = 5;
+  std::string record;
+  std::vector<uint32_t> blocks;
+  double max_turn_seconds = 60.0;
+  game::TurnDef turn;
+};
+
+std::function<int()> setup_play(CLI::App& cmd) {
+  auto a = std::make_shared<PlayArgs>();
+  cmd.add_option("--levels", a->levels, "tower levels")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd.add_option("--seed", a->seed, "seed of the tower tolerances, planners and autoplay")->capture_default_str();
+  cmd.add_flag("--autoplay", a->autoplay, "the robots choose every block");
+  cmd.add_option("--turns", a->turns, "turns to play (the game may end sooner)")->capture_default_str()->check(CLI::Range(1, 100000));
+  cmd.add_option("--record", a->record, "write the session (JSON Lines) to this file");
+  cmd.add_option("--blocks", a->blocks, "the blocks to take, in order (instead of --autoplay)")->delimiter(',');
+  cmd.add_option("--max-turn-seconds", a->max_turn_seconds, "simulated seconds after which a turn is abandoned")
+      ->capture_default_str();
+  cmd.add_option("--tight-force", a->turn.tight_force, "N of stick force early in a push that marks a block tight")
+      ->capture_default_str();
+  return [a] {
+    if (!a->autoplay && a->blocks.empty()) throw BadInput("give --autoplay or --blocks ID,ID,...");
+    const ArmModel& model = default_arm_model();
+    const SceneDef scene = default_scene_def();
+    game::GameOptions o;
+    o.levels = a->levels;
+    o.seed = a->seed;
+    o.mode = a->autoplay ? game::Mode::kAutoplay : game::Mode::kOnePlayer;
+    o.record_path = a->record;
+    o.turn = a->turn;
+    std::unique_ptr<game::Game> g;
+    try {
+      g = std::make_unique<game::Game>(model, scene, o);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput(e.what());
+    }
+    const auto wall0 = std::chrono::steady_clock::now();
+    const uint64_t max_steps = static_cast<uint64_t>(a->max_turn_seconds / g->world().dt());
+    int played = 0, standing = 0, tight = 0;
+    for (int k = 0; k < a->turns && !g->over(); ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      if (a->autoplay) {
+        g->step();  // autoplay chooses inside the step
+        if (!g->busy()) break;  // nothing left to choose
+      } else {
+        if (static_cast<size_t>(k) >= a->blocks.size()) break;
+        if (const auto refused = g->select(a->blocks[static_cast<size_t>(k)])) {
+          std::cout << nlohmann::json({{"block", a->blocks[static_cast<size_t>(k)]}, {"refused", refused->code},
+                                       {"message", refused->message}}).dump() << "\n";
+          continue;
+        }
+      }
+      g->run_turn(max_steps);
+      if (g->busy()) {
+        std::cout << nlohmann::json({{"error", "turn did not finish within --max-turn-seconds"}}).dump() << "\n";
+        break;
+      }
+      const auto& r = g->history().back();
+      nlohmann::json line = game::to_json(r);
+      line["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::cout << line.dump() << std::endl;
+      ++played;
+      standing += r.outcome == game::Outcome::kStanding;
+      tight += r.outcome == game::Outcome::kTight;
+    }
+    g->close_session();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    nlohmann::json summary = {{"summary", true},
+                              {"turns", played},
+                              {"standing", standing},
+                              {"tight", tight},
+                              {"fallen", g->over()},
+                              {"score", g->score(0)},
+                              {"sim_seconds", g->world().time()},
+                              {"wall_seconds", wall},
+                              {"real_time_factor", g->world().time() / std::max(wall, 1e-9)},
+                              {"state_hash", game::hash_to_hex(g->world().state_hash())}};
+    if (!a->record.empty()) summary["session"] = a->record;
+    std::cout << summary.dump() << std::endl;
+    return kExitOk;
+  };
+}
+
+std::function<int()> setup_replay(CLI::App& cmd) {
+  auto path = std::make_shared<std::string>();
+  cmd.add_option("session", *path, "a session file (JSON Lines) written by play or serve")->required();
+  return [path] {
+    game::Session s;
+    try {
+      s = game::read_session(*path);
+    } catch (const game::SessionError& e) {
+      throw BadInput(std::string(e.kind_name()) + ": " + e.what());
+    }
+    const auto wall0 = std::chrono::steady_clock::now();
+    const game::ReplayReport r = game::replay_session(s, default_arm_model(), default_scene_def());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    nlohmann::json out = {{"ok", r.ok},       {"steps", r.steps},     {"hashes_checked", r.hashes_checked},
+                          {"commands", r.commands}, {"turns", r.turns.size()}, {"message", r.message},
+                          {"wall_seconds", wall}};
+    if (r.first_mismatch_step) out["first_mismatch_step"] = *r.first_mismatch_step;
+    std::cout << out.dump(2) << "\n";
+    return r.ok ? kExitOk : kExitFailure;
+  };
+}
+
+const bool kPlay = register_command({"play", "play headless: autoplay or given blocks, JSON per turn", 40, setup_play});
+const bool kReplay = register_command({"replay", "re-run a session and check every state hash", 41, setup_replay});
+
+}  // namespace
+
+}  // namespace jenga::app

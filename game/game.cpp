@@ -1,0 +1,254 @@
+#include "game/game.h"
+
+#include <algorithm>
+
+#include "robots/lie.h"
+
+namespace jenga::game {
+
+namespace {
+
+nlohmann::json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json pose_json(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return {{"position", vec_json(X.translation())},
+          {"quaternion", {q.w(), q.x(), q.y(), q.z()}},
+          {"rpy", vec_json(matrix_to_rpy(X.linear()))}};
+}
+
+nlohmann::json tower_def_json(const TowerDef& t) {
+  return {{"levels", t.levels},
+          {"length", t.length},
+          {"width", t.width},
+          {"height", t.height},
+          {"mass", t.mass},
+          {"height_tolerance", t.height_tolerance},
+          {"width_tolerance", t.width_tolerance},
+          {"lateral_gap", t.lateral_gap},
+          {"seed", t.seed}};
+}
+
+TowerDef tower_for(const SceneDef& scene, const GameOptions& o) {
+  TowerDef t = scene.tower;
+  t.levels = o.levels;
+  t.seed = o.seed;
+  return t;
+}
+
+}  // namespace
+
+const char* to_string(Mode m) {
+  switch (m) {
+    case Mode::kOnePlayer: return "one-player";
+    case Mode::kTwoPlayer: return "two-player";
+    case Mode::kAutoplay: return "autoplay";
+  }
+  return "unknown";
+}
+
+std::optional<Mode> mode_from_string(const std::string& s) {
+  for (Mode m : {Mode::kOnePlayer, Mode::kTwoPlayer, Mode::kAutoplay})
+    if (s == to_string(m)) return m;
+  return std::nullopt;
+}
+
+nlohmann::json to_json(const TurnResult& r) {
+  nlohmann::json j = {{"block", r.block},
+                      {"from", {{"level", r.from.level}, {"slot", r.from.slot}}},
+                      {"outcome", to_string(r.outcome)},
+                      {"reason", r.reason},
+                      {"start_time", r.start_time},
+                      {"end_time", r.end_time},
+                      {"sim_seconds", r.end_time - r.start_time},
+                      {"peak_push_force", r.peak_push_force},
+                      {"push_distance", r.push_distance}};
+  if (r.to) j["to"] = {{"level", r.to->level}, {"slot", r.to->slot}};
+  if (!r.failure.empty()) j["failure"] = r.failure;
+  return j;
+}
+
+Game::Game(const ArmModel& model, const SceneDef& scene, const GameOptions& options)
+    : model_(model),
+      options_(options),
+      world_(model, scene, tower_for(scene, options)),
+      rules_(world_.tower(), world_.scene(), world_.initial_layout()),
+      pusher_spheres_(planners::build_arm_spheres(model, scene.arms[0].tool)),
+      stacker_spheres_(planners::build_arm_spheres(model, scene.arms[1].tool)),
+      autoplay_rng_(options.seed ^ 0x5eed5eedULL) {
+  if (options.hash_every <= 0) throw std::invalid_argument("hash_every: must be positive");
+  ode_seed_ = world_.capture().rand_seed;
+  if (!options.record_path.empty()) session_ = std::make_unique<SessionWriter>(options.record_path, session_header());
+}
+
+Game::~Game() = default;
+
+SessionHeader Game::session_header() const {
+  SessionHeader h;
+  h.build = build_identity();
+  h.seed = options_.seed;
+  h.ode_seed = ode_seed_;
+  h.mode = to_string(options_.mode);
+  h.hash_every = options_.hash_every;
+  h.tower = tower_def_json(world_.tower());
+  h.scene = {{"levels", options_.levels}};
+  return h;
+}
+
+void Game::close_session() {
+  if (session_) {
+    session_->close(world_.step_count());
+    session_.reset();
+  }
+}
+
+void Game::record_command(const nlohmann::json& command) {
+  if (session_) session_->command(world_.step_count(), command);
+}
+
+std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& source) {
+  if (over_) return CommandRefusal{"tower_fallen", "the tower has fallen: the game is over; start a new game"};
+  if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
+  const game::Refusal why = rules_.legality(block);
+  if (why != game::Refusal::kNone) {
+    const std::string code = why == game::Refusal::kUnknownBlock ? "unknown_block" : "illegal";
+    return CommandRefusal{code, describe(why, block)};
+  }
+  record_command({{"op", "select"}, {"block", block}, {"source", source}});
+  const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_++);
+  turn_ = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed);
+  if (turn_->done()) end_turn();  // failed at once (e.g. no path to the block)
+  return std::nullopt;
+}
+
+std::optional<uint32_t> Game::autoplay_choice() {
+  std::vector<uint32_t> candidates;
+  for (uint32_t id : rules_.legal_blocks())
+    if (!tight_.count(id)) candidates.push_back(id);
+  if (candidates.empty()) return std::nullopt;
+  std::shuffle(candidates.begin(), candidates.end(), autoplay_rng_);
+  // middle blocks first: in a tower built true the edge blocks carry the load
+  std::stable_partition(candidates.begin(), candidates.end(),
+                        [&](uint32_t id) { return rules_.slot_of(id)->slot == 1; });
+  return candidates.front();
+}
+
+void Game::end_turn() {
+  const TurnResult r = turn_->result();
+  turn_.reset();
+  history_.push_back(r);
+  switch (r.outcome) {
+    case Outcome::kStanding:
+      ++score_[player_];
+      if (players() == 2) player_ = 1 - player_;
+      break;
+    case Outcome::kTight:
+      tight_.insert(r.block);  // same player chooses again
+      break;
+    case Outcome::kFallen:
+      over_ = true;
+      loser_ = player_;
+      break;
+    case Outcome::kFailed:
+      break;
+  }
+  if (session_) session_->turn(world_.step_count(), to_json(r));
+}
+
+void Game::step() {
+  if (options_.mode == Mode::kAutoplay && !turn_ && !over_) {
+    // a failed turn leaves the block in play: don't choose it again at once
+    if (!history_.empty() && history_.back().outcome == Outcome::kFailed) tight_.insert(history_.back().block);
+    if (const auto choice = autoplay_choice()) select(*choice, "autoplay");
+  }
+  if (turn_) turn_->before_step();
+  world_.step();
+  if (turn_) {
+    turn_->after_step();
+    if (turn_->done()) end_turn();
+  }
+  if (session_ && world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
+    session_->hash(world_.step_count(), world_.state_hash());
+}
+
+void Game::run_turn(uint64_t max_steps) {
+  for (uint64_t i = 0; i < max_steps && turn_; ++i) step();
+}
+
+ArmActivity Game::activity(ArmId arm) const {
+  if (turn_) return turn_->activity(arm);
+  ArmActivity a;
+  a.force = world_.tool_force(arm).norm();
+  return a;
+}
+
+std::optional<Phase> Game::phase() const {
+  if (!turn_) return std::nullopt;
+  return turn_->phase();
+}
+
+nlohmann::json Game::state_json() const {
+  const WorldSnapshot snap = world_.snapshot();
+  nlohmann::json blocks = nlohmann::json::array();
+  for (const BlockState& b : snap.blocks) {
+    nlohmann::json j = {{"id", b.id.index}, {"pose", pose_json(b.X_WB)}, {"size", vec_json(b.size)},
+                        {"awake", b.awake}};
+    if (const auto place = rules_.slot_of(b.id.index)) {
+      j["level"] = place->level;
+      j["slot"] = place->slot;
+    } else {
+      j["level"] = nullptr;
+      j["slot"] = nullptr;
+    }
+    const game::Refusal why = over_ ? game::Refusal::kTowerFallen : rules_.legality(b.id.index);
+    j["legal"] = why == game::Refusal::kNone && !turn_ && !tight_.count(b.id.index);
+    if (why != game::Refusal::kNone) j["why_not"] = describe(why, b.id.index);
+    j["tight"] = tight_.count(b.id.index) > 0;
+    blocks.push_back(j);
+  }
+  nlohmann::json arms = nlohmann::json::array();
+  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
+    const ArmSnapshot& a = snap.arms[arm_index(arm)];
+    const ArmActivity act = activity(arm);
+    nlohmann::json q = nlohmann::json::array(), qd = nlohmann::json::array(), tau = nlohmann::json::array();
+    for (int i = 0; i < kNumJoints; ++i) {
+      q.push_back(a.joints.q[i]);
+      qd.push_back(a.joints.qd[i]);
+      tau.push_back(a.joints.tau[i]);
+    }
+    nlohmann::json j = {{"name", a.name}, {"tool", a.tool}, {"joints", q}, {"joint_velocities", qd},
+                        {"joint_torques", tau}, {"tool_pose", pose_json(a.X_WT)}, {"phase", act.phase},
+                        {"force", act.force}, {"suction", a.suction_on}};
+    j["held"] = a.held ? nlohmann::json(a.held->index) : nlohmann::json(nullptr);
+    arms.push_back(j);
+  }
+  nlohmann::json turn = nullptr;
+  if (turn_) {
+    turn = {{"block", turn_->result().block},
+            {"phase", to_string(turn_->phase())},
+            {"elapsed", world_.time() - turn_->result().start_time}};
+  }
+  nlohmann::json scores = nlohmann::json::array();
+  for (int p = 0; p < players(); ++p) scores.push_back(score_[p]);
+  nlohmann::json j = {{"mode", to_string(options_.mode)},
+                      {"levels", options_.levels},
+                      {"seed", options_.seed},
+                      {"tower", blocks},
+                      {"arms", arms},
+                      {"turn", turn},
+                      {"turns", history_.size()},
+                      {"score", scores},
+                      {"players", players()},
+                      {"current_player", player_},
+                      {"over", over_},
+                      {"top_level", rules_.top_level()},
+                      {"highest_complete_level", rules_.highest_complete_level()},
+                      {"sim_time", snap.time},
+                      {"step", snap.step},
+                      {"state_hash", hash_to_hex(snap.state_hash)}};
+  j["loser"] = loser_ ? nlohmann::json(*loser_) : nlohmann::json(nullptr);
+  j["last_outcome"] = history_.empty() ? nlohmann::json(nullptr) : to_json(history_.back());
+  return j;
+}
+
+}  // namespace jenga::game

@@ -1,0 +1,108 @@
+// A game of Jenga: the world, the rules, the turn in progress, the players,
+// the score, and the session recording. Single-threaded: the sim thread owns
+// a Game and calls step(); commands reach it at step boundaries (the web
+// layer queues them). Deterministic: everything random is drawn from seeds
+// in GameOptions, and every planning budget counts iterations.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engine/physics/world.h"
+#include "game/session.h"
+#include "game/tower_rules.h"
+#include "game/turn.h"
+
+namespace jenga::game {
+
+enum class Mode { kOnePlayer, kTwoPlayer, kAutoplay };
+const char* to_string(Mode m);
+std::optional<Mode> mode_from_string(const std::string& s);
+
+struct GameOptions {
+  int levels = 18;
+  uint64_t seed = 1;       // tower tolerances, planners, autoplay
+  Mode mode = Mode::kOnePlayer;
+  int hash_every = 500;    // steps between recorded state hashes
+  std::string record_path; // where the session goes; empty: not recorded
+  TurnDef turn;
+};
+
+// a refused command: a machine-readable code and words for the player
+struct CommandRefusal {
+  std::string code;     // "illegal", "busy", "tower_fallen", "unknown_block", ...
+  std::string message;
+};
+
+class Game {
+ public:
+  // builds the world (SceneError / std::invalid_argument naming the field on bad input)
+  Game(const ArmModel& model, const SceneDef& scene, const GameOptions& options);
+  ~Game();
+
+  // starts a turn on `block`, or refuses; the game is unchanged when refused.
+  // `source` is recorded ("player", "autoplay").
+  std::optional<CommandRefusal> select(uint32_t block, const std::string& source = "player");
+
+  // one physics step: the turn's servo commands, the step, the turn's phase,
+  // autoplay's next choice, the session's hashes
+  void step();
+  // steps until the current turn (if any) is over, at most `max_steps`
+  void run_turn(uint64_t max_steps);
+
+  bool busy() const { return turn_ != nullptr; }
+  bool over() const { return over_; }
+  int score(int player) const { return score_[player]; }
+  int current_player() const { return player_; }
+  int players() const { return options_.mode == Mode::kTwoPlayer ? 2 : 1; }
+  std::optional<int> loser() const { return loser_; }
+  const std::vector<TurnResult>& history() const { return history_; }
+  const std::set<uint32_t>& tight_blocks() const { return tight_; }
+  const GameOptions& options() const { return options_; }
+  const World& world() const { return world_; }
+  World& world() { return world_; }
+  const TowerRules& rules() const { return rules_; }
+  // what the arms are doing, for the UI
+  ArmActivity activity(ArmId arm) const;
+  std::optional<Phase> phase() const;
+  // autoplay's choice for the next turn (deterministic from the seed)
+  std::optional<uint32_t> autoplay_choice();
+
+  // the whole state as JSON (tower, arms, turn, score, ...), for REST and the CLI
+  nlohmann::json state_json() const;
+
+  // the session: the header this game records, closing the file cleanly
+  SessionHeader session_header() const;
+  void close_session();
+
+ private:
+  void end_turn();
+  void record_command(const nlohmann::json& command);
+
+  const ArmModel& model_;
+  GameOptions options_;
+  World world_;
+  TowerRules rules_;
+  planners::ArmSpheres pusher_spheres_;
+  planners::ArmSpheres stacker_spheres_;
+  std::unique_ptr<Turn> turn_;
+  std::vector<TurnResult> history_;
+  std::set<uint32_t> tight_;
+  std::mt19937_64 autoplay_rng_;
+  int turns_started_ = 0;
+  int player_ = 0;
+  int score_[2] = {0, 0};
+  bool over_ = false;
+  std::optional<int> loser_;
+  std::unique_ptr<SessionWriter> session_;
+  uint64_t ode_seed_ = 0;  // ODE's random seed when the world was built
+};
+
+nlohmann::json to_json(const TurnResult& r);
+
+}  // namespace jenga::game

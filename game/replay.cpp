@@ -1,0 +1,75 @@
+#include "game/replay.h"
+
+namespace jenga::game {
+
+GameOptions options_from_header(const SessionHeader& h) {
+  GameOptions o;
+  o.seed = h.seed;
+  o.hash_every = h.hash_every;
+  const auto mode = mode_from_string(h.mode);
+  if (!mode) throw SessionError(SessionError::Kind::kCorrupt, "header: unknown mode '" + h.mode + "'");
+  o.mode = *mode;
+  if (!h.tower.contains("levels") || !h.tower["levels"].is_number_integer())
+    throw SessionError(SessionError::Kind::kCorrupt, "header: tower.levels: expected an integer");
+  o.levels = h.tower["levels"].get<int>();
+  return o;
+}
+
+ReplayReport replay_session(const Session& session, const ArmModel& model, const SceneDef& scene,
+                            const std::function<void(const Game&)>& on_step) {
+  ReplayReport report;
+  Game game(model, scene, options_from_header(session.header));
+  auto advance_to = [&](uint64_t step) {
+    while (game.world().step_count() < step) {
+      game.step();
+      ++report.steps;
+      if (on_step) on_step(game);
+    }
+  };
+  for (const SessionEntry& e : session.entries) {
+    advance_to(e.step);
+    switch (e.type) {
+      case EntryType::kCommand: {
+        ++report.commands;
+        const std::string op = e.body.value("op", "");
+        const std::string source = e.body.value("source", "player");
+        if (op == "select" && source != "autoplay") {
+          if (!e.body.contains("block") || !e.body["block"].is_number_unsigned()) {
+            report.message = "command at step " + std::to_string(e.step) + ": block: expected an id";
+            return report;
+          }
+          if (const auto refused = game.select(e.body["block"].get<uint32_t>(), source)) {
+            report.first_mismatch_step = e.step;
+            report.message = "the recorded selection was refused on replay: " + refused->message;
+            return report;
+          }
+        }
+        // autoplay chooses by itself, deterministically, inside Game::step
+        break;
+      }
+      case EntryType::kHash: {
+        ++report.hashes_checked;
+        const uint64_t actual = game.world().state_hash();
+        if (actual != e.hash) {
+          report.first_mismatch_step = e.step;
+          report.expected_hash = e.hash;
+          report.actual_hash = actual;
+          report.message = "state hash differs at step " + std::to_string(e.step) + ": recorded " +
+                           hash_to_hex(e.hash) + ", replayed " + hash_to_hex(actual);
+          return report;
+        }
+        break;
+      }
+      case EntryType::kTurn:
+      case EntryType::kEnd:
+        break;
+    }
+  }
+  report.turns = game.history();
+  report.ok = true;
+  report.message = "replayed " + std::to_string(report.steps) + " steps, " +
+                   std::to_string(report.hashes_checked) + " hashes matched";
+  return report;
+}
+
+}  // namespace jenga::game

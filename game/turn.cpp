@@ -1,0 +1,597 @@
+#include "game/turn.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "game/planning_scene.h"
+#include "planners/cartesian.h"
+#include "planners/planner.h"
+#include "planners/two_arm.h"
+#include "robots/ik.h"
+
+namespace jenga::game {
+
+namespace {
+
+constexpr double kCupRadius = 0.0105;     // m, the suction cup's lip (assets/ur3.json)
+constexpr double kMotionSettle = 0.15;    // s after a trajectory's end before the next phase
+constexpr double kReleaseWait = 0.2;      // s with the suction off before retreating
+constexpr int kStickRolls = 8;  // the stick is round: any roll about its axis will do
+constexpr int kCupRolls = 8;    // so is the cup, before it holds a block
+// the stick force is low-passed over this time before it is judged: the
+// first touch is an impact spike that says nothing about how tight a block is
+constexpr double kForceTau = 0.1;  // s
+// straight lines are checked like free moves, with a finer margin: they pass
+// a few mm from the blocks beside the one in play
+constexpr double kLineMargin = 0.001;
+
+const Eigen::Vector3d kUp_W(0, 0, 1);
+
+// a tool frame with z along `z_W` and x as near `x_hint_W` as possible, turned by `roll` about z
+Eigen::Isometry3d tool_frame(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_W,
+                             const Eigen::Vector3d& x_hint_W, double roll) {
+  const Eigen::Vector3d z = z_W.normalized();
+  Eigen::Vector3d x = (x_hint_W - x_hint_W.dot(z) * z).normalized();
+  Eigen::Vector3d y = z.cross(x);
+  const Eigen::Vector3d xr = std::cos(roll) * x + std::sin(roll) * y;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = xr;
+  X.linear().col(1) = z.cross(xr);
+  X.linear().col(2) = z;
+  X.translation() = p_W;
+  return X;
+}
+
+Eigen::Isometry3d translated(Eigen::Isometry3d X, const Eigen::Vector3d& d_W) {
+  X.translation() += d_W;
+  return X;
+}
+
+// the angle between two tool orientations
+double pose_turn(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+ArmId other(ArmId a) { return a == ArmId::kPusher ? ArmId::kStacker : ArmId::kPusher; }
+
+}  // namespace
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::kIdle: return "idle";
+    case Phase::kPusherApproach: return "approaching";
+    case Phase::kPushing: return "pushing";
+    case Phase::kPusherRetract: return "retracting";
+    case Phase::kPusherHome: return "returning";
+    case Phase::kStackerApproach: return "approaching";
+    case Phase::kStackerDescend: return "descending";
+    case Phase::kGripping: return "gripping";
+    case Phase::kPulling: return "pulling";
+    case Phase::kLifting: return "lifting";
+    case Phase::kCarrying: return "carrying";
+    case Phase::kPlacing: return "placing";
+    case Phase::kReleasing: return "releasing";
+    case Phase::kStackerRetreat: return "returning";
+    case Phase::kSettling: return "settling";
+    case Phase::kDone: return "done";
+  }
+  return "unknown";
+}
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kStanding: return "standing";
+    case Outcome::kTight: return "tight";
+    case Outcome::kFallen: return "fallen";
+    case Outcome::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_spheres,
+           const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint32_t block, uint64_t seed)
+    : world_(world),
+      rules_(rules),
+      pusher_spheres_(pusher_spheres),
+      stacker_spheres_(stacker_spheres),
+      def_(def),
+      seed_(seed) {
+  result_.block = block;
+  result_.start_time = world.time();
+  const auto from = rules.slot_of(block);
+  if (!from) throw std::invalid_argument("turn: block " + std::to_string(block) + " is not in the tower");
+  result_.from = *from;
+  rules_.take(block);
+
+  // push along the block's long axis, away from the pusher (toward the stacker)
+  const BlockState b = world.block(BlockId{block});
+  Eigen::Vector3d axis = b.X_WB.linear().col(0);
+  axis.z() = 0.0;
+  axis.normalize();
+  const Eigen::Vector3d across =
+      world.base_pose(ArmId::kStacker).translation() - world.base_pose(ArmId::kPusher).translation();
+  if (axis.dot(across) < 0) axis = -axis;
+  push_dir_W_ = axis;
+  block_start_W_ = b.X_WB.translation();
+  contact_W_ = block_start_W_ - push_dir_W_ * (0.5 * b.size.x());
+  // the stick slides between the levels above and below, and the cup works
+  // right beside them: their blocks are not obstacles for the straight push,
+  // retreat, descent and pull (physics has them)
+  for (int level = result_.from.level - 1; level <= result_.from.level + 1; ++level)
+    for (int slot = 0; slot < kBlocksPerLevel; ++slot)
+      if (const auto id = rules.block_at({level, slot})) push_skip_.insert(*id);
+  push_skip_.insert(block);
+  enter(Phase::kPusherApproach);
+}
+
+ArmActivity Turn::activity(ArmId arm) const {
+  ArmActivity a;
+  const bool pusher_phase = phase_ == Phase::kPusherApproach || phase_ == Phase::kPushing ||
+                            phase_ == Phase::kPusherRetract || phase_ == Phase::kPusherHome;
+  const bool settling = phase_ == Phase::kSettling;
+  if (settling) {
+    a.phase = "settling";
+  } else if ((arm == ArmId::kPusher) == pusher_phase && phase_ != Phase::kDone && phase_ != Phase::kIdle) {
+    a.phase = to_string(phase_);
+  } else if (motion_[arm_index(arm)].active) {
+    a.phase = "moving";
+  }
+  a.force = tool_force(arm);
+  return a;
+}
+
+double Turn::tool_force(ArmId arm) const { return world_.tool_force(arm).norm(); }
+
+void Turn::start_motion(ArmId arm, planners::Trajectory trajectory) {
+  Motion& m = motion_[arm_index(arm)];
+  m.trajectory = std::move(trajectory);
+  m.t0 = world_.time();
+  m.active = true;
+}
+
+bool Turn::motion_done(ArmId arm) const {
+  const Motion& m = motion_[arm_index(arm)];
+  return !m.active || world_.time() - m.t0 >= m.trajectory.duration() + kMotionSettle;
+}
+
+void Turn::before_step() {
+  // every active motion feeds its arm's servo for the coming step
+  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
+    Motion& m = motion_[arm_index(arm)];
+    if (!m.active) continue;
+    const planners::TrajectorySample s = m.trajectory.sample(world_.time() + world_.dt() - m.t0);
+    world_.command_arm(arm, s.q, s.qd);
+  }
+}
+
+void Turn::fail(const std::string& failure, const std::string& reason) {
+  result_.failure = failure;
+  finish(Outcome::kFailed, reason);
+}
+
+void Turn::finish(Outcome outcome, const std::string& reason) {
+  result_.outcome = outcome;
+  result_.reason = reason;
+  result_.end_time = world_.time();
+  // the block goes back to its place in the books unless it was placed
+  if (rules_.in_play() && *rules_.in_play() == result_.block) rules_.place(result_.block, result_.from);
+  if (world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
+  // the arms hold where they are
+  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
+    motion_[arm_index(arm)].active = false;
+    const JointState js = world_.joint_state(arm);
+    world_.command_arm(arm, js.q_ref, JointVector::Zero());
+  }
+  phase_ = Phase::kDone;
+}
+
+Turn::LineChecker::LineChecker(const World& world, ArmId arm, const planners::ArmSpheres& other_spheres,
+                               const std::set<uint32_t>& skip, const std::vector<Capsule>& attached)
+    : spheres(planners::build_arm_spheres(world.model(), world.scene().arms[arm_index(arm)].tool, attached)),
+      scene([&] {
+        const ArmId o = other(arm);
+        planners::ObstacleArm other_arm;
+        other_arm.spheres = &other_spheres;
+        other_arm.X_WB = world.base_pose(o);
+        other_arm.q = world.joint_state(o).q;
+        other_arm.name = to_string(o);
+        return planners::CollisionWorld(obstacle_boxes(world.scene(), world.snapshot(), skip), {other_arm});
+      }()),
+      checker(spheres, world.base_pose(arm), scene, 0.5 * kLineMargin),
+      motion(checker, kLineMargin) {}
+
+const planners::ArmSpheres& Turn::spheres_of(ArmId arm) const {
+  return arm == ArmId::kPusher ? pusher_spheres_ : stacker_spheres_;
+}
+
+bool Turn::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT,
+                          const std::vector<Eigen::Vector3d>& follow_up, const std::set<uint32_t>& skip) const {
+  const ArmModel& model = world_.model();
+  const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
+  const LineChecker lc(world_, arm, spheres_of(other(arm)), skip, {});
+  for (const Eigen::Vector3d& d : follow_up) {
+    X_WT.translation() += d;
+    const planners::CartesianResult r =
+        planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc.checker, &lc.motion);
+    if (!r.ok()) return false;
+    q = r.path.back();
+  }
+  return true;
+}
+
+std::vector<Eigen::Isometry3d> Turn::rolled(const Eigen::Isometry3d& X_WT, int rolls) {
+  std::vector<Eigen::Isometry3d> out;
+  for (int k = 0; k < rolls; ++k) {
+    Eigen::Isometry3d goal = X_WT;
+    goal.linear() = X_WT.linear() *
+                    Eigen::AngleAxisd(2.0 * std::numbers::pi * k / rolls, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    out.push_back(goal);
+  }
+  return out;
+}
+
+bool Turn::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
+                     const std::vector<Eigen::Vector3d>& follow_up, const std::vector<Capsule>& attached,
+                     const std::set<uint32_t>& skip) {
+  // the lines that follow touch the block in play on purpose
+  const std::set<uint32_t> line_skip = {result_.block};
+  const WorldSnapshot snap = world_.snapshot();
+  const ArmModel& model = world_.model();
+  const ArmId o = other(arm);
+  planners::PlanRequest req;
+  req.arm.model = &model;
+  req.arm.X_WB = world_.base_pose(arm);
+  req.arm.tool = snap.arms[arm_index(arm)].tool;
+  req.arm.attached = attached;
+  const JointVector q0 = world_.joint_state(arm).q;
+  req.start.assign(q0.data(), q0.data() + kNumJoints);
+  req.obstacles = obstacle_boxes(world_.scene(), snap, skip);
+  planners::ObstacleArm other_arm;
+  other_arm.spheres = o == ArmId::kPusher ? &pusher_spheres_ : &stacker_spheres_;
+  other_arm.X_WB = world_.base_pose(o);
+  other_arm.q = world_.joint_state(o).q;
+  other_arm.name = to_string(o);
+  req.other_arms.push_back(other_arm);
+  req.options.max_iterations = def_.plan_iterations;
+  req.options.timing.velocity_scale = def_.velocity_scale;
+  req.options.timing.acceleration_scale = def_.acceleration_scale;
+
+  const AnalyticIk ik(model);
+  const Eigen::Isometry3d X_FT = model.tool(req.arm.tool).X_FT;
+  std::string last_message = "no IK solution reaches it";
+  std::string code = "no_ik";
+  for (const Eigen::Isometry3d& goal : goals) {
+    AnalyticIkResult sols = ik.solve(req.arm.X_WB.inverse() * goal, X_FT);
+    if (sols.status != IkStatus::kOk) continue;
+    for (IkSolution& s : sols.solutions) s.q = unwrap_near(model, s.q, q0);
+    std::stable_sort(sols.solutions.begin(), sols.solutions.end(), [&](const IkSolution& a, const IkSolution& b) {
+      return (a.q - q0).squaredNorm() < (b.q - q0).squaredNorm();
+    });
+    for (const IkSolution& s : sols.solutions) {
+      if (s.singular) continue;
+      if (!lines_feasible(arm, s.q, goal, follow_up, line_skip)) {
+        code = "no_line";
+        last_message = "no IK solution from which the following straight moves stay clear of singularities";
+        continue;
+      }
+      req.goal = planners::JointGoal{std::vector<double>(s.q.data(), s.q.data() + kNumJoints)};
+      req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
+      const planners::PlanResult r = planners::plan(req);
+      if (r.ok()) {
+        last_goal_ = goal;
+        start_motion(arm, r.trajectory);
+        return true;
+      }
+      if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision) {
+        fail(planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message);
+        return false;
+      }
+      code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
+      last_message = r.message;
+    }
+  }
+  fail(code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message);
+  return false;
+}
+
+bool Turn::plan_home(ArmId arm, const std::vector<Capsule>& attached) {
+  const WorldSnapshot snap = world_.snapshot();
+  const ArmId o = other(arm);
+  planners::PlanRequest req;
+  req.arm.model = &world_.model();
+  req.arm.X_WB = world_.base_pose(arm);
+  req.arm.tool = snap.arms[arm_index(arm)].tool;
+  req.arm.attached = attached;
+  const JointVector q0 = world_.joint_state(arm).q;
+  req.start.assign(q0.data(), q0.data() + kNumJoints);
+  const JointVector home = world_.scene().arms[arm_index(arm)].q_home;
+  req.goal = planners::JointGoal{std::vector<double>(home.data(), home.data() + kNumJoints)};
+  req.obstacles = obstacle_boxes(world_.scene(), snap);
+  planners::ObstacleArm other_arm;
+  other_arm.spheres = o == ArmId::kPusher ? &pusher_spheres_ : &stacker_spheres_;
+  other_arm.X_WB = world_.base_pose(o);
+  other_arm.q = world_.joint_state(o).q;
+  other_arm.name = to_string(o);
+  req.other_arms.push_back(other_arm);
+  req.options.max_iterations = def_.plan_iterations;
+  req.options.timing.velocity_scale = def_.velocity_scale;
+  req.options.timing.acceleration_scale = def_.acceleration_scale;
+  req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
+  const planners::PlanResult r = planners::plan(req);
+  if (!r.ok()) {
+    fail("no_path", std::string(to_string(arm)) + " cannot return home: " + r.message);
+    return false;
+  }
+  start_motion(arm, r.trajectory);
+  return true;
+}
+
+bool Turn::plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
+                     const std::set<uint32_t>& skip, const std::vector<Capsule>& attached) {
+  const ArmModel& model = world_.model();
+  const LineChecker lc(world_, arm, spheres_of(other(arm)), skip, attached);
+  const WorldSnapshot snap = world_.snapshot();
+  const ToolDef& tool = model.tool(snap.arms[arm_index(arm)].tool);
+  planners::CartesianOptions opt;
+  opt.speed = speed;
+  opt.accel = 4.0 * speed;
+  const planners::CartesianResult r = planners::plan_cartesian(
+      model, world_.base_pose(arm), tool.X_FT, world_.joint_state(arm).q, X_WT, &lc.checker, &lc.motion, opt);
+  if (!r.ok()) {
+    fail(std::string("line_") + planners::to_string(r.status),
+         std::string(to_string(arm)) + " cannot " + what + " in a straight line: " + r.message);
+    return false;
+  }
+  start_motion(arm, r.trajectory);
+  return true;
+}
+
+double Turn::pull_distance() const {
+  // until the block's trailing end is beyond the tower's footprint by the clearance
+  const BlockState b = world_.block(BlockId{result_.block});
+  const Eigen::Vector3d tower_c(world_.scene().pedestal_center.x(), world_.scene().pedestal_center.y(), 0);
+  const double trailing = (b.X_WB.translation() - tower_c).dot(push_dir_W_) - 0.5 * b.size.x();
+  return std::max(0.5 * world_.tower().length + def_.pull_clearance - trailing, 0.0);
+}
+
+void Turn::start_stacker_approach() {
+      const BlockState b = world_.block(BlockId{result_.block});
+      const Eigen::Vector3d end = b.X_WB.translation() + push_dir_W_ * (0.5 * b.size.x());
+      const Eigen::Vector3d grip = end - push_dir_W_ * def_.grip_inset + kUp_W * (0.5 * b.size.z());
+      // the cup must sit wholly beyond the tower's footprint, on the part that sticks out
+      const Eigen::Vector3d tower_c(world_.scene().pedestal_center.x(), world_.scene().pedestal_center.y(), 0);
+      const double out = (grip - tower_c).dot(push_dir_W_) - kCupRadius;
+      if (out < 0.5 * world_.tower().length) {
+        fail("not_out", "the block sticks out only " +
+                            std::to_string(std::lround(((end - tower_c).dot(push_dir_W_) - 0.5 * world_.tower().length) * 1000)) +
+                            " mm: not enough for the cup");
+        return;
+      }
+      grip_X_WT_ = tool_frame(grip + kUp_W * def_.standoff, -kUp_W, push_dir_W_, 0.0);
+      const double pull = pull_distance();
+      plan_free(ArmId::kStacker, rolled(translated(grip_X_WT_, kUp_W * def_.hover), kCupRolls),
+                "reach the protruding end",
+                {-kUp_W * def_.hover, push_dir_W_ * pull, kUp_W * def_.hover});
+}
+
+void Turn::enter(Phase p) {
+  phase_ = p;
+  phase_start_ = world_.time();
+  const WorldSnapshot snap = world_.snapshot();
+  switch (p) {
+    case Phase::kPusherApproach: {
+      const Eigen::Vector3d p0 = contact_W_ - push_dir_W_ * def_.approach_clearance;
+      pre_push_X_WT_ = tool_frame(p0, push_dir_W_, kUp_W, 0.0);
+      // the push and the retreat follow in straight lines
+      const Eigen::Vector3d push = push_dir_W_ * (def_.approach_clearance + def_.push_depth);
+      plan_free(ArmId::kPusher, rolled(pre_push_X_WT_, kStickRolls), "reach the block's end face", {push, -push});
+      break;
+    }
+    case Phase::kPushing: {
+      // aim with the tool orientation the approach ended in (the roll that planned)
+      Eigen::Isometry3d end = snap.arms[arm_index(ArmId::kPusher)].X_WT;
+      end.translation() = contact_W_ + push_dir_W_ * def_.push_depth;
+      plan_line(ArmId::kPusher, end, def_.push_speed, "push the block", push_skip_);
+      break;
+    }
+    case Phase::kPusherRetract: {
+      Eigen::Isometry3d back = snap.arms[arm_index(ArmId::kPusher)].X_WT;
+      back.translation() = contact_W_ - push_dir_W_ * def_.approach_clearance;
+      if (!plan_line(ArmId::kPusher, back, def_.cartesian_speed, "back out", push_skip_)) break;
+      if (pending_outcome_ == Outcome::kTight) break;
+      // the stacker sets off while the pusher backs out, unless their timed
+      // motions would meet (planners/two_arm.h)
+      start_stacker_approach();
+      if (phase_ == Phase::kDone) break;
+      const planners::TimedArm stacker{&stacker_spheres_, world_.base_pose(ArmId::kStacker),
+                                       &motion_[arm_index(ArmId::kStacker)].trajectory, world_.time()};
+      const planners::TimedArm pusher{&pusher_spheres_, world_.base_pose(ArmId::kPusher),
+                                      &motion_[arm_index(ArmId::kPusher)].trajectory, world_.time()};
+      if (planners::first_conflict(stacker, pusher)) {
+        motion_[arm_index(ArmId::kStacker)].active = false;  // wait for the pusher instead
+      } else {
+        stacker_prestarted_ = true;
+      }
+      break;
+    }
+    case Phase::kPusherHome:
+      plan_home(ArmId::kPusher);
+      break;
+    case Phase::kStackerApproach:
+      if (!stacker_prestarted_) start_stacker_approach();
+      break;
+    case Phase::kStackerDescend: {
+      Eigen::Isometry3d down = snap.arms[arm_index(ArmId::kStacker)].X_WT;
+      down.translation() = grip_X_WT_.translation();
+      plan_line(ArmId::kStacker, down, def_.cartesian_speed, "descend onto the block", push_skip_);
+      break;
+    }
+    case Phase::kGripping:
+      world_.set_suction(ArmId::kStacker, true);
+      break;
+    case Phase::kPulling: {
+      Eigen::Isometry3d out = snap.arms[arm_index(ArmId::kStacker)].X_WT;
+      out.translation() += push_dir_W_ * pull_distance();
+      plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", push_skip_);
+      break;
+    }
+    case Phase::kLifting: {
+      const ArmSnapshot& st = snap.arms[arm_index(ArmId::kStacker)];
+      const BlockState b = world_.block(BlockId{result_.block});
+      const Eigen::Isometry3d up = translated(st.X_WT, kUp_W * def_.hover);
+      // the carried block is beside the tower, clear of it by the pull
+      // clearance; its capsule model is checked from the carry on
+      (void)b;
+      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "lift the block", {result_.block});
+      break;
+    }
+    case Phase::kCarrying: {
+      target_ = rules_.next_placement();
+      result_.to = target_;
+      const Eigen::Isometry3d X_slot = translated(rules_.slot_pose(target_), kUp_W * def_.place_drop);
+      const ArmSnapshot& st = snap.arms[arm_index(ArmId::kStacker)];
+      const BlockState b = world_.block(BlockId{result_.block});
+      X_TB_ = st.X_WT.inverse() * b.X_WB;
+      const std::vector<Capsule> carried = {carried_block_capsule(st.X_WF, b.X_WB, b.size)};
+      // the block is symmetric end for end: place it either way round
+      // (turned about its own centre), the one the tool turns least to first
+      const Eigen::Isometry3d place = X_slot * X_TB_.inverse();
+      const Eigen::Isometry3d flipped =
+          X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ())) * X_TB_.inverse();
+      std::vector<Eigen::Isometry3d> goals = {translated(place, kUp_W * def_.hover),
+                                              translated(flipped, kUp_W * def_.hover)};
+      if (pose_turn(st.X_WT, flipped) < pose_turn(st.X_WT, place)) std::swap(goals[0], goals[1]);
+      if (plan_free(ArmId::kStacker, goals, "carry the block over the tower", {-kUp_W * def_.hover, kUp_W * def_.hover},
+                    carried, {result_.block}))
+        place_X_WT_ = translated(last_goal_, -kUp_W * def_.hover);
+      break;
+    }
+    case Phase::kPlacing: {
+      plan_line(ArmId::kStacker, place_X_WT_, def_.cartesian_speed, "lower the block into its slot", {result_.block});
+      break;
+    }
+    case Phase::kReleasing:
+      world_.set_suction(ArmId::kStacker, false);
+      break;
+    case Phase::kStackerRetreat: {
+      const Eigen::Isometry3d up = translated(snap.arms[arm_index(ArmId::kStacker)].X_WT, kUp_W * def_.hover);
+      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise from the tower", {result_.block});
+      break;
+    }
+    case Phase::kSettling:
+      plan_home(ArmId::kStacker);
+      break;
+    case Phase::kIdle:
+    case Phase::kDone:
+      break;
+  }
+}
+
+void Turn::after_step() {
+  if (phase_ == Phase::kDone) return;
+  ++steps_;
+  // the referee watches the whole turn
+  if (steps_ % static_cast<uint64_t>(def_.fall_check_every) == 0) {
+    std::map<uint32_t, Eigen::Isometry3d> poses;
+    for (const BlockState& b : world_.blocks()) poses[b.id.index] = b.X_WB;
+    const FallReport fall = rules_.check_fall(poses);
+    if (fall.fallen) {
+      finish(Outcome::kFallen, "the tower fell: " + fall.reason);
+      return;
+    }
+  }
+  const double t = world_.time() - phase_start_;
+  switch (phase_) {
+    case Phase::kPusherApproach:
+      if (motion_done(ArmId::kPusher)) enter(Phase::kPushing);
+      break;
+    case Phase::kPushing: {
+      const double raw = tool_force(ArmId::kPusher);
+      filtered_force_ += (raw - filtered_force_) * std::min(1.0, world_.dt() / kForceTau);
+      const double force = filtered_force_;
+      result_.peak_push_force = std::max(result_.peak_push_force, force);
+      const Eigen::Vector3d tip = world_.snapshot().arms[arm_index(ArmId::kPusher)].X_WT.translation();
+      const double travel = (tip - contact_W_).dot(push_dir_W_);  // > 0 once the stick is in contact
+      result_.push_distance = (world_.block(BlockId{result_.block}).X_WB.translation() - block_start_W_).dot(push_dir_W_);
+      if ((travel < def_.tight_window && force > def_.tight_force) || force > def_.abort_force) {
+        pending_outcome_ = Outcome::kTight;
+        enter(Phase::kPusherRetract);
+      } else if (motion_done(ArmId::kPusher)) {
+        enter(Phase::kPusherRetract);
+      }
+      break;
+    }
+    case Phase::kPusherRetract:
+      // a tight block sends the pusher home; otherwise it waits where it is,
+      // clear of the tower, and the stacker takes over
+      if (motion_done(ArmId::kPusher))
+        enter(pending_outcome_ == Outcome::kTight ? Phase::kPusherHome : Phase::kStackerApproach);
+      break;
+    case Phase::kPusherHome:
+      if (motion_done(ArmId::kPusher)) {
+        if (pending_outcome_ == Outcome::kTight) {
+          finish(Outcome::kTight, "block " + std::to_string(result_.block) + " is tight: it resisted with " +
+                                      std::to_string(std::lround(result_.peak_push_force * 100) / 100.0).substr(0, 4) +
+                                      " N early in the push; choose another");
+        } else {
+          enter(Phase::kStackerApproach);
+        }
+      }
+      break;
+    case Phase::kStackerApproach:
+      if (motion_done(ArmId::kStacker)) enter(Phase::kStackerDescend);
+      break;
+    case Phase::kStackerDescend:
+      if (motion_done(ArmId::kStacker)) enter(Phase::kGripping);
+      break;
+    case Phase::kGripping: {
+      const auto held = world_.held_block(ArmId::kStacker);
+      if (held && held->index == result_.block) {
+        enter(Phase::kPulling);
+      } else if (held) {
+        fail("grip_failed", "the cup gripped block " + std::to_string(held->index) + " instead");
+      } else if (t > def_.grip_timeout) {
+        fail("grip_failed", "the cup did not grip the block");
+      }
+      break;
+    }
+    case Phase::kPulling:
+    case Phase::kLifting:
+    case Phase::kCarrying:
+    case Phase::kPlacing: {
+      if (!world_.held_block(ArmId::kStacker)) {
+        fail("dropped", "the block dropped from the cup while " + std::string(to_string(phase_)));
+        break;
+      }
+      if (motion_done(ArmId::kStacker)) enter(static_cast<Phase>(static_cast<int>(phase_) + 1));
+      break;
+    }
+    case Phase::kReleasing:
+      if (t > kReleaseWait) {
+        rules_.place(result_.block, target_);
+        enter(Phase::kStackerRetreat);
+      }
+      break;
+    case Phase::kStackerRetreat:
+      if (motion_done(ArmId::kStacker)) enter(Phase::kSettling);
+      break;
+    case Phase::kSettling:
+      if (motion_done(ArmId::kStacker) && t > def_.settle_min &&
+          (world_.awake_blocks() == 0 || t > def_.settle_max)) {
+        std::map<uint32_t, Eigen::Isometry3d> poses;
+        for (const BlockState& b : world_.blocks()) poses[b.id.index] = b.X_WB;
+        const FallReport fall = rules_.check_fall(poses);
+        if (fall.fallen)
+          finish(Outcome::kFallen, "the tower fell: " + fall.reason);
+        else
+          finish(Outcome::kStanding, "block " + std::to_string(result_.block) + " is on top, level " +
+                                         std::to_string(target_.level) + "; the tower stands");
+      }
+      break;
+    case Phase::kIdle:
+    case Phase::kDone:
+      break;
+  }
+}
+
+}  // namespace jenga::game

@@ -1,0 +1,170 @@
+// One turn of Jenga, executed physically (issue 6): the pusher plans to a
+// pre-push pose on the block's axis and pushes it out along that axis while
+// watching the stick force; a block that resists early is "tight" and the
+// pusher backs off. The stacker then plans to the protruding end, grips the
+// top face with the suction cup, pulls the block clear, carries it over the
+// tower and places it in the next slot of the top level, crosswise. Then the
+// tower settles and the referee looks. Every motion goes through the joint
+// servos; every failure ends the turn with a typed reason.
+//
+// The turn is a phase machine advanced once per physics step by the sim
+// thread: `before_step` commands the arms, the caller steps the world,
+// `after_step` reads the measurements. Planning happens inside a step and is
+// deterministic (iteration budgets, seeds derived from the game seed).
+#pragma once
+
+#include <optional>
+#include <set>
+#include <string>
+
+#include "engine/physics/world.h"
+#include "game/tower_rules.h"
+#include "game/turn_def.h"
+#include "planners/arm_checker.h"
+#include "planners/arm_spheres.h"
+#include "planners/motion_validator.h"
+#include "planners/trajectory.h"
+
+namespace jenga::game {
+
+enum class Phase {
+  kIdle,
+  kPusherApproach,   // free move to the pre-push pose
+  kPushing,          // the push along the block's axis
+  kPusherRetract,    // back out along the axis
+  kPusherHome,       // free move home
+  kStackerApproach,  // free move above the protruding end
+  kStackerDescend,   // down onto the top face
+  kGripping,         // suction on, waiting for the grip
+  kPulling,          // the block out along its axis
+  kLifting,          // up, clear of the level
+  kCarrying,         // free move above the target slot
+  kPlacing,          // down into the slot
+  kReleasing,        // suction off
+  kStackerRetreat,   // up and free move home
+  kSettling,         // the tower comes to rest
+  kDone,
+};
+const char* to_string(Phase p);
+
+enum class Outcome {
+  kStanding,  // the block is on top and the tower stands: a successful turn
+  kTight,     // the block resisted early: nothing moved, choose again (no penalty)
+  kFallen,    // the tower fell: game over
+  kFailed,    // the robots could not do it (no IK, no path, grip lost): reason says why
+};
+const char* to_string(Outcome o);
+
+struct TurnResult {
+  uint32_t block = 0;
+  LevelSlot from;
+  std::optional<LevelSlot> to;
+  Outcome outcome = Outcome::kFailed;
+  std::string reason;           // in words
+  std::string failure;          // machine-readable: "no_ik", "no_path", "grip_failed", ...
+  double start_time = 0.0;      // s simulated
+  double end_time = 0.0;
+  double peak_push_force = 0.0; // N
+  double push_distance = 0.0;   // m the stick moved the block
+};
+
+// what the UI shows of each arm
+struct ArmActivity {
+  std::string phase = "idle";
+  double force = 0.0;  // N on the tool, for the pusher's gauge
+};
+
+class Turn {
+ public:
+  Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_spheres,
+       const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint32_t block, uint64_t seed);
+
+  // commands the arms for the coming step
+  void before_step();
+  // reads the step's results and advances the phase
+  void after_step();
+
+  bool done() const { return phase_ == Phase::kDone; }
+  Phase phase() const { return phase_; }
+  const TurnResult& result() const { return result_; }
+  ArmActivity activity(ArmId arm) const;
+
+ private:
+  struct Motion {
+    planners::Trajectory trajectory;
+    double t0 = 0.0;
+    bool active = false;
+  };
+
+  void enter(Phase p);
+  void fail(const std::string& failure, const std::string& reason);
+  void finish(Outcome outcome, const std::string& reason);
+  bool motion_done(ArmId arm) const;
+  void start_motion(ArmId arm, planners::Trajectory trajectory);
+
+  // planning helpers; each returns false after calling fail()
+  // a free move to the first of `goals` that plans (kept in last_goal_).
+  // Every closed-form IK solution of every roll is a candidate goal, nearest
+  // the current configuration first; a candidate must also carry the straight
+  // lines that follow the move (`follow_up`: tool displacements in the world,
+  // in order), so the arm never arrives in a configuration from which the
+  // push, descent or pull would cross a singularity.
+  bool plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
+                 const std::vector<Eigen::Vector3d>& follow_up = {},
+                 const std::vector<Capsule>& attached = {}, const std::set<uint32_t>& skip = {});
+  // X_WT turned about its own z by `rolls` equally spaced angles
+  static std::vector<Eigen::Isometry3d> rolled(const Eigen::Isometry3d& X_WT, int rolls);
+  bool lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT,
+                      const std::vector<Eigen::Vector3d>& follow_up, const std::set<uint32_t>& skip) const;
+  bool plan_home(ArmId arm, const std::vector<Capsule>& attached = {});
+  // a straight tool line, checked against every obstacle but the blocks in
+  // `skip` (the block the tool touches on purpose), with `attached` capsules
+  bool plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
+                 const std::set<uint32_t>& skip, const std::vector<Capsule>& attached = {});
+  double tool_force(ArmId arm) const;
+  double pull_distance() const;
+  void start_stacker_approach();
+
+  // a collision model for a straight line: this arm (with `attached`), every
+  // block but `skip`, the other arm where it stands
+  struct LineChecker {
+    LineChecker(const World& world, ArmId arm, const planners::ArmSpheres& other_spheres,
+                const std::set<uint32_t>& skip, const std::vector<Capsule>& attached);
+    planners::ArmSpheres spheres;
+    planners::CollisionWorld scene;
+    planners::ArmChecker checker;
+    planners::SphereMotionValidator motion;
+  };
+  const planners::ArmSpheres& spheres_of(ArmId arm) const;
+
+  World& world_;
+  TowerRules& rules_;
+  const planners::ArmSpheres& pusher_spheres_;
+  const planners::ArmSpheres& stacker_spheres_;
+  TurnDef def_;
+  uint64_t seed_;
+  int plans_ = 0;  // counts plans so each gets its own seed
+  Phase phase_ = Phase::kIdle;
+  double phase_start_ = 0.0;
+  uint64_t steps_ = 0;
+  TurnResult result_;
+  Motion motion_[kNumArms];
+
+  // the push
+  Eigen::Vector3d push_dir_W_ = Eigen::Vector3d::Zero();  // unit, along the block's long axis
+  Eigen::Vector3d contact_W_ = Eigen::Vector3d::Zero();   // the end face centre at the start
+  Eigen::Isometry3d pre_push_X_WT_ = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d block_start_W_ = Eigen::Vector3d::Zero();
+  std::set<uint32_t> push_skip_;  // the block and the levels next to it: the tools work between them
+  double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
+  // the pick and place
+  LevelSlot target_;
+  Eigen::Isometry3d grip_X_WT_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d X_TB_ = Eigen::Isometry3d::Identity();  // held block in the tool frame
+  Eigen::Isometry3d place_X_WT_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_goal_ = Eigen::Isometry3d::Identity();
+  std::optional<Outcome> pending_outcome_;
+  bool stacker_prestarted_ = false;  // the stacker set off during the pusher's retract
+};
+
+}  // namespace jenga::game

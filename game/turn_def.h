@@ -1,0 +1,46 @@
+// The numbers of one physical turn, with documented defaults (Box2D-style).
+// Forces come from the physics probe of DESIGN.md: a loose middle block
+// resists a 20 mm/s push with about 0.6 N, a load-bearing edge block with
+// about 2 N; the tight threshold sits between them.
+#pragma once
+
+#include <cstdint>
+
+namespace jenga::game {
+
+struct TurnDef {
+  // pusher
+  double approach_clearance = 0.015;  // m between the stick tip and the block's end face before the push
+  // m the block is pushed out (the far end protrudes by this); under half its
+  // length, so its centre of mass stays over the level below and it cannot tip
+  double push_depth = 0.035;
+  double push_speed = 0.020;          // m/s, the probe's speed
+  double tight_force = 1.2;           // N: above this early in the push the block is "tight"
+  double tight_window = 0.015;        // m of push travel during which "tight" is judged
+  double abort_force = 4.0;           // N: above this at any time the push stops (tower at risk)
+  // stacker
+  double grip_inset = 0.0155;     // m from the protruding end to the cup centre (cup radius 10.5 mm)
+  double hover = 0.030;           // m above a grip or place pose before descending
+  // m the cup stops short of the top face: the cup grips within 2 mm
+  // (scene.json suction.engage_distance); pressing on the protruding end would
+  // lever the blocks above off their level
+  double standoff = 0.0005;
+  // m beyond the tower's footprint the block is pulled: the carried block is
+  // planned as a capsule whose end caps reach 14.6 mm past its end faces, and
+  // the blocks above may have been dragged out a few mm by the pull
+  double pull_clearance = 0.040;
+  double place_drop = 0.002;      // m above the slot the block is released
+  double cartesian_speed = 0.05;  // m/s for descents, lifts and retreats
+  double pull_speed = 0.015;      // m/s: the block slides out between loaded levels
+  double grip_timeout = 0.5;      // s to wait for the grip
+  // timing of free moves, as fractions of the UR3 limits
+  double velocity_scale = 0.7;
+  double acceleration_scale = 0.7;
+  // after the placement: until every block sleeps, at most this long
+  double settle_max = 2.0;   // s
+  double settle_min = 0.3;   // s
+  int fall_check_every = 25; // steps between fall checks during the turn
+  int plan_iterations = 20000;  // RRT-Connect budget per free move
+};
+
+}  // namespace jenga::game

@@ -1,0 +1,63 @@
+#include "game/turn.h"
+
+#include <gtest/gtest.h>
+
+#include "game/game.h"
+#include "robots/model_io.h"
+
+namespace jenga::game {
+namespace {
+
+// a placed block rests within this of its slot's nominal pose: the cup lets
+// go 2 mm above the slot and the block settles on blocks with tolerances of a
+// few tenths of a mm
+constexpr double kPlaceTol = 0.004;
+// a full turn is about 20 s simulated; a turn still running after this is stuck
+constexpr double kTurnLimit = 60.0;
+
+GameOptions eight_levels() {
+  GameOptions o;
+  o.levels = 8;  // the seed's 24-block tower
+  o.seed = 3;
+  return o;
+}
+
+TEST(Turn, MiddleBlockIsPushedPulledAndPlacedOnTop) {
+  Game game(default_arm_model(), default_scene_def(), eight_levels());
+  const uint32_t block = 3 * 3 + 1;  // level 3, middle
+  ASSERT_FALSE(game.select(block).has_value());
+  EXPECT_TRUE(game.busy());
+  game.run_turn(static_cast<uint64_t>(kTurnLimit / game.world().dt()));
+  ASSERT_FALSE(game.busy()) << "the turn did not finish";
+  const TurnResult& r = game.history().back();
+  ASSERT_EQ(r.outcome, Outcome::kStanding) << r.reason;
+  ASSERT_TRUE(r.to.has_value());
+  EXPECT_EQ(r.to->level, 8);  // a new level on top of the 8
+  EXPECT_GT(r.push_distance, 0.03);
+  EXPECT_EQ(game.rules().slot_of(block)->level, 8);
+  const Eigen::Isometry3d slot = game.rules().slot_pose(*r.to);
+  const Eigen::Vector3d p = game.world().block(BlockId{block}).X_WB.translation();
+  EXPECT_LT((p - slot.translation()).norm(), kPlaceTol) << p.transpose() << " vs " << slot.translation().transpose();
+  EXPECT_EQ(game.score(0), 1);
+  EXPECT_LT(r.end_time - r.start_time, kTurnLimit);
+}
+
+TEST(Turn, SelectionsAreRefusedWhileBusyOrIllegal) {
+  Game game(default_arm_model(), default_scene_def(), eight_levels());
+  const auto above = game.select(7 * 3 + 1);  // the top level
+  ASSERT_TRUE(above.has_value());
+  EXPECT_EQ(above->code, "illegal");
+  const auto unknown = game.select(999);
+  ASSERT_TRUE(unknown.has_value());
+  EXPECT_EQ(unknown->code, "unknown_block");
+  const uint64_t hash = game.world().state_hash();
+  EXPECT_FALSE(game.busy());
+  EXPECT_EQ(game.world().state_hash(), hash);  // refusals change nothing
+  ASSERT_FALSE(game.select(4).has_value());
+  const auto busy = game.select(1);
+  ASSERT_TRUE(busy.has_value());
+  EXPECT_EQ(busy->code, "busy");
+}
+
+}  // namespace
+}  // namespace jenga::game
