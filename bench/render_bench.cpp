@@ -1,8 +1,11 @@
 // Render + JPEG encode of the full default scene (54 blocks, two arms with
-// tools) on llvmpipe, shaded (Blinn-Phong, PCF shadow map, 4x MSAA, wood) and
+// tools) on llvmpipe, shaded with the stream's settings (Blinn-Phong, PCF
+// shadow map, procedural wood, post-process AA) and
 // as the fixed-function anchor, in the same run. Targets (issue 5): median
 // <= 8 ms at 640x480 and <= 16 ms at 1280x720 for the shaded path.
 #include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
 
 #include <cstdio>
 #include <memory>
@@ -21,6 +24,14 @@ RenderScene scene_at(int w, int h) {
   return build_scene(default_scene_input(DefaultSceneOptions{}, cam));
 }
 
+// CPU time of the whole process (llvmpipe's threads included), ms: on a
+// machine shared with other jobs this is steadier than wall time
+double process_cpu_ms() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
+
 Renderer& renderer() {
   static Renderer r;  // one context for the whole run, as the render thread has
   return r;
@@ -30,11 +41,13 @@ void BM_Shaded(benchmark::State& state) {
   const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   JpegEncoder jpeg;
   size_t bytes = 0;
+  const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
     const FrameView f = renderer().render_frame(scene);
     bytes = jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).size();
   }
   state.counters["jpeg_KB"] = static_cast<double>(bytes) / 1024.0;
+  state.counters["cpu_all_threads_ms"] = (process_cpu_ms() - cpu0) / static_cast<double>(state.iterations());
 }
 
 void BM_ShadedRenderOnly(benchmark::State& state) {
@@ -46,11 +59,13 @@ void BM_Baseline(benchmark::State& state) {
   const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   JpegEncoder jpeg;
   size_t bytes = 0;
+  const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
     const FrameView f = renderer().render_baseline_frame(scene);
     bytes = jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).size();
   }
   state.counters["jpeg_KB"] = static_cast<double>(bytes) / 1024.0;
+  state.counters["cpu_all_threads_ms"] = (process_cpu_ms() - cpu0) / static_cast<double>(state.iterations());
 }
 
 void BM_IdPass(benchmark::State& state) {

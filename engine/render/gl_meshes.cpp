@@ -7,8 +7,14 @@ namespace jenga::gl {
 
 namespace {
 
-constexpr int kCylinderSegments = 40;  // smooth silhouettes of the 90 mm links at 720p
-constexpr int kSphereStacks = 16, kSphereSlices = 24;
+// 20 sides: a 45 mm link 25 px wide at 720p deviates from a circle by under
+// 0.4 px; llvmpipe pays per triangle, and the arms are most of the triangles
+constexpr int kCylinderSegments = 20;
+constexpr int kSphereStacks = 10, kSphereSlices = 16;
+// the shadow map is blurred by PCF over texels of a millimetre or more:
+// coarse shapes cast the same soft shadow at a third of the triangles
+constexpr int kShadowCylinderSegments = 8;
+constexpr int kShadowSphereStacks = 5, kShadowSphereSlices = 8;
 
 struct Builder {
   std::vector<float> v;
@@ -42,9 +48,8 @@ Builder unit_box() {
   return b;
 }
 
-Builder unit_cylinder() {
+Builder unit_cylinder(int n) {
   Builder b;
-  const int n = kCylinderSegments;
   for (int k = 0; k <= n; ++k) {  // side
     const float a = 2.0f * static_cast<float>(M_PI) * k / n, c = std::cos(a), s = std::sin(a);
     b.vertex(0.5f * c, 0.5f * s, -0.5f, c, s, 0);
@@ -69,19 +74,19 @@ Builder unit_cylinder() {
   return b;
 }
 
-Builder unit_sphere() {
+Builder unit_sphere(int stacks, int slices) {
   Builder b;
-  for (int st = 0; st <= kSphereStacks; ++st) {
-    const float phi = static_cast<float>(M_PI) * st / kSphereStacks;  // from +z down
-    for (int sl = 0; sl <= kSphereSlices; ++sl) {
-      const float th = 2.0f * static_cast<float>(M_PI) * sl / kSphereSlices;
+  for (int st = 0; st <= stacks; ++st) {
+    const float phi = static_cast<float>(M_PI) * st / stacks;  // from +z down
+    for (int sl = 0; sl <= slices; ++sl) {
+      const float th = 2.0f * static_cast<float>(M_PI) * sl / slices;
       const float x = std::sin(phi) * std::cos(th), y = std::sin(phi) * std::sin(th), z = std::cos(phi);
       b.vertex(0.5f * x, 0.5f * y, 0.5f * z, x, y, z);
     }
   }
-  const unsigned row = kSphereSlices + 1;
-  for (int st = 0; st < kSphereStacks; ++st)
-    for (int sl = 0; sl < kSphereSlices; ++sl) {
+  const unsigned row = slices + 1;
+  for (int st = 0; st < stacks; ++st)
+    for (int sl = 0; sl < slices; ++sl) {
       const unsigned a = st * row + sl;
       b.quad(a, a + row, a + row + 1, a + 1);
     }
@@ -140,7 +145,14 @@ Instance make_instance(const Drawable& d) {
   return in;
 }
 
-std::array<Mesh, 3> make_meshes() { return {upload(unit_box()), upload(unit_cylinder()), upload(unit_sphere())}; }
+std::array<Mesh, 3> make_meshes() {
+  return {upload(unit_box()), upload(unit_cylinder(kCylinderSegments)), upload(unit_sphere(kSphereStacks, kSphereSlices))};
+}
+
+std::array<Mesh, 3> make_shadow_meshes() {
+  return {upload(unit_box()), upload(unit_cylinder(kShadowCylinderSegments)),
+          upload(unit_sphere(kShadowSphereStacks, kShadowSphereSlices))};
+}
 
 void destroy(Mesh& m) {
   glDeleteBuffers(1, &m.vbo);

@@ -34,6 +34,7 @@ struct Mesh {
 
 // builds the three unit meshes in the current context
 std::array<Mesh, 3> make_meshes();  // indexed by ShapeKind
+std::array<Mesh, 3> make_shadow_meshes();  // the same, coarser, for the shadow pass
 void destroy(Mesh& m);
 // uploads the instances and draws them
 void draw_instanced(const Mesh& m, const std::vector<Instance>& instances);

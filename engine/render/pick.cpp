@@ -5,7 +5,7 @@
 
 namespace jenga {
 
-std::optional<RayHit> ray_box(const Ray& ray, const BlockBox& box) {
+std::optional<BoxHit> ray_box(const Ray& ray, const BlockBox& box) {
   // the ray in the box frame, where the box is axis-aligned
   const Eigen::Matrix3d R_BW = box.X_WB.linear().transpose();
   const Eigen::Vector3d o = R_BW * (ray.origin_W - box.X_WB.translation());
@@ -36,7 +36,7 @@ std::optional<RayHit> ray_box(const Ray& ray, const BlockBox& box) {
   if (t_exit < 0.0 || enter_axis < 0) return std::nullopt;
   // a ray starting inside the box hits it at its origin
   const double t = std::max(t_enter, 0.0);
-  RayHit hit;
+  BoxHit hit;
   hit.id = box.id;
   hit.distance = t;
   hit.point_W = ray.origin_W + t * ray.direction_W;
@@ -46,8 +46,8 @@ std::optional<RayHit> ray_box(const Ray& ray, const BlockBox& box) {
   return hit;
 }
 
-std::optional<RayHit> ray_pick(const Ray& ray, const std::vector<BlockBox>& boxes) {
-  std::optional<RayHit> best;
+std::optional<BoxHit> ray_pick(const Ray& ray, const std::vector<BlockBox>& boxes) {
+  std::optional<BoxHit> best;
   for (const BlockBox& b : boxes) {
     const auto hit = ray_box(ray, b);
     if (hit && (!best || hit->distance < best->distance)) best = hit;
@@ -55,7 +55,7 @@ std::optional<RayHit> ray_pick(const Ray& ray, const std::vector<BlockBox>& boxe
   return best;
 }
 
-std::optional<RayHit> pick_block(const Camera& camera, double u, double v, const std::vector<BlockBox>& boxes) {
+std::optional<BoxHit> pick_block(const Camera& camera, double u, double v, const std::vector<BlockBox>& boxes) {
   return ray_pick(camera.pixel_to_ray(u, v), boxes);
 }
 

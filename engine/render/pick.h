@@ -20,7 +20,7 @@ struct BlockBox {
   Eigen::Vector3d size = Eigen::Vector3d::Ones();
 };
 
-struct RayHit {
+struct BoxHit {
   uint32_t id = 0;
   double distance = 0.0;  // m along the ray
   Eigen::Vector3d point_W = Eigen::Vector3d::Zero();
@@ -29,13 +29,13 @@ struct RayHit {
 
 // entry distance of the ray into the box, if it hits in front of its origin
 // (Kay & Kajiya slabs, in the box frame)
-std::optional<RayHit> ray_box(const Ray& ray, const BlockBox& box);
+std::optional<BoxHit> ray_box(const Ray& ray, const BlockBox& box);
 
 // the nearest box hit by the ray, or nothing
-std::optional<RayHit> ray_pick(const Ray& ray, const std::vector<BlockBox>& boxes);
+std::optional<BoxHit> ray_pick(const Ray& ray, const std::vector<BlockBox>& boxes);
 
 // the block under image point (u, v) (pixel centres at +0.5)
-std::optional<RayHit> pick_block(const Camera& camera, double u, double v, const std::vector<BlockBox>& boxes);
+std::optional<BoxHit> pick_block(const Camera& camera, double u, double v, const std::vector<BlockBox>& boxes);
 
 // the boxes of a scene input's blocks
 std::vector<BlockBox> block_boxes(const std::vector<BlockInput>& blocks);

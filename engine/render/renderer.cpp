@@ -1,6 +1,7 @@
 #include "engine/render/renderer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -16,8 +17,11 @@ namespace {
 
 float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
-// world -> light clip space for an orthographic key light that encloses `bounds`
-Mat4f light_viewproj(const DirectionalLight& light, const Eigen::AlignedBox3d& bounds) {
+// world -> light clip space for an orthographic key light: across the light
+// it covers the casters (shadows fall straight behind them along the light),
+// along it everything in `bounds`, so the map's texels go where shadows are
+Mat4f light_viewproj(const DirectionalLight& light, const Eigen::AlignedBox3d& casters, const Eigen::AlignedBox3d& bounds,
+                     int map_size, double* texel_m) {
   const Eigen::Vector3d z = light.towards_light_W.normalized();
   const Eigen::Vector3d helper = std::abs(z.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d x = helper.cross(z).normalized();
@@ -26,9 +30,19 @@ Mat4f light_viewproj(const DirectionalLight& light, const Eigen::AlignedBox3d& b
   R_LW.row(0) = x;
   R_LW.row(1) = y;
   R_LW.row(2) = z;
-  Eigen::AlignedBox3d b_L;
-  for (int k = 0; k < 8; ++k) b_L.extend(R_LW * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
-  const Eigen::Vector3d lo = b_L.min(), hi = b_L.max();
+  Eigen::AlignedBox3d b_L, c_L;
+  for (int k = 0; k < 8; ++k) {
+    b_L.extend(R_LW * bounds.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+    c_L.extend(R_LW * casters.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k)));
+  }
+  // a margin of empty texels: clamped look-ups outside the casters read "lit"
+  constexpr double kMargin = 0.03;  // m
+  Eigen::Vector3d lo = c_L.min(), hi = c_L.max();
+  lo.head<2>().array() -= kMargin;
+  hi.head<2>().array() += kMargin;
+  lo.z() = std::min(b_L.min().z(), c_L.min().z());
+  if (texel_m != nullptr) *texel_m = std::max(hi.x() - lo.x(), hi.y() - lo.y()) / map_size;
+  hi.z() = std::max(b_L.max().z(), c_L.max().z()) + kMargin;
   // GL orthographic: eye looks down -z, so near/far are -hi.z / -lo.z
   Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
   P(0, 0) = 2.0 / (hi.x() - lo.x());
@@ -72,6 +86,7 @@ Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(
   m.background = gl::make_program("background", gl::shaders::kBackgroundVertex, gl::shaders::kBackgroundFragment);
   glGenVertexArrays(1, &m.empty_vao);
   m.meshes = gl::make_meshes();
+  m.shadow_meshes = gl::make_shadow_meshes();
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   m.options.msaa_samples = std::clamp(options.msaa_samples, 0, static_cast<int>(max_samples));
@@ -85,6 +100,7 @@ Renderer::~Renderer() {
   m.make_current();
   m.targets.destroy();
   for (auto& mesh : m.meshes) gl::destroy(mesh);
+  for (auto& mesh : m.shadow_meshes) gl::destroy(mesh);
   glDeleteVertexArrays(1, &m.empty_vao);
   for (auto& [variant, p] : m.lit) glDeleteProgram(p);
   for (GLuint p : {m.depth, m.id, m.background}) glDeleteProgram(p);
@@ -92,6 +108,7 @@ Renderer::~Renderer() {
 }
 
 const RenderOptions& Renderer::options() const { return impl_->options; }
+const RenderTimings& Renderer::last_timings() const { return impl_->timings; }
 
 std::string Renderer::gl_renderer() const {
   impl_->make_current();
@@ -106,8 +123,9 @@ GLuint Renderer::Impl::lit_program(int variant) {
                              "\n#define UNLIT " + std::to_string((variant & kVariantUnlit) ? 1 : 0) +
                              "\n#define NUM_LIGHTS " + std::to_string(variant >> kVariantLightShift) +
                              "\n#define PCF_TAPS " + std::to_string(options.pcf_taps) + "\n";
+  const std::string vertex = prefix + gl::shaders::kLitVertex;
   const std::string fragment = prefix + gl::shaders::kLitFragment;
-  const GLuint p = gl::make_program(("lit/" + std::to_string(variant)).c_str(), gl::shaders::kLitVertex, fragment.c_str());
+  const GLuint p = gl::make_program(("lit/" + std::to_string(variant)).c_str(), vertex.c_str(), fragment.c_str());
   lit.emplace(variant, p);
   return p;
 }
@@ -117,6 +135,7 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
     for (auto& v : lists) v.clear();
   translucent.clear();
   for (auto& v : casters) v.clear();
+  caster_bounds.setEmpty();
   const int num_lights = std::min<int>(static_cast<int>(scene.lights.size()), gl::shaders::kMaxLights);
   const bool shadows = options.shadows && num_lights > 0 && scene.lights[0].casts_shadow;
   std::map<int, std::array<std::vector<std::pair<double, gl::Instance>>, 3>> back_to_front;
@@ -130,7 +149,12 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
       back_to_front[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()), inst);
     else
       opaque[variant][k].push_back(inst);
-    if (d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f) casters[k].push_back(inst);
+    if (d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f) {
+      casters[k].push_back(inst);
+      const double r = 0.5 * d.size.norm();  // bounding sphere
+      caster_bounds.extend(d.X_WS.translation() - Eigen::Vector3d::Constant(r));
+      caster_bounds.extend(d.X_WS.translation() + Eigen::Vector3d::Constant(r));
+    }
   };
   for (const Drawable& d : scene.drawables) add(d);
   // a polyline is a chain of unlit tubes with round joints
@@ -178,7 +202,7 @@ void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
   glDisable(GL_CULL_FACE);
   glUseProgram(depth);
   set_mat4(depth, "u_viewproj", light_vp);
-  for (int k = 0; k < 3; ++k) gl::draw_instanced(meshes[k], casters[k]);
+  for (int k = 0; k < 3; ++k) gl::draw_instanced(shadow_meshes[k], casters[k]);
 }
 
 void Renderer::Impl::set_lit_uniforms(GLuint prog, const RenderScene& scene, const Mat4f& light_vp) {
@@ -203,6 +227,7 @@ void Renderer::Impl::set_lit_uniforms(GLuint prog, const RenderScene& scene, con
   }
   glUniform3fv(glGetUniformLocation(prog, "u_ambient_sky"), 1, scene.ambient_sky.data());
   glUniform3fv(glGetUniformLocation(prog, "u_ambient_ground"), 1, scene.ambient_ground.data());
+  glUniform1f(glGetUniformLocation(prog, "u_normal_offset"), 1.5f * shadow_texel_m);
   glUniform1f(glGetUniformLocation(prog, "u_shadow_radius"),
               options.shadow_softness / static_cast<float>(options.shadow_map_size));
   const Eigen::Vector3f hl(srgb_to_linear(1.0f), srgb_to_linear(0.78f), srgb_to_linear(0.25f));
@@ -266,13 +291,18 @@ void Renderer::Impl::read_back(GLuint fbo, int w, int h) {
 FrameView Renderer::render_frame(const RenderScene& scene) {
   Impl& m = *impl_;
   scene.camera.validate();
+  const auto t_start = std::chrono::steady_clock::now();
   m.make_current();
   const int w = scene.camera.width, h = scene.camera.height;
   m.targets.ensure_size(w, h, m.options.msaa_samples);
   m.sort_instances(scene);
   Mat4f light_vp = Mat4f::Identity();
-  if (!scene.lights.empty()) light_vp = light_viewproj(scene.lights[0], scene.shadow_bounds_W);
-  if (m.options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow) m.shadow_pass(scene, light_vp);
+  if (m.caster_bounds.isEmpty()) m.caster_bounds.extend(scene.shadow_bounds_W.center());  // nothing casts: an empty map
+  if (!scene.lights.empty())
+    light_vp = light_viewproj(scene.lights[0], m.caster_bounds, scene.shadow_bounds_W, m.options.shadow_map_size,
+                              &m.shadow_texel_m);
+  if (m.options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow)
+    m.shadow_pass(scene, light_vp);
   m.shaded_pass(scene, light_vp);
   // resolve the samples into the single-sample target and read it
   if (m.targets.color_fbo != m.targets.resolve_fbo) {
@@ -280,9 +310,15 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.targets.resolve_fbo);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
+  const auto t_submit = std::chrono::steady_clock::now();
   m.read_back(m.targets.resolve_fbo, w, h);
   gl::check("render_frame");
+  const auto t_read = std::chrono::steady_clock::now();
   if (m.options.post_aa) post_aa(m.pixels.data(), w, h, m.aa_scratch);
+  const auto t_end = std::chrono::steady_clock::now();
+  m.timings.submit_ms = std::chrono::duration<double, std::milli>(t_submit - t_start).count();
+  m.timings.execute_ms = std::chrono::duration<double, std::milli>(t_read - t_submit).count();
+  m.timings.post_aa_ms = std::chrono::duration<double, std::milli>(t_end - t_read).count();
   return {w, h, m.pixels.data()};
 }
 

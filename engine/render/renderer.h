@@ -26,7 +26,9 @@ struct RenderOptions {
   bool post_aa = true;          // CPU FXAA-style pass on the read-back (post_aa.h)
   bool shadows = true;
   int pcf_taps = 2;             // 1, 2 or 4 bilinear shadow-map taps a pixel
-  int shadow_map_size = 1024;   // texels a side over the table (about 1.3 mm a texel)
+  // texels a side over the shadow casters (arms, tower: about 1.6 mm a texel);
+  // llvmpipe's depth pass costs in proportion to the texels the casters cover
+  int shadow_map_size = 512;
   float shadow_softness = 1.5f; // PCF kernel radius in texels: the penumbra width
 
   static RenderOptions still() {
@@ -56,6 +58,13 @@ struct IdImage {
   uint32_t at(int x, int y) const { return ids[static_cast<size_t>(y) * width + x]; }
 };
 
+// where the last render_frame spent its wall time (ms)
+struct RenderTimings {
+  double submit_ms = 0;   // building instance lists and issuing GL calls
+  double execute_ms = 0;  // llvmpipe rasterising, waited for by the read-back
+  double post_aa_ms = 0;  // the CPU anti-aliasing pass
+};
+
 class Renderer {
  public:
   // creates the OSMesa context and the GL objects; throws std::runtime_error
@@ -73,6 +82,7 @@ class Renderer {
   Image render_baseline(const RenderScene& scene);
 
   const RenderOptions& options() const;
+  const RenderTimings& last_timings() const;
   std::string gl_renderer() const;  // e.g. "llvmpipe (LLVM 15.0.6, 256 bits)"
 
   struct Impl;

@@ -30,14 +30,17 @@ struct Renderer::Impl {
   GLuint depth = 0, id = 0, background = 0, empty_vao = 0;
   // the lit program per variant (see lit_variant), compiled on first use
   std::map<int, GLuint> lit;
-  std::array<gl::Mesh, 3> meshes;
+  std::array<gl::Mesh, 3> meshes, shadow_meshes;
   gl::RenderTargets targets;
   std::vector<uint8_t> pixels;
   std::vector<uint8_t> aa_scratch;
+  RenderTimings timings;
   // the instance lists of one frame, kept to reuse their memory
   // by variant, then by shape kind
   std::map<int, std::array<std::vector<gl::Instance>, 3>> opaque, translucent;
   std::array<std::vector<gl::Instance>, 3> casters;
+  Eigen::AlignedBox3d caster_bounds;  // world box around every shadow caster
+  double shadow_texel_m = 0.002;      // world size of a shadow-map texel
 
   void make_current() {
     if (!OSMesaMakeCurrent(ctx, dummy.data(), GL_UNSIGNED_BYTE, 4, 4))

@@ -142,6 +142,7 @@ RenderScene build_scene(const SceneInput& in) {
                                             sy * (0.5 * in.table_size.y() - kLegInset),
                                             in.table_top_z - in.table_size.z() - 0.5 * kLegLength);
           out.push_back(box(L, Eigen::Vector3d(kLegSide, kLegSide, kLegLength), plain(palette::kTableLeg, 0.2f, 16.0f)));
+          out.back().casts_shadow = false;  // under the top: nothing to shadow
         }
     }
   }

@@ -15,10 +15,17 @@ namespace jenga::gl::shaders {
   "layout(location = 8) in vec4 i_mat;\n"           \
   "layout(location = 9) in vec4 i_id;\n"
 
-const char* const kLitVertex = "#version 330 core\n" JENGA_INSTANCE_ATTRIBUTES R"(
+// compiled with the same prefix as the fragment shader (after #version)
+const char* const kLitVertex = JENGA_INSTANCE_ATTRIBUTES R"(
 uniform mat4 u_viewproj;
 uniform mat4 u_shadow_matrix;  // world -> shadow map texture coordinates and depth
+uniform float u_normal_offset; // m: look the shadow up this far out along the normal
+uniform vec3 u_light_dir[4];   // towards the light, unit
+uniform vec3 u_light_color[4]; // linear, times intensity
+uniform vec3 u_ambient_sky;
+uniform vec3 u_ambient_ground;
 out vec3 v_pos_W;
+out vec3 v_fill;  // light from the sky and the lights after the key: per vertex, exact on flat faces
 out vec3 v_nrm_W;
 out vec3 v_local;
 out vec3 v_shadow;
@@ -33,9 +40,14 @@ void main() {
   v_pos_W = p_W.xyz;
   // inverse-transpose of rotation * scale is rotation * scale^-1
   v_nrm_W = mat3(M) * (a_nrm / i_scale.xyz);
+  vec3 n = normalize(v_nrm_W);
+  v_fill = mix(u_ambient_ground, u_ambient_sky, 0.5 + 0.5 * n.z);
+  for (int k = 1; k < NUM_LIGHTS; ++k) v_fill += u_light_color[k] * max(dot(n, u_light_dir[k]), 0.0);
   v_local = local;
   v_size = i_scale.xyz;
-  v_shadow = (u_shadow_matrix * p_W).xyz;
+  // normal-offset shadows: looking the map up a texel or two off the surface
+  // keeps acne away without a depth bias that would detach contact shadows
+  v_shadow = (u_shadow_matrix * vec4(p_W.xyz + u_normal_offset * normalize(mat3(M) * (a_nrm / i_scale.xyz)), 1.0)).xyz;
   v_color = i_color;
   v_mat = i_mat;
   v_highlight = i_scale.w;
@@ -48,6 +60,7 @@ void main() {
 // SIMD lanes, never pays for noise or shadow taps a shape does not use
 const char* const kLitFragment = R"(
 in vec3 v_pos_W;
+in vec3 v_fill;
 in vec3 v_nrm_W;
 in vec3 v_local;
 in vec3 v_shadow;
@@ -58,8 +71,6 @@ flat in float v_highlight;
 uniform vec3 u_eye_W;
 uniform vec3 u_light_dir[4];   // towards the light, unit
 uniform vec3 u_light_color[4]; // linear, times intensity
-uniform vec3 u_ambient_sky;
-uniform vec3 u_ambient_ground;
 uniform sampler2DShadow u_shadow_map;
 uniform float u_shadow_radius;  // PCF kernel radius in shadow-map texture units
 uniform vec3 u_highlight;       // linear colour of the highlight tint
@@ -68,7 +79,6 @@ out vec4 frag;
 // filmic tone curve (Narkowicz's ACES fit), then display gamma 2.0: sqrt
 // costs a fraction of pow on llvmpipe and differs from sRGB by a few levels
 vec3 tone_map(vec3 x) {
-  x *= 0.85;
   x = clamp((x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
   return sqrt(x);
 }
@@ -136,7 +146,7 @@ const vec2 kTaps[1] = vec2[](vec2(0.0, 0.0));
 float shadow_factor(vec3 n, vec3 l) {
   // slope-scaled bias against acne on surfaces grazing the light
   float cos_t = clamp(dot(n, l), 0.05, 1.0);
-  float bias = 0.0006 + 0.0015 * sqrt(1.0 - cos_t * cos_t) / cos_t;
+  float bias = 0.0002 + 0.0004 * sqrt(1.0 - cos_t * cos_t) / cos_t;
   vec3 sc = v_shadow;
   float sum = 0.0;
   for (int k = 0; k < PCF_TAPS; ++k)
@@ -163,22 +173,19 @@ void main() {
           : (a.y > a.z ? min(to_edge.x, to_edge.z) : min(to_edge.x, to_edge.y));
   albedo *= mix(0.55, 1.0, smoothstep(0.0, 0.0011, e));
 #endif
-  // hemisphere ambient, then the lights (energy-normalised Blinn-Phong lobe, kept modest)
-  vec3 color = albedo * mix(u_ambient_ground, u_ambient_sky, 0.5 + 0.5 * n.z);
-  float spec_norm = v_mat.x * (v_mat.y + 8.0) / 64.0;
-  // the key light: diffuse, a Blinn-Phong highlight and the shadow
+  // sky, fill and rim came per vertex; the key light per pixel: diffuse, a
+  // Blinn-Phong highlight (energy-normalised, kept modest) and the shadow
+  vec3 color = albedo * v_fill;
   {
     vec3 l = u_light_dir[0];
     float ndl = max(dot(n, l), 0.0);
-    float spec = spec_norm * pow(max(dot(n, normalize(l + v)), 0.0), v_mat.y);
+    float spec = v_mat.x * (v_mat.y + 8.0) / 64.0 * pow(max(dot(n, normalize(l + v)), 0.0), v_mat.y);
     float vis = 1.0;
 #if SHADOWS
     vis = shadow_factor(n, l);
 #endif
     color += vis * u_light_color[0] * ((albedo + spec) * ndl);
   }
-  // fill and rim: diffuse only, they would add little but pow calls
-  for (int k = 1; k < NUM_LIGHTS; ++k) color += u_light_color[k] * (albedo * max(dot(n, u_light_dir[k]), 0.0));
   color = mix(color, mix(color, u_highlight * 1.4, 0.35) + 0.25 * u_highlight, v_highlight);
   frag = vec4(tone_map(color), v_color.a);
 #endif
