@@ -85,18 +85,51 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
     }
   }
 
-  // self-collision between the non-adjacent pairs (arm_spheres.h)
+  // self-collision between the non-adjacent pairs (arm_spheres.h), on the
+  // capsules themselves, each grown by the inflation
+  struct Seg {
+    Eigen::Vector3d a, b;
+    double r;
+  };
+  constexpr int kMaxCaps = 64;
+  Seg segs[kMaxCaps];
+  std::array<bool, kNumBodies> caps_ready{};
+  const bool caps_fit = arm_.capsules.size() <= kMaxCaps;
+  auto capsules = [&](int b) {
+    if (caps_ready[b]) return;
+    const Body& body = arm_.bodies[b];
+    const Eigen::Matrix3d& R = f.R[body.joints];
+    const Eigen::Vector3d& p = f.p[body.joints];
+    for (int c = body.cap_first; c < body.cap_first + body.cap_count; ++c) {
+      const Capsule& cap = arm_.capsules[c];
+      segs[c] = {R * cap.a + p, R * cap.b + p, cap.radius + infl};
+    }
+    caps_ready[b] = true;
+  };
   for (const auto& [a, b] : arm_.self_pairs) {
     const double s = bound[a].r + bound[b].r;
     if ((bound[a].c - bound[b].c).squaredNorm() >= s * s) continue;
-    transform(a);
-    transform(b);
     const Body& A = arm_.bodies[a];
     const Body& B = arm_.bodies[b];
-    for (int i = A.first; i < A.first + A.count; ++i) {
-      // the sphere against the other body's bound before its spheres
-      const double u = w[i].r + bound[b].r;
-      if ((w[i].c - bound[b].c).squaredNorm() >= u * u) continue;
+    if (caps_fit) {
+      capsules(a);
+      capsules(b);
+      for (int i = A.cap_first; i < A.cap_first + A.cap_count; ++i)
+        for (int j = B.cap_first; j < B.cap_first + B.cap_count; ++j) {
+          const double t = segs[i].r + segs[j].r;
+          if (segment_distance2(segs[i].a, segs[i].b, segs[j].a, segs[j].b) < t * t) {
+            rep.kind = CollisionReport::Kind::kSelf;
+            rep.body = a;
+            rep.other = b;
+            return rep;
+          }
+        }
+      continue;
+    }
+    // more capsules than the stack holds: the spheres, which cover them
+    transform(a);
+    transform(b);
+    for (int i = A.first; i < A.first + A.count; ++i)
       for (int j = B.first; j < B.first + B.count; ++j) {
         const double t = w[i].r + w[j].r;
         if ((w[i].c - w[j].c).squaredNorm() < t * t) {
@@ -106,7 +139,6 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
           return rep;
         }
       }
-    }
   }
   return rep;
 }

@@ -87,10 +87,13 @@ ArmSpheres build_arm_spheres(const ArmModel& model, const std::string& tool_name
       capsules.insert(capsules.end(), attached.begin(), attached.end());
       M = model.M_flange;
     }
+    body.cap_first = static_cast<int>(arm.capsules.size());
     for (const Capsule& cap : capsules) {
       for (const Ball& ball : cover_capsule(cap, options)) add_unique(arm.balls, body.first, {M * ball.c, ball.r});
+      arm.capsules.push_back({M * cap.a, M * cap.b, cap.radius});
     }
     body.count = static_cast<int>(arm.balls.size()) - body.first;
+    body.cap_count = static_cast<int>(arm.capsules.size()) - body.cap_first;
     body.bound = enclosing(arm.balls, body.first, body.count);
   }
 
@@ -108,20 +111,20 @@ ArmSpheres build_arm_spheres(const ArmModel& model, const std::string& tool_name
     arm.lever[i] = lever;
   }
 
-  // self-collision pairs: non-adjacent bodies that do not already touch at the
-  // home configuration (there they are neighbours by construction, like the
-  // wrist links around joint 5; MoveIt's setup assistant drops such
-  // "default collision" pairs the same way)
+  // self-collision pairs: non-adjacent bodies whose capsules do not already
+  // touch at the home configuration (there they are neighbours by
+  // construction, like the wrist links around joint 5; MoveIt's setup
+  // assistant drops such "default collision" pairs the same way)
   for (int a = 0; a < kNumBodies; ++a) {
     for (int b = a + 2; b < kNumBodies; ++b) {
       bool touch = false;
       const Body& A = arm.bodies[a];
       const Body& B = arm.bodies[b];
-      for (int i = 0; i < A.count && !touch; ++i)
-        for (int j = 0; j < B.count && !touch; ++j) {
-          const Ball& x = arm.balls[A.first + i];
-          const Ball& y = arm.balls[B.first + j];
-          touch = (x.c - y.c).squaredNorm() < (x.r + y.r) * (x.r + y.r);
+      for (int i = 0; i < A.cap_count && !touch; ++i)
+        for (int j = 0; j < B.cap_count && !touch; ++j) {
+          const Capsule& x = arm.capsules[A.cap_first + i];
+          const Capsule& y = arm.capsules[B.cap_first + j];
+          touch = segment_distance2(x.a, x.b, y.a, y.b) < (x.radius + y.radius) * (x.radius + y.radius);
         }
       if (!touch) arm.self_pairs.push_back({a, b});
     }
@@ -167,6 +170,36 @@ std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_
       out[body.first + s] = {f.apply(body.joints, b.c), b.r};
     }
   return out;
+}
+
+double segment_distance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                         const Eigen::Vector3d& q2) {
+  // segments shorter than this are points (their direction is undefined)
+  constexpr double kPoint = 1e-18;  // m^2
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0.0, t = 0.0;
+  if (a <= kPoint && e <= kPoint) return r.squaredNorm();
+  if (a <= kPoint) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kPoint) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p1 + d1 * s) - (p2 + d2 * t)).squaredNorm();
 }
 
 double travel_bound(const ArmSpheres& arm, const JointVector& dq) {

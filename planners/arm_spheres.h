@@ -38,6 +38,8 @@ std::vector<Ball> cover_capsule(const Capsule& capsule, const SphereOptions& opt
 struct Body {
   int first = 0;       // index of its first sphere in ArmSpheres::balls
   int count = 0;       // number of spheres
+  int cap_first = 0;   // index of its first capsule in ArmSpheres::capsules
+  int cap_count = 0;
   int joints = 0;      // number of joints that move it (0 for the base, 6 for wrist 3 and tool)
   Ball bound;          // a sphere enclosing all of the body's spheres, home base frame
 };
@@ -47,12 +49,17 @@ struct ArmSpheres {
   const ArmModel* model = nullptr;
   std::array<Body, kNumBodies> bodies;
   std::vector<Ball> balls;  // at q = 0, in the base frame
+  // the capsules themselves, at q = 0 in the base frame: self-collision is
+  // tested on them exactly (segment-segment distance), since neighbouring
+  // links sit millimetres apart where the spheres' excess would touch
+  std::vector<Capsule> capsules;
   // lever[i]: an upper bound, over every configuration, on the distance of any
   // sphere centre moved by joint i from joint i's axis. Built from the chain of
   // joint points p_i -> p_{i+1} -> ... -> centre, whose legs are each fixed in
   // one rigid link, so the triangle inequality gives a configuration-free bound.
   std::array<double, kNumJoints> lever{};
-  // non-adjacent body pairs that are checked for self-collision
+  // non-adjacent body pairs that are checked for self-collision: those whose
+  // capsules do not touch at q = 0
   std::vector<std::array<int, 2>> self_pairs;
 };
 
@@ -71,6 +78,11 @@ struct BodyFrames {
   Eigen::Vector3d apply(int k, const Eigen::Vector3d& x) const { return R[k] * x + p[k]; }
 };
 BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, const JointVector& q);
+
+// squared distance between the segments p1-q1 and p2-q2 (Ericson, Real-Time
+// Collision Detection 5.1.9)
+double segment_distance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
+                         const Eigen::Vector3d& q2);
 
 // the world spheres of one arm at q
 std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB,

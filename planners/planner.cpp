@@ -106,8 +106,10 @@ PlanResult plan(const PlanRequest& req) {
   // the goal in joints: given, or the best IK solution of the pose
   PlanResult result;
   JointVector goal;
+  std::vector<JointVector> goals;  // a pose goal: every free IK solution, nearest the start first
   if (const auto* g = std::get_if<JointGoal>(&req.goal)) {
     goal = to_joints(g->q);
+    goals = {goal};
     if (const CollisionReport c = checker.first_collision(goal); c.collision()) {
       PlanResult r = failure(PlanStatus::kGoalInCollision, "goal in collision: " + describe(c, model, world));
       r.collision = c;
@@ -121,8 +123,8 @@ PlanResult plan(const PlanRequest& req) {
     if (sol.solutions.empty())
       return failure(PlanStatus::kGoalUnreachable,
                      "goal pose unreachable: " + std::to_string(sol.distance_outside) + " m outside the workspace");
-    // unwrap each toward the start, keep the collision-free ones, take the nearest
-    double best = 1e300;
+    // unwrap each toward the start and keep the collision-free ones, nearest first
+    std::vector<std::pair<double, JointVector>> free;
     CollisionReport first_report;
     bool any_in_limits = false;
     for (const IkSolution& s : sol.solutions) {
@@ -134,21 +136,20 @@ PlanResult plan(const PlanRequest& req) {
         if (!first_report.collision()) first_report = c;
         continue;
       }
-      ++result.stats.ik_free_solutions;
-      const double d = (q - start).norm();
-      if (d < best) {
-        best = d;
-        goal = q;
-      }
+      free.push_back({(q - start).norm(), q});
     }
+    result.stats.ik_free_solutions = static_cast<int>(free.size());
     if (!any_in_limits) return failure(PlanStatus::kGoalUnreachable, "every IK solution of the goal pose is outside the joint limits");
-    if (result.stats.ik_free_solutions == 0) {
+    if (free.empty()) {
       PlanResult r = failure(PlanStatus::kGoalInCollision,
                              "every IK solution of the goal pose is in collision, e.g. " + describe(first_report, model, world));
       r.collision = first_report;
       r.stats.ik_solutions = result.stats.ik_solutions;
       return r;
     }
+    std::stable_sort(free.begin(), free.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (const auto& f : free) goals.push_back(f.second);
+    goal = goals.front();
   }
   result.goal_q = goal;
 
@@ -158,11 +159,17 @@ PlanResult plan(const PlanRequest& req) {
   ro.goal_bias = o.goal_bias;
   // the sampling box, widened to hold both ends and clipped to the limits
   for (int i = 0; i < kNumJoints; ++i) {
-    ro.lower[i] = std::max(model.limits[i].lower, std::min({o.sample_lower[i], start[i], goal[i]}));
-    ro.upper[i] = std::min(model.limits[i].upper, std::max({o.sample_upper[i], start[i], goal[i]}));
+    ro.lower[i] = std::max(model.limits[i].lower, std::min(o.sample_lower[i], start[i]));
+    ro.upper[i] = std::min(model.limits[i].upper, std::max(o.sample_upper[i], start[i]));
+    for (const JointVector& g : goals) {
+      ro.lower[i] = std::max(model.limits[i].lower, std::min(ro.lower[i], g[i]));
+      ro.upper[i] = std::min(model.limits[i].upper, std::max(ro.upper[i], g[i]));
+    }
   }
   std::mt19937_64 rng(o.seed);
-  const RrtResult rrt = rrt_connect(start, goal, checker, motion, ro, rng);
+  const RrtResult rrt = rrt_connect(start, goals, checker, motion, ro, rng);
+  if (rrt.goal_index >= 0) goal = goals[rrt.goal_index];
+  result.goal_q = goal;
   result.stats.rrt = rrt.stats;
   if (rrt.status != RrtStatus::kSolved) {
     result.status = PlanStatus::kNoPath;

@@ -17,6 +17,11 @@ struct Tree {
     parent.push_back(from);
     return static_cast<int>(parent.size()) - 1;
   }
+  // the root of a node
+  int root(int node) const {
+    while (parent[node] >= 0) node = parent[node];
+    return node;
+  }
   // root ... node
   std::vector<JointVector> branch(int node) const {
     std::vector<JointVector> out;
@@ -55,6 +60,11 @@ const char* to_string(RrtStatus s) {
 
 RrtResult rrt_connect(const JointVector& start, const JointVector& goal, const ValidityChecker& checker,
                       const MotionValidator& motion, const RrtOptions& options, std::mt19937_64& rng) {
+  return rrt_connect(start, std::vector<JointVector>{goal}, checker, motion, options, rng);
+}
+
+RrtResult rrt_connect(const JointVector& start, const std::vector<JointVector>& goals, const ValidityChecker& checker,
+                      const MotionValidator& motion, const RrtOptions& options, std::mt19937_64& rng) {
   const auto t0 = std::chrono::steady_clock::now();
   const uint64_t checks0 = checker.checks();
   const uint64_t motions0 = motion.motions();
@@ -70,13 +80,25 @@ RrtResult rrt_connect(const JointVector& start, const JointVector& goal, const V
     return result;
   };
   if (!checker.is_valid(start)) return finish(RrtStatus::kStartInvalid);
-  if (!checker.is_valid(goal)) return finish(RrtStatus::kGoalInvalid);
-  trees[0].add(start, -1);
-  trees[1].add(goal, -1);
-  if (options.try_direct && motion.check_motion(start, goal)) {
-    result.path = {start, goal};
-    return finish(RrtStatus::kSolved);
+  std::vector<int> goal_of_node;  // goal tree node -> index into goals, for roots
+  for (size_t g = 0; g < goals.size(); ++g) {
+    if (!checker.is_valid(goals[g])) continue;
+    trees[1].add(goals[g], -1);
+    goal_of_node.push_back(static_cast<int>(g));
   }
+  if (goal_of_node.empty()) return finish(RrtStatus::kGoalInvalid);
+  const int goal_roots = static_cast<int>(goal_of_node.size());
+  trees[0].add(start, -1);
+  if (options.try_direct) {
+    for (int r = 0; r < goal_roots; ++r) {
+      if (motion.check_motion(start, trees[1].nn.point(r))) {
+        result.path = {start, trees[1].nn.point(r)};
+        result.goal_index = goal_of_node[r];
+        return finish(RrtStatus::kSolved);
+      }
+    }
+  }
+  std::uniform_int_distribution<int> pick_root(0, goal_roots - 1);
 
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const JointVector span = options.upper - options.lower;
@@ -87,7 +109,8 @@ RrtResult rrt_connect(const JointVector& start, const JointVector& goal, const V
     Tree& tb = trees[1 - a];
     JointVector q;
     if (unit(rng) < options.goal_bias) {
-      q = tb.nn.point(0);
+      // the other tree's root (one of the goals when that is the goal tree)
+      q = tb.nn.point(a == 0 ? pick_root(rng) : 0);
     } else {
       for (int i = 0; i < kNumJoints; ++i) q[i] = options.lower[i] + span[i] * unit(rng);
     }
@@ -107,6 +130,7 @@ RrtResult rrt_connect(const JointVector& start, const JointVector& goal, const V
         std::vector<JointVector> pa = ta.branch(added);
         std::vector<JointVector> pb = tb.branch(b_added);
         if (a == 1) std::swap(pa, pb);  // pa from the start tree, pb from the goal tree
+        result.goal_index = goal_of_node[(a == 0 ? tb : ta).root(a == 0 ? b_added : added)];
         result.path = pa;
         for (auto it2 = pb.rbegin() + 1; it2 != pb.rend(); ++it2) result.path.push_back(*it2);
         return finish(RrtStatus::kSolved);

@@ -45,10 +45,18 @@ const char* to_string(RrtStatus s);
 struct RrtResult {
   RrtStatus status = RrtStatus::kNoPath;
   std::vector<JointVector> path;  // start ... goal, each segment valid for the motion validator
+  int goal_index = -1;            // which of the goals the path reaches
   RrtStats stats;
 };
 
 RrtResult rrt_connect(const JointVector& start, const JointVector& goal, const ValidityChecker& checker,
+                      const MotionValidator& motion, const RrtOptions& options, std::mt19937_64& rng);
+
+// a goal set (e.g. every collision-free IK solution of a tool pose): the
+// backward tree starts with one root per goal, so the plan reaches whichever
+// solution is connected, not merely the nearest. The direct segments are
+// tried in the given order. Goals must be valid (checked: kGoalInvalid if none is).
+RrtResult rrt_connect(const JointVector& start, const std::vector<JointVector>& goals, const ValidityChecker& checker,
                       const MotionValidator& motion, const RrtOptions& options, std::mt19937_64& rng);
 
 }  // namespace jenga::planners

@@ -80,7 +80,7 @@ TEST(ArmSpheres, CoverEveryLinkAndToolCapsule) {
 TEST(ArmSpheres, AttachedCapsulesJoinTheTool) {
   const ArmModel& model = default_arm_model();
   const ArmSpheres plain = build_arm_spheres(model, "suction");
-  const ArmSpheres carrying = build_arm_spheres(model, "suction", {{{-0.03, 0, 0.08}, {0.03, 0, 0.08}, 0.012}});
+  const ArmSpheres carrying = build_arm_spheres(model, "suction", {{{-0.03, 0, 0.25}, {0.03, 0, 0.25}, 0.012}});
   EXPECT_GT(carrying.bodies[kToolBody].count, plain.bodies[kToolBody].count);
   EXPECT_GT(carrying.lever[0], plain.lever[0]);
 }

@@ -89,6 +89,21 @@ TEST(RrtConnect, EnclosedGoalGivesNoPath) {
   EXPECT_STREQ(to_string(r.status), "no path within the iteration budget");
 }
 
+// a goal set whose nearest member is enclosed: the plan reaches another one
+TEST(RrtConnect, GoalSetReachesTheConnectedGoal) {
+  const JointVector enclosed = JointVector::Constant(0.5);
+  ShellChecker c(enclosed);
+  StepMotion m(c);
+  std::mt19937_64 rng(4);
+  RrtOptions o;
+  o.max_iterations = 2000;
+  const JointVector far = JointVector::Constant(-2.0);
+  const RrtResult r = rrt_connect(JointVector::Constant(-0.5), std::vector<JointVector>{enclosed, far}, c, m, o, rng);
+  ASSERT_EQ(r.status, RrtStatus::kSolved);
+  EXPECT_EQ(r.goal_index, 1);
+  EXPECT_EQ(r.path.back(), far);
+}
+
 TEST(RrtConnect, InvalidEndpointsAreReported) {
   const JointVector centre = JointVector::Zero();
   ShellChecker c(centre);
