@@ -1,0 +1,87 @@
+// jenga serve: the browser game on http://127.0.0.1:8080.
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "app/command.h"
+#include "robots/model_io.h"
+#include "web/server.h"
+
+namespace jenga::app {
+
+namespace {
+
+struct ServeArgs {
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  int levels = 18;
+  uint64_t seed = 1;
+  std::string mode = "one-player";
+  std::string sessions = "sessions";
+  std::string ui;
+  int width = 960, height = 540;
+};
+
+web::Server* g_server = nullptr;
+void on_signal(int) {
+  if (g_server) g_server->stop();
+}
+
+std::function<int()> setup_serve(CLI::App& cmd) {
+  auto a = std::make_shared<ServeArgs>();
+  cmd.add_option("--host", a->host, "address to bind")->capture_default_str();
+  cmd.add_option("--port", a->port, "port to listen on")->capture_default_str()->check(CLI::Range(1, 65535));
+  cmd.add_option("--levels", a->levels, "tower levels of the first game")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd.add_option("--seed", a->seed, "seed of the first game")->capture_default_str();
+  cmd.add_option("--mode", a->mode, "one-player, two-player or autoplay")
+      ->check(CLI::IsMember({"one-player", "two-player", "autoplay"}))
+      ->capture_default_str();
+  cmd.add_option("--sessions", a->sessions, "folder for the session recordings")->capture_default_str();
+  cmd.add_option("--ui", a->ui, "folder of the browser UI (default: the source tree's web/ui)");
+  cmd.add_option("--stream-size", [a](const std::vector<std::string>& v) {
+    const auto x = v[0].find('x');
+    if (x == std::string::npos) return false;
+    a->width = std::stoi(v[0].substr(0, x));
+    a->height = std::stoi(v[0].substr(x + 1));
+    return a->width >= 64 && a->height >= 64 && a->width <= 2048 && a->height <= 2048;
+  }, "size of the live stream, WxH (default 960x540)");
+  return [a] {
+    web::RuntimeOptions ro;
+    ro.levels = a->levels;
+    ro.seed = a->seed;
+    ro.mode = *game::mode_from_string(a->mode);
+    ro.sessions_dir = a->sessions;
+    ro.stream_width = a->width;
+    ro.stream_height = a->height;
+    std::unique_ptr<web::GameRuntime> runtime;
+    try {
+      runtime = std::make_unique<web::GameRuntime>(default_arm_model(), default_scene_def(), ro);
+    } catch (const std::invalid_argument& e) {
+      throw BadInput(e.what());
+    }
+    web::ServerOptions so;
+    so.host = a->host;
+    so.port = a->port;
+    so.ui_dir = a->ui;
+    web::Server server(*runtime, so);
+    if (server.bind() < 0) {
+      std::cerr << "jenga serve: cannot listen on " << a->host << ":" << a->port << " (in use?)\n";
+      return kExitFailure;
+    }
+    runtime->start();
+    g_server = &server;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::cout << "jenga: serving on http://" << a->host << ":" << server.port() << "  (Ctrl-C stops)" << std::endl;
+    server.listen();
+    g_server = nullptr;
+    runtime->stop();
+    return kExitOk;
+  };
+}
+
+const bool kServe = register_command({"serve", "the browser game on http://127.0.0.1:8080", 1, setup_serve});
+
+}  // namespace
+
+}  // namespace jenga::app

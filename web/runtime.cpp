@@ -1,0 +1,316 @@
+#include "web/runtime.h"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "engine/imaging/jpeg.h"
+#include "engine/render/renderer.h"
+#include "engine/render/scene_builder.h"
+
+namespace jenga::web {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// the snapshot goes out every this many steps: 30 per simulated second at 2 ms
+constexpr int kPublishEvery = 16;
+// the sim thread may run this far ahead of the wall clock before it waits
+constexpr double kPacingSlack = 0.004;  // s
+
+std::string timestamp() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t t = std::chrono::system_clock::to_time_t(now);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+}  // namespace
+
+GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options)
+    : model_(model), scene_(scene), options_(options) {
+  std::filesystem::create_directories(options_.sessions_dir);
+  // build the first game here so a bad --levels fails before the server starts
+  make_game({options.levels, options.seed, options.mode});
+  publish();
+}
+
+GameRuntime::~GameRuntime() { stop(); }
+
+void GameRuntime::start() {
+  stop_ = false;
+  sim_thread_ = std::thread([this] { sim_loop(); });
+  render_thread_ = std::thread([this] { render_loop(); });
+}
+
+void GameRuntime::stop() {
+  stop_ = true;
+  command_cv_.notify_all();
+  frames_.close();
+  events_.close();
+  if (sim_thread_.joinable()) sim_thread_.join();
+  if (render_thread_.joinable()) render_thread_.join();
+}
+
+std::shared_ptr<const Published> GameRuntime::published() const {
+  std::lock_guard lock(published_mutex_);
+  return published_;
+}
+
+void GameRuntime::select(uint32_t block) {
+  {
+    std::lock_guard lock(command_mutex_);
+    commands_.push_back({Command::Kind::kSelect, block, {}});
+  }
+  command_cv_.notify_all();
+}
+
+void GameRuntime::new_game(const NewGameRequest& request) {
+  {
+    std::lock_guard lock(command_mutex_);
+    commands_.push_back({Command::Kind::kNewGame, 0, request});
+  }
+  command_cv_.notify_all();
+}
+
+OrbitView GameRuntime::view() const {
+  std::lock_guard lock(view_mutex_);
+  return view_;
+}
+
+void GameRuntime::set_view(const OrbitView& view) {
+  view.validate();
+  std::lock_guard lock(view_mutex_);
+  view_ = view;
+}
+
+Camera GameRuntime::stream_camera() const {
+  return orbit_camera(view(), options_.stream_width, options_.stream_height);
+}
+
+std::optional<BoxHit> GameRuntime::pick(double x, double y) const {
+  const auto p = published();
+  return pick_block(stream_camera(), x, y, p->boxes);
+}
+
+std::future<Image> GameRuntime::render_once(const OrbitView& view, int width, int height) {
+  auto job = std::make_shared<RenderJob>();
+  job->view = view;
+  job->width = width;
+  job->height = height;
+  std::future<Image> f = job->done.get_future();
+  {
+    std::lock_guard lock(render_mutex_);
+    render_jobs_.push_back(job);
+  }
+  frames_.add_viewer();  // wakes the render thread; released when served
+  return f;
+}
+
+void GameRuntime::make_game(const NewGameRequest& r) {
+  if (game_) game_->close_session();
+  game::GameOptions o;
+  o.levels = r.levels;
+  o.seed = r.seed;
+  o.mode = r.mode;
+  session_id_ = timestamp() + "-" + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) + "-g" +
+                std::to_string(game_id_ + 1) + ".jsonl";
+  o.record_path = (std::filesystem::path(options_.sessions_dir) / session_id_).string();
+  game_ = std::make_unique<game::Game>(model_, scene_, o);
+  ++game_id_;
+  turns_seen_ = 0;
+  last_phase_.clear();
+}
+
+void GameRuntime::publish() {
+  auto p = std::make_shared<Published>();
+  p->seq = ++publish_seq_;
+  p->game_id = game_id_;
+  p->state = game_->state_json();
+  p->state["real_time_factor"] = rtf_.load();
+  p->state["session"] = session_id_;
+  p->snapshot = game_->world().snapshot();
+  p->busy = game_->busy();
+  p->over = game_->over();
+  p->session_id = session_id_;
+  size_t n = 0;
+  for (const BlockState& b : p->snapshot.blocks) n = std::max<size_t>(n, b.id.index + 1);
+  p->legal.assign(n, false);
+  p->why_not.assign(n, "");
+  for (const auto& b : p->state["tower"]) {
+    const uint32_t id = b["id"];
+    p->legal[id] = b["legal"];
+    if (b.contains("why_not")) p->why_not[id] = b["why_not"];
+  }
+  for (const BlockState& b : p->snapshot.blocks) p->boxes.push_back({b.id.index, b.X_WB, b.size});
+  if (!p->state["turn"].is_null()) p->in_play = p->state["turn"]["block"].get<uint32_t>();
+  std::lock_guard lock(published_mutex_);
+  published_ = std::move(p);
+}
+
+void GameRuntime::sim_loop() {
+  auto wall0 = Clock::now();
+  double sim0 = game_->world().time();
+  auto rtf_wall = Clock::now();
+  double rtf_sim = sim0;
+  int since_publish = 0;
+  while (!stop_) {
+    // commands at the step boundary
+    std::deque<Command> batch;
+    {
+      std::lock_guard lock(command_mutex_);
+      batch.swap(commands_);
+    }
+    for (const Command& c : batch) {
+      if (c.kind == Command::Kind::kSelect) {
+        if (const auto refused = game_->select(c.block))
+          events_.publish("refused", nlohmann::json({{"block", c.block}, {"code", refused->code},
+                                                     {"message", refused->message}}).dump());
+      } else {
+        try {
+          make_game(c.game);
+          wall0 = Clock::now();
+          sim0 = game_->world().time();
+          events_.publish("game", nlohmann::json({{"levels", c.game.levels}, {"seed", c.game.seed},
+                                                  {"mode", game::to_string(c.game.mode)}}).dump());
+        } catch (const std::exception& e) {
+          events_.publish("error", nlohmann::json({{"message", e.what()}}).dump());
+        }
+      }
+      publish();
+    }
+
+    if (options_.real_time) {
+      // stay in step with the wall clock; sleep (waking for commands) when ahead
+      const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
+      const double ahead = (game_->world().time() - sim0) - wall;
+      if (ahead > kPacingSlack) {
+        std::unique_lock lock(command_mutex_);
+        command_cv_.wait_for(lock, std::chrono::duration<double>(ahead),
+                             [&] { return stop_.load() || !commands_.empty(); });
+        continue;
+      }
+      if (ahead < -0.5) {
+        // far behind (the machine is slower than real time): don't try to catch up
+        wall0 = Clock::now();
+        sim0 = game_->world().time();
+      }
+    }
+    game_->step();
+
+    // turn results and phase changes as events
+    if (game_->history().size() > turns_seen_) {
+      turns_seen_ = game_->history().size();
+      events_.publish("turn", game::to_json(game_->history().back()).dump());
+    }
+    const auto phase = game_->phase();
+    const std::string phase_name = phase ? game::to_string(*phase) : "idle";
+    if (phase_name != last_phase_) {
+      last_phase_ = phase_name;
+      events_.publish("phase", nlohmann::json({{"phase", phase_name}}).dump());
+    }
+    if (++since_publish >= kPublishEvery) {
+      since_publish = 0;
+      const auto now = Clock::now();
+      const double dw = std::chrono::duration<double>(now - rtf_wall).count();
+      if (dw > 1.0) {
+        rtf_ = (game_->world().time() - rtf_sim) / dw;
+        rtf_wall = now;
+        rtf_sim = game_->world().time();
+      }
+      publish();
+    }
+  }
+  game_->close_session();
+}
+
+SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) const {
+  SceneInput in;
+  in.table_size = scene_.table_size;
+  in.table_top_z = scene_.table_top_z;
+  in.pedestal_size = scene_.pedestal_size;
+  in.pedestal_center = scene_.pedestal_center;
+  in.model = &model_;
+  for (const BlockState& b : p.snapshot.blocks) in.blocks.push_back({b.id.index, b.X_WB, b.size});
+  for (int a = 0; a < kNumArms; ++a) {
+    ArmInput arm;
+    arm.name = p.snapshot.arms[a].name;
+    arm.tool = p.snapshot.arms[a].tool;
+    arm.q = p.snapshot.arms[a].joints.q;
+    arm.X_WB = scene_.arms[a].X_WB;
+    in.arms.push_back(arm);
+  }
+  if (p.in_play) in.highlighted.push_back(*p.in_play);
+  in.camera = camera;
+  return in;
+}
+
+void GameRuntime::render_loop() {
+  std::unique_ptr<Renderer> renderer;
+  try {
+    renderer = std::make_unique<Renderer>();
+  } catch (const std::exception& e) {
+    std::cerr << "jenga serve: renderer unavailable: " << e.what() << "\n";
+    return;
+  }
+  JpegEncoder encoder;
+  JpegOptions jpeg;
+  jpeg.quality = options_.jpeg_quality;
+  uint64_t frame_seq = 0;
+  uint64_t rendered_state = 0;
+  OrbitView rendered_view;
+  const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
+  auto next = Clock::now();
+  while (!stop_) {
+    // one-off pictures first
+    std::shared_ptr<RenderJob> job;
+    {
+      std::lock_guard lock(render_mutex_);
+      if (!render_jobs_.empty()) {
+        job = render_jobs_.front();
+        render_jobs_.pop_front();
+      }
+    }
+    if (job) {
+      try {
+        const auto p = published();
+        job->done.set_value(renderer->render(build_scene(scene_input(*p, orbit_camera(job->view, job->width, job->height)))));
+      } catch (...) {
+        job->done.set_exception(std::current_exception());
+      }
+      frames_.remove_viewer();
+      continue;
+    }
+    if (!frames_.wait_for_viewer(std::chrono::milliseconds(100))) continue;
+    std::this_thread::sleep_until(next);
+    next += std::chrono::duration_cast<Clock::duration>(period);
+    if (next < Clock::now()) next = Clock::now();
+    const auto p = published();
+    const OrbitView v = view();
+    const bool same_view = v.target_W == rendered_view.target_W && v.azimuth == rendered_view.azimuth &&
+                           v.elevation == rendered_view.elevation && v.distance == rendered_view.distance;
+    // nothing moved and the camera stands still: the last frame is still true
+    if (p->seq == rendered_state && same_view && frames_.latest()) continue;
+    try {
+      const Camera cam = orbit_camera(v, options_.stream_width, options_.stream_height);
+      const FrameView fv = renderer->render_frame(build_scene(scene_input(*p, cam)));
+      const std::vector<uint8_t>& bytes = encoder.encode_pixels(fv.rgba, fv.width, fv.height, 4, true, jpeg);
+      auto frame = std::make_shared<Frame>();
+      frame->seq = ++frame_seq;
+      frame->width = fv.width;
+      frame->height = fv.height;
+      frame->jpeg = bytes;
+      frames_.publish(std::move(frame));
+      rendered_state = p->seq;
+      rendered_view = v;
+    } catch (const std::exception& e) {
+      events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
+    }
+  }
+}
+
+}  // namespace jenga::web

@@ -1,0 +1,147 @@
+// The server's runtime (DESIGN.md "Threads and data flow"):
+//  - the sim thread owns the Game (and so the ODE world), applies queued
+//    commands at step boundaries, steps at the fixed dt paced to real time,
+//    and publishes an immutable snapshot after every few steps;
+//  - the render thread renders the latest snapshot at the stream rate, only
+//    while someone watches, encodes one JPEG and hands it to every viewer;
+//  - HTTP threads read snapshots and enqueue commands, and never wait for
+//    planning or physics.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "engine/imaging/image.h"
+#include "engine/render/camera.h"
+#include "engine/render/pick.h"
+#include "game/game.h"
+#include "web/hub.h"
+
+namespace jenga::web {
+
+struct RuntimeOptions {
+  int levels = 18;
+  uint64_t seed = 1;
+  game::Mode mode = game::Mode::kOnePlayer;
+  std::string sessions_dir = "sessions";  // every game is recorded here
+  int stream_width = 960;
+  int stream_height = 540;
+  double stream_fps = 30.0;
+  int jpeg_quality = 80;
+  bool real_time = true;  // pace the simulation to the wall clock
+};
+
+// what HTTP threads read: the state after some step, never changed once made
+struct Published {
+  uint64_t seq = 0;
+  uint64_t game_id = 0;                // changes with every new game
+  nlohmann::json state;                // Game::state_json() plus runtime fields
+  WorldSnapshot snapshot;              // poses for the renderer and picking
+  std::vector<BlockBox> boxes;         // the blocks as pick boxes
+  std::vector<bool> legal;             // by block id
+  std::vector<std::string> why_not;    // by block id, empty when legal
+  bool busy = false;
+  bool over = false;
+  std::optional<uint32_t> in_play;
+  std::string session_id;              // the recording's file name
+};
+
+struct NewGameRequest {
+  int levels = 18;
+  uint64_t seed = 1;
+  game::Mode mode = game::Mode::kOnePlayer;
+};
+
+class GameRuntime {
+ public:
+  GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options);
+  ~GameRuntime();
+  GameRuntime(const GameRuntime&) = delete;
+  GameRuntime& operator=(const GameRuntime&) = delete;
+
+  void start();
+  void stop();  // joins both threads; returns within a second
+
+  std::shared_ptr<const Published> published() const;
+
+  // commands, applied by the sim thread at the next step boundary
+  void select(uint32_t block);
+  void new_game(const NewGameRequest& request);
+
+  // the view of the live stream (shared by the renderer and picking)
+  OrbitView view() const;
+  void set_view(const OrbitView& view);
+  Camera stream_camera() const;
+  // the block under a pixel of the live stream, from the latest snapshot
+  std::optional<BoxHit> pick(double x, double y) const;
+
+  // one picture on the render thread (for /frame.jpg and /frame.png); waits
+  // for the render thread (a frame's time), never for physics
+  std::future<Image> render_once(const OrbitView& view, int width, int height);
+
+  FrameHub& frames() { return frames_; }
+  EventHub& events() { return events_; }
+  const RuntimeOptions& options() const { return options_; }
+  const SceneDef& scene() const { return scene_; }
+  double real_time_factor() const { return rtf_.load(); }
+
+ private:
+  struct Command {
+    enum class Kind { kSelect, kNewGame } kind = Kind::kSelect;
+    uint32_t block = 0;
+    NewGameRequest game;
+  };
+  struct RenderJob {
+    OrbitView view;
+    int width = 0, height = 0;
+    std::promise<Image> done;
+  };
+
+  void sim_loop();
+  void render_loop();
+  void make_game(const NewGameRequest& request);
+  void publish();
+  SceneInput scene_input(const Published& p, const Camera& camera) const;
+
+  const ArmModel& model_;
+  SceneDef scene_;
+  RuntimeOptions options_;
+
+  // sim thread only
+  std::unique_ptr<game::Game> game_;
+  uint64_t game_id_ = 0;
+  std::string session_id_;
+  size_t turns_seen_ = 0;
+  std::string last_phase_;
+
+  mutable std::mutex published_mutex_;
+  std::shared_ptr<const Published> published_;
+  uint64_t publish_seq_ = 0;
+
+  std::mutex command_mutex_;
+  std::condition_variable command_cv_;
+  std::deque<Command> commands_;
+
+  mutable std::mutex view_mutex_;
+  OrbitView view_;
+
+  std::mutex render_mutex_;
+  std::deque<std::shared_ptr<RenderJob>> render_jobs_;
+
+  FrameHub frames_;
+  EventHub events_;
+  std::atomic<bool> stop_{false};
+  std::atomic<double> rtf_{0.0};
+  std::thread sim_thread_, render_thread_;
+};
+
+}  // namespace jenga::web

@@ -1,0 +1,343 @@
+#include "web/server.h"
+
+#include <httplib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+#include "engine/imaging/jpeg.h"
+#include "engine/imaging/png_codec.h"
+#include "web/api.h"
+
+namespace jenga::web {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr auto kStreamPoll = std::chrono::milliseconds(100);  // streams notice stop() this fast
+constexpr int kMaxFrameSide = 2048;                           // px, /frame.jpg size limit
+
+const char* mime_of(const std::string& ext) {
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".png") return "image/png";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".json") return "application/json";
+  return nullptr;
+}
+
+}  // namespace
+
+Server::Server(GameRuntime& runtime, const ServerOptions& options)
+    : runtime_(runtime), options_(options), http_(std::make_unique<httplib::Server>()) {
+  if (options_.ui_dir.empty()) options_.ui_dir = JENGA_UI_DIR;
+  const size_t workers = static_cast<size_t>(options_.max_streams + options_.rest_threads);
+  http_->new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
+  http_->set_payload_max_length(options_.max_payload);
+  http_->set_keep_alive_timeout(2);
+  http_->set_read_timeout(5, 0);
+  http_->set_write_timeout(5, 0);
+  http_->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "internal error";
+    try {
+      if (ep) std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    set_error(res, 500, "internal", what);
+  });
+  http_->set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    // only fill bodies nobody wrote (httplib's own 400/404/413/...)
+    if (!res.body.empty()) return;
+    const char* code = res.status == 404 ? "not_found"
+                       : res.status == 413 ? "payload_too_large"
+                       : res.status == 405 ? "method_not_allowed"
+                                           : "bad_request";
+    set_error(res, res.status, code,
+              res.status == 404 ? "no such resource: " + req.path : "the request was refused (HTTP " + std::to_string(res.status) + ")");
+  });
+  http_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    // a GET (or HEAD) carries no body: one that does is refused, not ignored
+    if ((req.method == "GET" || req.method == "HEAD") &&
+        (!req.body.empty() || req.has_header("Content-Length") || req.has_header("Transfer-Encoding"))) {
+      const std::string len = req.get_header_value("Content-Length");
+      if (!req.body.empty() || req.has_header("Transfer-Encoding") || (!len.empty() && len != "0")) {
+        set_error(res, 400, "body_on_get", "a GET request must not carry a body");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  static_files();
+  routes();
+}
+
+Server::~Server() { stop(); }
+
+int Server::bind() {
+  if (options_.port == 0) {
+    port_ = http_->bind_to_any_port(options_.host);
+  } else {
+    port_ = http_->bind_to_port(options_.host, options_.port) ? options_.port : -1;
+  }
+  return port_;
+}
+
+void Server::listen() { http_->listen_after_bind(); }
+
+void Server::stop() {
+  if (stopping_.exchange(true)) return;
+  // streams poll their hubs every kStreamPoll and see the hubs closed
+  runtime_.frames().close();
+  runtime_.events().close();
+  http_->stop();
+}
+
+void Server::static_files() {
+  // a fixed table of the UI's files, made once: a request names an entry or
+  // gets 404; no path ever reaches the file system, so no traversal, no listing
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(options_.ui_dir, ec)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    if (!std::regex_match(name, std::regex("[A-Za-z0-9_-]+\\.[a-z]+"))) continue;
+    const char* mime = mime_of(entry.path().extension().string());
+    if (!mime) continue;
+    files_["/" + name] = {entry.path().string(), mime};
+  }
+  if (files_.count("/index.html")) files_["/"] = files_["/index.html"];
+  for (const auto& [url, file] : files_) {
+    const std::string path = file.first, mime = file.second;
+    http_->Get(url, [path, mime](const httplib::Request&, httplib::Response& res) {
+      std::ifstream in(path, std::ios::binary);
+      if (!in) return set_error(res, 404, "not_found", "file not found");
+      std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      res.set_content(body, mime.c_str());
+      res.set_header("Cache-Control", "no-cache");
+    });
+  }
+}
+
+void Server::routes() {
+  GameRuntime& rt = runtime_;
+
+  http_->Get("/api/state", [&rt](const httplib::Request&, httplib::Response& res) {
+    const auto p = rt.published();
+    json state = p->state;
+    state["real_time_factor"] = rt.real_time_factor();
+    const OrbitView v = rt.view();
+    state["camera"] = view_json(v);
+    state["stream"] = {{"width", rt.options().stream_width}, {"height", rt.options().stream_height}};
+    set_json(res, 200, state);
+  });
+
+  http_->Post("/api/select", [&rt](const httplib::Request& req, httplib::Response& res) {
+    json body;
+    if (!parse_body(req, res, body)) return;
+    const auto p = rt.published();
+    uint32_t block = 0;
+    if (body.contains("block") && body.contains("pixel"))
+      return set_error(res, 400, "bad_request", "give either block or pixel, not both");
+    if (body.contains("block")) {
+      const auto id = read_block_id(body, "block", res);
+      if (!id) return;
+      block = *id;
+    } else if (body.contains("pixel")) {
+      const auto px = read_pixel(body, "pixel", rt.options().stream_width, rt.options().stream_height, res);
+      if (!px) return;
+      const auto hit = rt.pick(px->x(), px->y());
+      if (!hit) return set_error(res, 422, "no_block", "no block under pixel (" + std::to_string(px->x()) + ", " +
+                                                            std::to_string(px->y()) + ")");
+      block = hit->id;
+    } else {
+      return set_error(res, 400, "bad_request", "missing field: block (an id) or pixel ([x, y])");
+    }
+    if (block >= p->legal.size()) return set_error(res, 404, "unknown_block", "no block " + std::to_string(block));
+    if (p->over) return set_error(res, 409, "tower_fallen", "the tower has fallen: start a new game");
+    if (p->busy) return set_error(res, 409, "busy", "a turn is under way; wait for it to end");
+    if (!p->legal[block]) return set_error(res, 422, "illegal", p->why_not[block].empty() ? "block " + std::to_string(block) + " may not be taken now" : p->why_not[block]);
+    rt.select(block);
+    set_json(res, 202, {{"accepted", true}, {"block", block}});
+  });
+
+  http_->Get("/api/pick", [&rt](const httplib::Request& req, httplib::Response& res) {
+    const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
+    if (!x) return;
+    const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
+    if (!y) return;
+    const auto p = rt.published();
+    const auto hit = rt.pick(*x, *y);
+    if (!hit) return set_json(res, 200, {{"block", nullptr}});
+    json out = {{"block", hit->id}, {"point", {hit->point_W.x(), hit->point_W.y(), hit->point_W.z()}},
+                {"legal", hit->id < p->legal.size() && p->legal[hit->id] && !p->busy && !p->over}};
+    for (const auto& b : p->state["tower"])
+      if (b["id"] == hit->id) {
+        out["level"] = b["level"];
+        out["slot"] = b["slot"];
+      }
+    if (hit->id < p->why_not.size() && !p->why_not[hit->id].empty()) out["why_not"] = p->why_not[hit->id];
+    else if (p->busy) out["why_not"] = "a turn is under way";
+    set_json(res, 200, out);
+  });
+
+  http_->Post("/api/game", [&rt](const httplib::Request& req, httplib::Response& res) {
+    json body;
+    if (!parse_body(req, res, body)) return;
+    NewGameRequest g;
+    g.levels = rt.options().levels;
+    if (body.contains("levels")) {
+      const auto v = read_int(body, "levels", 1, rt.scene().max_levels, res);
+      if (!v) return;
+      g.levels = *v;
+    }
+    if (body.contains("seed")) {
+      const auto v = read_int(body, "seed", 0, 1LL << 53, res);
+      if (!v) return;
+      g.seed = static_cast<uint64_t>(*v);
+    }
+    if (body.contains("mode")) {
+      if (!body["mode"].is_string()) return set_error(res, 400, "bad_request", "mode: expected a string");
+      const auto m = game::mode_from_string(body["mode"]);
+      if (!m) return set_error(res, 422, "bad_mode", "mode: one of one-player, two-player, autoplay");
+      g.mode = *m;
+    }
+    rt.new_game(g);
+    set_json(res, 202, {{"accepted", true}, {"levels", g.levels}, {"seed", g.seed}, {"mode", game::to_string(g.mode)}});
+  });
+
+  http_->Post("/api/camera", [&rt](const httplib::Request& req, httplib::Response& res) {
+    json body;
+    if (!parse_body(req, res, body)) return;
+    OrbitView v = rt.view();
+    if (!read_view(body, v, res)) return;
+    rt.set_view(v);
+    set_json(res, 200, view_json(v));
+  });
+
+  http_->Get("/stream.mjpg", [this, &rt](const httplib::Request&, httplib::Response& res) {
+    if (streams_.fetch_add(1) >= options_.max_streams) {
+      streams_.fetch_sub(1);
+      return set_error(res, 503, "too_many_streams",
+                       "at most " + std::to_string(options_.max_streams) + " streams at once; try again later");
+    }
+    rt.frames().add_viewer();
+    auto last = std::make_shared<uint64_t>(0);
+    res.set_header("Cache-Control", "no-cache, no-store");
+    res.set_chunked_content_provider(
+        "multipart/x-mixed-replace; boundary=frame",
+        [&rt, last](size_t, httplib::DataSink& sink) {
+          try {
+            if (rt.frames().closed()) return false;
+            if (*last == 0 && !sink.write("--frame\r\n", 9)) return false;
+            const auto frame = rt.frames().wait_newer(*last, kStreamPoll);
+            if (!frame) return !rt.frames().closed();
+            *last = frame->seq;
+            const std::string head = "Content-Type: image/jpeg\r\nContent-Length: " +
+                                     std::to_string(frame->jpeg.size()) + "\r\n\r\n";
+            // the boundary goes right after the JPEG: the browser shows the
+            // frame at once instead of waiting for the next part to begin
+            return sink.write(head.data(), head.size()) &&
+                   sink.write(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()) &&
+                   sink.write("\r\n--frame\r\n", 11);
+          } catch (...) {
+            return false;
+          }
+        },
+        [this, &rt](bool) {
+          rt.frames().remove_viewer();
+          streams_.fetch_sub(1);
+        });
+  });
+
+  http_->Get("/api/events", [this, &rt](const httplib::Request&, httplib::Response& res) {
+    if (streams_.fetch_add(1) >= options_.max_streams) {
+      streams_.fetch_sub(1);
+      return set_error(res, 503, "too_many_streams", "at most " + std::to_string(options_.max_streams) + " streams at once");
+    }
+    auto last = std::make_shared<uint64_t>(rt.events().last_seq());
+    auto idle = std::make_shared<int>(0);
+    res.set_header("Cache-Control", "no-cache");
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [&rt, last, idle](size_t, httplib::DataSink& sink) {
+          try {
+            if (rt.events().closed()) return false;
+            const auto events = rt.events().wait_after(*last, kStreamPoll);
+            if (events.empty()) {
+              // a comment now and then finds out whether the client is gone
+              if (++*idle % 50 == 0) return sink.write(": ping\n\n", 8);
+              return !rt.events().closed();
+            }
+            for (const Event& e : events) {
+              *last = e.seq;
+              const std::string msg = "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
+              if (!sink.write(msg.data(), msg.size())) return false;
+            }
+            return true;
+          } catch (...) {
+            return false;
+          }
+        },
+        [this](bool) { streams_.fetch_sub(1); });
+  });
+
+  auto frame_handler = [&rt](bool png) {
+    return [&rt, png](const httplib::Request& req, httplib::Response& res) {
+      OrbitView v = rt.view();
+      int width = rt.options().stream_width, height = rt.options().stream_height;
+      if (req.has_param("width")) {
+        const auto w = read_query_number(req, "width", 16, kMaxFrameSide, res);
+        if (!w) return;
+        width = static_cast<int>(*w);
+      }
+      if (req.has_param("height")) {
+        const auto h = read_query_number(req, "height", 16, kMaxFrameSide, res);
+        if (!h) return;
+        height = static_cast<int>(*h);
+      }
+      if (!read_view_query(req, v, res)) return;
+      const Image img = rt.render_once(v, width, height).get();
+      if (png) {
+        const auto bytes = encode_png(img);
+        res.set_content(std::string(bytes.begin(), bytes.end()), "image/png");
+      } else {
+        const auto bytes = encode_jpeg(img);
+        res.set_content(std::string(bytes.begin(), bytes.end()), "image/jpeg");
+      }
+    };
+  };
+  http_->Get("/frame.jpg", frame_handler(false));
+  http_->Get("/frame.png", frame_handler(true));
+
+  http_->Get("/api/sessions", [&rt](const httplib::Request&, httplib::Response& res) {
+    set_json(res, 200, {{"sessions", list_sessions(rt.options().sessions_dir, rt.published()->session_id)}});
+  });
+
+  http_->Get(R"(/api/sessions/([^/]+))", [&rt](const httplib::Request& req, httplib::Response& res) {
+    const std::string id = req.matches[1];
+    const auto path = session_path(rt.options().sessions_dir, id);
+    if (!path) return set_error(res, 404, "unknown_session", "no session '" + id + "'");
+    // streamed from disk in pieces, never read whole into memory
+    auto in = std::make_shared<std::ifstream>(*path, std::ios::binary);
+    res.set_header("Content-Disposition", "attachment; filename=\"" + id + "\"");
+    res.set_chunked_content_provider("application/x-ndjson", [in](size_t, httplib::DataSink& sink) {
+      try {
+        char buf[16384];
+        in->read(buf, sizeof buf);
+        const std::streamsize n = in->gcount();
+        if (n > 0 && !sink.write(buf, static_cast<size_t>(n))) return false;
+        if (!*in) sink.done();
+        return true;
+      } catch (...) {
+        return false;
+      }
+    });
+  });
+}
+
+}  // namespace jenga::web

@@ -1,0 +1,61 @@
+// The HTTP server (cpp-httplib 0.11.4, Debian's compiled library: its
+// #define knobs do nothing, so everything is set at run time). Hardened as
+// DESIGN.md asks: its own task queue sized for a capped number of streams
+// plus headroom for REST, 503 with a JSON error past the cap, a payload
+// limit, no body on GET, an exception handler, providers that catch and
+// return sink.write's result, stop() within a second, static files from the
+// UI folder only. Handlers parse, validate, read a snapshot or enqueue a
+// command, and answer JSON; no physics, no planning in a handler.
+#pragma once
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "web/runtime.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace jenga::web {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;                 // 0: any free port (tests)
+  std::string ui_dir;              // empty: the source tree's web/ui
+  int max_streams = 8;             // concurrent MJPEG + SSE connections
+  int rest_threads = 8;            // workers beyond the streams, for REST
+  size_t max_payload = 64 * 1024;  // bytes of a request body
+};
+
+class Server {
+ public:
+  Server(GameRuntime& runtime, const ServerOptions& options);
+  ~Server();
+
+  // binds; returns the port (the chosen one when options.port is 0), or -1
+  int bind();
+  // serves until stop(); call after bind()
+  void listen();
+  // stops listening and ends every stream; returns within a second
+  void stop();
+  int port() const { return port_; }
+  int active_streams() const { return streams_.load(); }
+
+ private:
+  void routes();
+  void static_files();
+
+  GameRuntime& runtime_;
+  ServerOptions options_;
+  std::unique_ptr<httplib::Server> http_;
+  std::map<std::string, std::pair<std::string, std::string>> files_;  // url -> (path, mime)
+  std::atomic<int> streams_{0};
+  std::atomic<bool> stopping_{false};
+  int port_ = -1;
+};
+
+}  // namespace jenga::web
