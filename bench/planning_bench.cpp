@@ -4,6 +4,11 @@
 // ArmChecker) and our motion validator (OMPL MotionValidator wrapping
 // SphereMotionValidator: the same resolution, the same guarantee), the same
 // sampling box and the same range. Each problem is run with kRuns seeds.
+// Planners: "ours" (RRT-Connect with the direct segment tried first),
+// "ours_no_direct" (pure RRT-Connect), "ompl" (OMPL RRTConnect with our motion
+// validator) and "ompl_discrete" (OMPL RRTConnect with its own
+// DiscreteMotionValidator at the uniform resolution that gives the same
+// guarantee, see equivalent_resolution).
 // Reports success rate, median and 95th percentile planning time, and
 // configuration checks per second, per planner, and the configuration check
 // cost on the game scene. `--benchmark_format=json` works (the machine is in
@@ -24,6 +29,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 #include <random>
+#include <cmath>
 #include <sys/utsname.h>
 #include <time.h>
 #include <thread>
@@ -136,7 +142,17 @@ class OmplMotion : public ob::MotionValidator {
   const planners::SphereMotionValidator& m_;
 };
 
-Run run_ompl(const Problem& p, Instance& inst) {
+// OMPL's own DiscreteMotionValidator at the resolution that gives our
+// guarantee for every segment: sphere travel <= sum |dq_i| lever_i <=
+// |dq|_2 |lever|_2 (Cauchy-Schwarz), so samples margin / |lever|_2 rad apart
+// keep every sphere within the margin between checks
+double equivalent_resolution(const ArmSpheres& arm, double max_extent) {
+  double l2 = 0.0;
+  for (double l : arm.lever) l2 += l * l;
+  return kMargin / std::sqrt(l2) / max_extent;
+}
+
+Run run_ompl(const Problem& p, Instance& inst, bool own_validator) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(kNumJoints);
   const planners::RrtOptions o = our_options(true);
   ob::RealVectorBounds bounds(kNumJoints);
@@ -147,7 +163,11 @@ Run run_ompl(const Problem& p, Instance& inst) {
   space->setBounds(bounds);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<OmplChecker>(si, inst.checker));
-  si->setMotionValidator(std::make_shared<OmplMotion>(si, inst.motion));
+  if (own_validator) {
+    si->setStateValidityCheckingResolution(equivalent_resolution(inst.checker.arm(), space->getMaximumExtent()));
+  } else {
+    si->setMotionValidator(std::make_shared<OmplMotion>(si, inst.motion));
+  }
   si->setup();
   ob::ScopedState<> start(space), goal(space);
   for (int i = 0; i < kNumJoints; ++i) {
@@ -184,7 +204,9 @@ void BM_Plan(benchmark::State& state, const std::string& planner, int index) {
   uint64_t checks = 0;
   for (auto _ : state) {
     const uint64_t seed = 1000 + k++;
-    const Run r = planner == "ompl" ? run_ompl(p, inst) : run_ours(p, inst, seed, planner == "ours");
+    const Run r = planner == "ompl"            ? run_ompl(p, inst, false)
+                  : planner == "ompl_discrete" ? run_ompl(p, inst, true)
+                                               : run_ours(p, inst, seed, planner == "ours");
     state.SetIterationTime(r.seconds);
     g_runs[planner].push_back(r);
     solved += r.solved;
@@ -263,7 +285,7 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("motion_margin_m", std::to_string(kMargin));
   benchmark::RegisterBenchmark("check/segment_configs", BM_ConfigurationCheck, false);
   benchmark::RegisterBenchmark("check/uniform_configs", BM_ConfigurationCheck, true);
-  for (const std::string planner : {"ours", "ours_no_direct", "ompl"}) {
+  for (const std::string planner : {"ours", "ours_no_direct", "ompl", "ompl_discrete"}) {
     for (size_t i = 0; i < setup().problems.size(); ++i)
       benchmark::RegisterBenchmark(("plan/" + planner + "/" + std::to_string(i)).c_str(), BM_Plan, planner, static_cast<int>(i))
           ->Iterations(kRuns)

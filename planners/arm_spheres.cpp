@@ -172,6 +172,31 @@ std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_
   return out;
 }
 
+double travel_bound_at(const ArmSpheres& arm, const JointVector& a, const JointVector& dq) {
+  const ArmModel& model = *arm.model;
+  const BodyFrames f = body_frames(model, Eigen::Isometry3d::Identity(), a);
+  // the largest distance of a centre moved by joint i from axis i, at a
+  std::array<double, kNumJoints> dist{};
+  for (int b = 1; b < kNumBodies; ++b) {
+    const Body& body = arm.bodies[b];
+    for (int s = body.first; s < body.first + body.count; ++s) {
+      const Eigen::Vector3d c = f.apply(body.joints, arm.balls[s].c);
+      for (int i = 0; i < body.joints; ++i) {
+        // axis i at a: frame i carries the home axis (a_i through p_i)
+        const Eigen::Vector3d axis = f.R[i] * model.joint_axis[i];
+        const Eigen::Vector3d v = c - f.apply(i, model.joint_point[i]);
+        dist[i] = std::max(dist[i], (v - v.dot(axis) * axis).norm());
+      }
+    }
+  }
+  double d = 0.0, downstream = 0.0;  // sum_{j>i} |dq_j| lever_j, built from the wrist inward
+  for (int i = kNumJoints - 1; i >= 0; --i) {
+    d += std::abs(dq[i]) * std::min(arm.lever[i], dist[i] + downstream);
+    downstream += std::abs(dq[i]) * arm.lever[i];
+  }
+  return d;
+}
+
 double segment_distance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1, const Eigen::Vector3d& p2,
                          const Eigen::Vector3d& q2) {
   // segments shorter than this are points (their direction is undefined)

@@ -94,4 +94,11 @@ std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_
 // an axis at most lever_i away; integrating gives this bound.
 double travel_bound(const ArmSpheres& arm, const JointVector& dq);
 
+// a tighter bound for the segment a -> a + dq, from the actual distances at a:
+// the distance of a centre from axis i, measured in link i's frame, changes
+// only through joints j > i, by at most sum_{j>i} |dq_j| lever_j along the
+// segment, so the speed bound sum_i |qd_i| dist_i integrates to
+//   sum_i |dq_i| min(lever_i, dist_i(a) + sum_{j>i} |dq_j| lever_j)
+double travel_bound_at(const ArmSpheres& arm, const JointVector& a, const JointVector& dq);
+
 }  // namespace jenga::planners

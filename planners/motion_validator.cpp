@@ -14,7 +14,7 @@ constexpr double kInflationSlack = 1e-12;  // m
 }  // namespace
 
 int motion_steps(const ArmSpheres& arm, const JointVector& a, const JointVector& b, double margin) {
-  const double travel = travel_bound(arm, b - a);
+  const double travel = travel_bound_at(arm, a, b - a);
   return std::max(1, static_cast<int>(std::ceil(travel / margin)));
 }
 

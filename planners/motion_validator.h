@@ -17,7 +17,9 @@ namespace jenga::planners {
 // default margin: 2 mm of sphere travel between samples (1 mm inflation)
 constexpr double kDefaultMargin = 0.002;  // m
 
-// the number of sub-segments the guarantee needs for a -> b
+// the number of sub-segments the guarantee needs for a -> b, from
+// travel_bound_at (the actual lever arms at a, grown by what the joints
+// downstream can change along the segment)
 int motion_steps(const ArmSpheres& arm, const JointVector& a, const JointVector& b, double margin);
 
 class SphereMotionValidator final : public MotionValidator {

@@ -106,18 +106,19 @@ TEST(ArmSpheres, BodyFramesMatchFk) {
 }
 
 // the lever bound holds: along random straight segments, densely sampled, no
-// sphere centre travels farther than travel_bound
+// sphere centre travels farther than travel_bound_at (<= travel_bound)
 TEST(ArmSpheres, TravelBoundHoldsAlongSegments) {
   const ArmModel& model = default_arm_model();
   const ArmSpheres s = build_arm_spheres(model, "stick");
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   for (int k = 0; k < 200; ++k) {
     const JointVector a = random_q(rng);
     JointVector d;
     for (int i = 0; i < kNumJoints; ++i) d[i] = u(rng);
-    const double bound = travel_bound(s, d);
+    const double bound = travel_bound_at(s, a, d);
+    EXPECT_LE(bound, travel_bound(s, d) + kRound);
     const std::vector<Ball> w0 = world_balls(s, X_WB, a);
     std::vector<Ball> prev = w0;
     std::vector<double> path(s.balls.size(), 0.0);
