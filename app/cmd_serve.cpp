@@ -30,7 +30,7 @@ void on_signal(int) {
 std::function<int()> setup_serve(CLI::App& cmd) {
   auto a = std::make_shared<ServeArgs>();
   cmd.add_option("--host", a->host, "address to bind")->capture_default_str();
-  cmd.add_option("--port", a->port, "port to listen on")->capture_default_str()->check(CLI::Range(1, 65535));
+  cmd.add_option("--port", a->port, "port to listen on (0: any free port, printed)")->capture_default_str()->check(CLI::Range(0, 65535));
   cmd.add_option("--levels", a->levels, "tower levels of the first game")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd.add_option("--seed", a->seed, "seed of the first game")->capture_default_str();
   cmd.add_option("--mode", a->mode, "one-player, two-player or autoplay")

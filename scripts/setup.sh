@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
 # Installs every Debian package the project needs (idempotent, no prompts),
-# then configures and builds. Usage: scripts/setup.sh [build-dir]
+# then configures and builds.
+# Usage: scripts/setup.sh [build-dir]     packages, configure, build
+#        scripts/setup.sh --deps-only     packages only
 set -euo pipefail
 cd "$(dirname "$0")/.."
+DEPS_ONLY=0
+if [[ "${1:-}" == "--deps-only" ]]; then DEPS_ONLY=1; shift; fi
 BUILD_DIR="${1:-build}"
 
 PACKAGES=(
@@ -28,6 +32,8 @@ if ((${#missing[@]})); then
   $SUDO apt-get update -q
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
+
+if ((DEPS_ONLY)); then exit 0; fi
 
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)"

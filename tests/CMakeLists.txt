@@ -15,3 +15,11 @@ foreach(dir ${test_dirs})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# the browser tests: node's test runner, Debian's Chromium, playwright-core (scripts/test.sh installs it)
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE AND EXISTS /usr/bin/chromium AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/node_modules/playwright-core)
+  add_test(NAME e2e_browser COMMAND ${NODE_EXECUTABLE} --test ${CMAKE_CURRENT_SOURCE_DIR}/e2e/game.test.mjs
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+  set_tests_properties(e2e_browser PROPERTIES ENVIRONMENT "JENGA_BIN=$<TARGET_FILE:jenga>" TIMEOUT 600 LABELS e2e)
+endif()

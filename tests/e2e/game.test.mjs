@@ -1,0 +1,123 @@
+// End to end in headless Chromium (Debian's), driven by playwright-core: the
+// real server, the real page, real clicks on the picture.
+//   node --test tests/e2e/game.test.mjs   (JENGA_BIN=path/to/jenga)
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const BIN = process.env.JENGA_BIN || 'build/jenga';
+const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+// a turn is ~25 s simulated, paced to the wall clock
+const TURN_TIMEOUT_MS = 150000;
+
+let server, base, browser, sessions;
+
+before(async () => {
+  sessions = mkdtempSync(join(tmpdir(), 'jenga-e2e-'));
+  server = spawn(BIN, ['serve', '--port', '0', '--levels', '8', '--seed', '3', '--sessions', sessions],
+    { stdio: ['ignore', 'pipe', 'inherit'] });
+  base = await new Promise((resolve, reject) => {
+    let out = '';
+    server.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/serving on (http:\/\/[0-9.]+:\d+)/);
+      if (m) resolve(m[1]);
+    });
+    server.on('exit', (code) => reject(new Error(`jenga serve exited with ${code}`)));
+  });
+  browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill('SIGTERM');
+  rmSync(sessions, { recursive: true, force: true });
+});
+
+const getJson = async (path) => (await fetch(base + path)).json();
+
+// pixels of the stream where `id` is seen, found through /api/pick on a grid
+// over the middle third of the view (where the default camera puts the
+// tower), a few requests in flight at a time
+async function pixelsOf(id, stream) {
+  const points = [];
+  for (let y = 2; y < stream.height; y += 6)
+    for (let x = Math.floor(stream.width / 3); x < (2 * stream.width) / 3; x += 6) points.push([x, y]);
+  const hits = [];
+  const IN_FLIGHT = 6;
+  for (let i = 0; i < points.length; i += IN_FLIGHT) {
+    const batch = points.slice(i, i + IN_FLIGHT);
+    const picks = await Promise.all(batch.map(([x, y]) => getJson(`/api/pick?x=${x}&y=${y}`)));
+    picks.forEach((p, k) => { if (p.block === id) hits.push(batch[k]); });
+  }
+  return hits;
+}
+
+async function clickStreamPixel(page, [x, y], stream) {
+  const box = await page.locator('#view').boundingBox();
+  await page.mouse.click(box.x + (x / stream.width) * box.width, box.y + (y / stream.height) * box.height);
+}
+
+test('the page shows a live stream of the tower', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 760 } });
+  await page.goto(base + '/');
+  await page.waitForFunction(() => document.getElementById('view').naturalWidth > 0, null, { timeout: 20000 });
+  const first = await page.locator('#view').screenshot();
+  // the picture changes as the simulation runs and the camera turns
+  await fetch(base + '/api/camera', { method: 'POST', body: JSON.stringify({ azimuth: -0.6 }) });
+  await page.waitForTimeout(1500);
+  const second = await page.locator('#view').screenshot();
+  assert.notDeepEqual(first, second, 'the stream image did not change');
+  await page.close();
+});
+
+test('clicking an illegal block shows the refusal in words', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 760 } });
+  await page.goto(base + '/');
+  await page.waitForFunction(() => document.getElementById('view').naturalWidth > 0, null, { timeout: 20000 });
+  const state = await getJson('/api/state');
+  const top = state.tower.find((b) => b.level === state.top_level && !b.legal);
+  const px = await pixelsOf(top.id, state.stream);
+  assert.ok(px.length > 0, `block ${top.id} of the top level is not visible`);
+  await clickStreamPixel(page, px[Math.floor(px.length / 2)], state.stream);
+  await page.waitForSelector('.toast', { timeout: 5000 });
+  const text = await page.locator('.toast').first().textContent();
+  assert.match(text, /below the highest completed level/);
+  await page.close();
+});
+
+test('clicking a legal block plays a turn: phases go by, the score changes', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 760 } });
+  await page.goto(base + '/');
+  await page.waitForFunction(() => document.getElementById('view').naturalWidth > 0, null, { timeout: 20000 });
+  const state = await getJson('/api/state');
+  assert.equal(state.score[0], 0);
+  const px = await pixelsOf(10, state.stream);  // level 3, the middle block
+  assert.ok(px.length > 0, 'block 10 is not visible');
+  const mid = px.reduce((a, p) => [a[0] + p[0] / px.length, a[1] + p[1] / px.length], [0, 0]);
+  const hover = await getJson(`/api/pick?x=${mid[0]}&y=${mid[1]}`);
+  assert.equal(hover.block, 10);
+  await clickStreamPixel(page, mid, state.stream);
+  // the phases go by in the panel
+  const seen = new Set();
+  const deadline = Date.now() + TURN_TIMEOUT_MS;
+  while (Date.now() < deadline) {
+    seen.add(await page.locator('#pusher-phase').textContent());
+    seen.add(await page.locator('#stacker-phase').textContent());
+    if ((await page.locator('#log li').count()) > 0) break;
+    await page.waitForTimeout(200);
+  }
+  assert.ok(seen.has('pushing'), `phases seen: ${[...seen].join(', ')}`);
+  assert.ok([...seen].some((p) => ['pulling', 'carrying', 'placing'].includes(p)), `phases seen: ${[...seen].join(', ')}`);
+  const entry = await page.locator('#log li').first().textContent();
+  assert.match(entry, /Block 10 .*standing/, entry);
+  await page.waitForFunction(() => document.getElementById('score').textContent.trim() === '1', null, { timeout: 5000 });
+  const shot = await page.screenshot({ path: join(sessions, 'after-turn.png') });
+  assert.ok(shot.length > 10000);
+  await page.close();
+});
