@@ -22,6 +22,7 @@ struct RenderArgs {
   std::string out;
   std::vector<uint32_t> highlight;
   bool stream = false;
+  bool overlays = false;
   bool no_shadows = false;
 };
 
@@ -43,6 +44,39 @@ std::vector<double> numbers(const std::string& s, char sep, size_t count, const 
   return v;
 }
 
+// what lab mode draws, on the pusher: a translucent IK preview, the planned
+// tool path towards the tower, collision spheres along its links and the
+// screw axis of joint 1
+void add_demo_overlays(SceneInput& in) {
+  const ArmInput& pusher = in.arms[0];
+  GhostArm ghost;
+  ghost.arm = pusher;
+  ghost.arm.q[0] -= 0.5;
+  ghost.arm.q[1] += 0.35;
+  in.ghosts.push_back(ghost);
+  Polyline path;
+  const Eigen::Vector3d from = pusher.X_WB * Eigen::Vector3d(0.0, 0.0, 0.0);
+  for (int k = 0; k <= 16; ++k) {
+    const double t = k / 16.0;
+    const Eigen::Vector3d a(-0.16, -0.03, 0.20), b(-0.06, -0.06, 0.17);
+    path.points_W.push_back(a + t * (b - a) + Eigen::Vector3d(0, 0, 0.06 * std::sin(M_PI * t)));
+  }
+  in.paths.push_back(path);
+  Polyline axis;
+  axis.points_W = {from + Eigen::Vector3d(0, 0, -0.0), from + Eigen::Vector3d(0, 0, 0.75)};
+  axis.radius = 0.0015;
+  axis.color = Color(0.2f, 0.9f, 0.4f);
+  in.paths.push_back(axis);
+  for (int k = 0; k < 4; ++k) {
+    SphereOverlay s;
+    s.center_W = from + Eigen::Vector3d(0, 0, 0.05 + 0.04 * k);
+    s.radius = 0.055;
+    s.alpha = 0.25f;
+    in.spheres.push_back(s);
+  }
+  if (in.highlighted.empty()) in.highlighted.push_back(28);
+}
+
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
@@ -57,6 +91,8 @@ std::function<int()> setup_render(CLI::App& cmd) {
   cmd.add_option("--highlight", args->highlight, "block ids to highlight");
   cmd.add_flag("--stream", args->stream, "the stream's fast settings (post-process AA, 2 PCF taps) instead of a still's");
   cmd.add_flag("--no-shadows", args->no_shadows, "no shadow map");
+  cmd.add_flag("--overlays", args->overlays,
+               "show the overlays the UI uses: a ghost arm, a tool path, collision spheres, a screw axis");
   return [args] {
     const auto wh = numbers(args->size, 'x', 2, "--size");
     if (wh[0] < 16 || wh[1] < 16 || wh[0] > kMaxImageSide || wh[1] > kMaxImageSide)
@@ -80,6 +116,7 @@ std::function<int()> setup_render(CLI::App& cmd) {
     opts.levels = args->levels;
     SceneInput input = default_scene_input(opts, camera);
     input.highlighted = args->highlight;
+    if (args->overlays && !input.arms.empty()) add_demo_overlays(input);
     RenderScene scene = build_scene(input);
     for (Drawable& d : scene.drawables)
       if (d.material.wood) d.material.grain_seed += static_cast<uint32_t>(args->seed);

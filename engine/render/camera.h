@@ -59,9 +59,9 @@ Camera look_at_camera(const Eigen::Vector3d& eye_W, const Eigen::Vector3d& targe
 // from the xy plane, both rad.
 struct OrbitView {
   Eigen::Vector3d target_W{0.0, 0.0, 0.17};  // m: the middle of the default tower
-  double azimuth = -0.785398;    // rad: from the (+x, -y) side, arms left and right
-  double elevation = 0.42;       // rad
-  double distance = 1.25;        // m
+  double azimuth = -0.85;        // rad: from the (+x, -y) side, arms left and right
+  double elevation = 0.40;       // rad
+  double distance = 1.1;         // m
   double vfov = 0.6981317;       // rad (40 deg)
 
   void validate() const;  // finite values, distance > 0, |elevation| < pi/2, 0 < vfov < pi

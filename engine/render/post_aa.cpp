@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <thread>
 
 namespace jenga {
 
@@ -12,25 +13,16 @@ namespace {
 // green-weighted luma, 0..255 (what FXAA calls "luma from green and red")
 inline int luma_of(const uint8_t* p) { return (p[0] * 77 + p[1] * 150 + p[2] * 29) >> 8; }
 
-}  // namespace
-
-void post_aa(uint8_t* rgba, int w, int h, std::vector<uint8_t>& scratch, const PostAaOptions& o) {
-  if (w < 3 || h < 3) return;
-  const size_t n = static_cast<size_t>(w) * h;
-  // scratch: the original colours (read from) then the lumas
-  scratch.resize(n * 4 + n);
-  uint8_t* src = scratch.data();
-  uint8_t* lum = scratch.data() + n * 4;
-  std::memcpy(src, rgba, n * 4);
-  for (size_t i = 0; i < n; ++i) lum[i] = static_cast<uint8_t>(luma_of(src + 4 * i));
-
+// the edge pass over rows [y_begin, y_end): reads src and lum, writes rgba
+void aa_rows(uint8_t* rgba, const uint8_t* src, const uint8_t* lum, int w, int h, int y_begin, int y_end,
+             const PostAaOptions& o) {
   auto L = [&](int x, int y) -> int {
     x = std::clamp(x, 0, w - 1);
     y = std::clamp(y, 0, h - 1);
     return lum[static_cast<size_t>(y) * w + x];
   };
 
-  for (int y = 1; y < h - 1; ++y) {
+  for (int y = std::max(1, y_begin); y < std::min(h - 1, y_end); ++y) {
     const uint8_t* row = lum + static_cast<size_t>(y) * w;
     for (int x = 1; x < w - 1; ++x) {
       const int c = row[x], nn = row[x - w], s = row[x + w], e = row[x + 1], wv = row[x - 1];
@@ -90,6 +82,25 @@ void post_aa(uint8_t* rgba, int w, int h, std::vector<uint8_t>& scratch, const P
       for (int k = 0; k < 3; ++k) out[k] = static_cast<uint8_t>(a[k] + blend * (b[k] - a[k]) + 0.5f);
     }
   }
+}
+
+}  // namespace
+
+void post_aa(uint8_t* rgba, int w, int h, std::vector<uint8_t>& scratch, const PostAaOptions& o) {
+  if (w < 3 || h < 3) return;
+  const size_t n = static_cast<size_t>(w) * h;
+  // scratch: the original colours (read from) then the lumas
+  scratch.resize(n * 4 + n);
+  uint8_t* src = scratch.data();
+  uint8_t* lum = scratch.data() + n * 4;
+  std::memcpy(src, rgba, n * 4);
+  for (size_t i = 0; i < n; ++i) lum[i] = static_cast<uint8_t>(luma_of(src + 4 * i));
+  // two halves on two threads: llvmpipe's workers are idle while this runs,
+  // and each half writes only its own rows
+  const int mid = h / 2;
+  std::thread lower([&] { aa_rows(rgba, src, lum, w, h, 0, mid, o); });
+  aa_rows(rgba, src, lum, w, h, mid, h, o);
+  lower.join();
 }
 
 }  // namespace jenga
