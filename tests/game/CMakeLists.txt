@@ -1,3 +1,4 @@
 jenga_add_test(tower_rules_test tower_rules_test.cpp jenga_game)
 jenga_add_test(session_test session_test.cpp jenga_game)
 jenga_add_test(turn_test turn_test.cpp jenga_game jenga_robots_io)
+jenga_add_test(replay_test replay_test.cpp jenga_game jenga_robots_io)

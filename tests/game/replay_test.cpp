@@ -1,0 +1,71 @@
+#include "game/replay.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "robots/model_io.h"
+
+namespace jenga::game {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("jenga_replay_test_" + name + ".jsonl")).string();
+}
+
+// records a session: one player's turn on an 8-level tower, then some idle steps
+std::string record(const std::string& name) {
+  GameOptions o;
+  o.levels = 8;
+  o.seed = 3;
+  o.hash_every = 250;
+  o.record_path = temp_path(name);
+  Game g(default_arm_model(), default_scene_def(), o);
+  for (int i = 0; i < 100; ++i) g.step();
+  EXPECT_FALSE(g.select(10).has_value());
+  g.run_turn(30000);
+  for (int i = 0; i < 300; ++i) g.step();
+  g.close_session();
+  return o.record_path;
+}
+
+TEST(Replay, RecordedSessionReplaysBitForBit) {
+  const std::string path = record("exact");
+  const Session s = read_session(path);
+  const ReplayReport r = replay_session(s, default_arm_model(), default_scene_def());
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_GT(r.hashes_checked, 10);
+  EXPECT_EQ(r.commands, 1);
+  ASSERT_EQ(r.turns.size(), 1u);
+  EXPECT_FALSE(r.first_mismatch_step.has_value());
+}
+
+TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
+  const std::string path = record("tampered");
+  Session s = read_session(path);
+  // flip one bit of the fifth recorded hash
+  int seen = 0;
+  uint64_t tampered_step = 0;
+  for (SessionEntry& e : s.entries) {
+    if (e.type != EntryType::kHash || ++seen != 5) continue;
+    e.hash ^= 1;
+    tampered_step = e.step;
+  }
+  const ReplayReport r = replay_session(s, default_arm_model(), default_scene_def());
+  EXPECT_FALSE(r.ok);
+  ASSERT_TRUE(r.first_mismatch_step.has_value());
+  EXPECT_EQ(*r.first_mismatch_step, tampered_step);
+  EXPECT_NE(r.message.find(std::to_string(tampered_step)), std::string::npos);
+}
+
+TEST(Replay, HeaderOfAnotherModeIsRefused) {
+  const std::string path = record("mode");
+  Session s = read_session(path);
+  s.header.mode = "chess";
+  EXPECT_THROW(replay_session(s, default_arm_model(), default_scene_def()), SessionError);
+}
+
+}  // namespace
+}  // namespace jenga::game
