@@ -3,11 +3,17 @@
 // constraints in the same order whatever the space's internal lists look like
 // (they change with every dGeomMoved): that is what makes restore exact.
 // Sleeping is per island (Box2D's rule): blocks connected by contacts fall
-// asleep together once all of them have been slow for `sleep_steps` steps; a
-// contact with an awake body (an arm, a moving block) wakes a sleeping block,
-// because ODE enables every body it reaches through a joint from an awake one.
+// asleep together once all of them have been still for `sleep_steps` steps.
+// Where an arm acts, the blocks within `wake_ring` contacts of it stay awake
+// (their load reaches the block pushed) and the farther ones may sleep one by
+// one. A sleeping block touched by an arm, or by a block faster than
+// `wake_speed`, wakes (ODE enables every body joined to an awake one); touched
+// by a slower block it stays asleep and is ground for it (a one-sided
+// contact), so the solver's slow creep of an awake tower does not spread.
 #include <algorithm>
+#include <cmath>
 #include <numeric>
+#include <queue>
 
 #include "engine/physics/world_impl.h"
 
@@ -34,9 +40,10 @@ bool wanted(const World::Impl& w, dGeomID a, dGeomID b) {
   if (is_static(ta) && is_static(tb)) return false;
   dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
   if (ba && ba == bb) return false;
-  if (is_arm(ta) && is_arm(tb) && ta.arm == tb.arm)
+  if (is_arm(ta) && is_arm(tb) && ta.arm == tb.arm) {
     return !w.arms[static_cast<size_t>(ta.arm)]
                 .self_skip[static_cast<size_t>(ta.link)][static_cast<size_t>(tb.link)];
+  }
   // a held block does not collide with the arm holding it
   auto held_by = [&](const GeomTag& arm_tag, const GeomTag& block_tag) {
     return is_arm(arm_tag) && block_tag.kind == GeomKind::kBlock &&
@@ -80,6 +87,11 @@ TouchKind touch_kind(const GeomTag& t) {
   }
 }
 
+double speed(dBodyID b) {
+  const dReal* v = dBodyGetLinearVel(b);
+  return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
 void record_touch(World::Impl& w, const GeomTag& block, const GeomTag& other) {
   Touch t;
   t.block = BlockId{static_cast<uint32_t>(block.block)};
@@ -106,11 +118,24 @@ void collide(World::Impl& w) {
   for (const auto& [a, b] : w.pairs) {
     const int n = dCollide(a, b, p.max_contacts, &contacts[0].geom, sizeof(dContact));
     if (n <= 0) continue;
+
     const GeomTag& ta = tag(a);
     const GeomTag& tb = tag(b);
     const ContactDef& s = surface_for(p, ta, tb);
     if (ta.kind == GeomKind::kBlock) record_touch(w, ta, tb);
     if (tb.kind == GeomKind::kBlock) record_touch(w, tb, ta);
+    // a sleeping block touched by a slow awake block stays asleep and acts as
+    // ground for it; a fast one (or an arm) wakes it through the joint
+    dBodyID body_a = dGeomGetBody(a), body_b = dGeomGetBody(b);
+    if (ta.kind == GeomKind::kBlock && tb.kind == GeomKind::kBlock) {
+      const bool awake_a = dBodyIsEnabled(body_a), awake_b = dBodyIsEnabled(body_b);
+      if (awake_a != awake_b && speed(awake_a ? body_a : body_b) < p.wake_speed) {
+        if (awake_a)
+          body_b = nullptr;
+        else
+          body_a = nullptr;
+      }
+    }
     const bool tool_block = (ta.kind == GeomKind::kTool && tb.kind == GeomKind::kBlock) ||
                             (tb.kind == GeomKind::kTool && ta.kind == GeomKind::kBlock);
     for (int i = 0; i < n; ++i) {
@@ -123,7 +148,7 @@ void collide(World::Impl& w) {
       c.surface.soft_erp = s.soft_erp;
       c.surface.soft_cfm = s.soft_cfm;
       dJointID j = dJointCreateContact(w.world, w.contact_group, &c);
-      dJointAttach(j, dGeomGetBody(a), dGeomGetBody(b));
+      dJointAttach(j, body_a, body_b);
       if (tool_block) {
         // the tool's "feel": keep the force of every tool-block contact
         w.tool_contacts.push_back({});
@@ -162,6 +187,31 @@ void update_sleep(World::Impl& w) {
   for (const Arm& arm : w.arms)
     if (arm.held >= 0) pinned[static_cast<size_t>(arm.held)] = true;
 
+  // contact distance from the blocks an arm acts on (breadth first)
+  constexpr int kFar = 1 << 20;
+  std::vector<int> dist(n, kFar);
+  std::vector<std::vector<size_t>> next(n);
+  for (const Touch& t : w.touches)
+    if (t.other == TouchKind::kBlock) {
+      next[t.block.index].push_back(t.other_block.index);
+      next[t.other_block.index].push_back(t.block.index);
+    }
+  std::queue<size_t> open;
+  for (size_t i = 0; i < n; ++i)
+    if (pinned[i]) {
+      dist[i] = 0;
+      open.push(i);
+    }
+  while (!open.empty()) {
+    const size_t i = open.front();
+    open.pop();
+    for (size_t j : next[i])
+      if (dist[j] == kFar) {
+        dist[j] = dist[i] + 1;
+        open.push(j);
+      }
+  }
+
   // an island may sleep when every awake block in it has been slow long enough
   std::vector<bool> island_ready(n, true);
   for (size_t i = 0; i < n; ++i) {
@@ -191,7 +241,13 @@ void update_sleep(World::Impl& w) {
   }
   for (size_t i = 0; i < n; ++i) {
     Block& b = w.blocks[i];
-    if (!dBodyIsEnabled(b.body) || !island_ready[find(i)]) continue;
+    if (!dBodyIsEnabled(b.body)) continue;
+    // where an arm acts, blocks beyond the wake ring may sleep one by one
+    // (they then act as ground for slow neighbours, see collide): a push
+    // does not keep the whole tower awake, where the solver would let it creep
+    const bool far_and_still =
+        dist[i] != kFar && dist[i] > p.wake_ring && b.idle_steps >= p.sleep_steps;
+    if (!island_ready[find(i)] && !far_and_still) continue;
     // asleep at rest: the small residual velocity would kick it on waking
     dBodySetLinearVel(b.body, 0, 0, 0);
     dBodySetAngularVel(b.body, 0, 0, 0);

@@ -55,6 +55,8 @@ PhysicsDef read_physics(const JsonReader& r) {
     s.read_non_negative("angle", p.sleep_angle);
     s.read_int("steps", p.sleep_steps, 1, 100000);
     s.read_int("arm_steps", p.arm_sleep_steps, 1, 100000);
+    s.read_int("wake_ring", p.wake_ring, 0, 1000);
+    s.read_non_negative("wake_speed", p.wake_speed);
   }
   if (r.has("guard")) {
     const JsonReader g = r.at("guard");

@@ -58,6 +58,10 @@ struct PhysicsDef {
   double sleep_distance = 3e-4;  // m over the window
   double sleep_angle = 5e-3;     // rad over the window
   int sleep_steps = 25;
+  // blocks within this many contacts of a block an arm touches never sleep
+  int wake_ring = 2;
+  // an awake block this fast wakes the sleeping blocks it touches
+  double wake_speed = 0.005;  // m/s
   // an arm holding a still reference sleeps after this many steps on it;
   // a new command or a touch wakes it
   int arm_sleep_steps = 50;

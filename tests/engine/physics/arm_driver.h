@@ -40,14 +40,14 @@ class ArmDriver {
   // (smoothstep timing, slerp), stepping the world; false if IK fails or a
   // joint would jump (a branch change)
   bool line_to(const Eigen::Isometry3d& X_goal, double duration,
-               const std::function<void()>& per_step = {}) {
+               const std::function<void()>& per_step = {}, bool constant_speed = false) {
     const Eigen::Isometry3d X_start = reference_pose();
     const Eigen::Quaterniond r0(X_start.linear()), r1(X_goal.linear());
     const double dt = world_.dt();
     const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
     auto pose_at = [&](int k) {
       const double s = std::min(1.0, static_cast<double>(k) / steps);
-      const double b = s * s * (3.0 - 2.0 * s);
+      const double b = constant_speed ? s : s * s * (3.0 - 2.0 * s);
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.linear() = r0.slerp(b, r1).toRotationMatrix();
       X.translation() = (1.0 - b) * X_start.translation() + b * X_goal.translation();
@@ -65,6 +65,27 @@ class ArmDriver {
       q_now = *q_next;
     }
     q_ = q_now;
+    world_.command_arm(arm_, q_, JointVector::Zero());
+    return true;
+  }
+
+  // joints from the reference to the IK of X_goal (nearest branch) in
+  // `duration`, smoothstep in joint space; false if unreachable
+  bool joint_to(const Eigen::Isometry3d& X_goal, double duration) {
+    const auto q_goal = solve(X_goal, q_);
+    if (!q_goal) return false;
+    const JointVector q0 = q_;
+    const double dt = world_.dt();
+    const int steps = std::max(1, static_cast<int>(std::ceil(duration / dt)));
+    auto at = [&](int k) {
+      const double s = std::min(1.0, static_cast<double>(k) / steps);
+      return JointVector(q0 + s * s * (3.0 - 2.0 * s) * (*q_goal - q0));
+    };
+    for (int k = 0; k < steps; ++k) {
+      world_.command_arm(arm_, at(k), (at(k + 1) - at(k)) / dt);
+      world_.step();
+    }
+    q_ = *q_goal;
     world_.command_arm(arm_, q_, JointVector::Zero());
     return true;
   }

@@ -16,10 +16,11 @@ constexpr double kSpeedFraction = 0.5;
 TEST(ArmRig, TracksASmoothTrajectoryAtHalfSpeed) {
   const SceneDef scene = default_scene_def();
   TowerDef no_tower;
-  no_tower.levels = 0;  // the arms swing freely
+  no_tower.levels =
+      0;  // the arm swings freely (the stacker: from its home this sine meets nothing)
   World world(default_arm_model(), scene, no_tower);
   const ArmModel& model = world.model();
-  const JointVector q0 = world.joint_state(ArmId::kPusher).q_ref;
+  const JointVector q0 = world.joint_state(ArmId::kStacker).q_ref;
   // a sine per joint with peak speed half the limit, its acceleration within
   // the limit: amplitude A, frequency w with A w = v, A w^2 = a
   JointVector A, w;
@@ -39,9 +40,9 @@ TEST(ArmRig, TracksASmoothTrajectoryAtHalfSpeed) {
   double peak_speed_fraction = 0.0;
   for (int k = 0; k < steps; ++k) {
     const double t = k * dt;
-    world.command_arm(ArmId::kPusher, ref(t), (ref(t + dt) - ref(t)) / dt);
+    world.command_arm(ArmId::kStacker, ref(t), (ref(t + dt) - ref(t)) / dt);
     world.step();
-    const JointState s = world.joint_state(ArmId::kPusher);
+    const JointState s = world.joint_state(ArmId::kStacker);
     const JointVector e = s.q - ref(t + dt);
     sum2 += e.squaredNorm() / kNumJoints;
     for (int j = 0; j < kNumJoints; ++j)
@@ -59,7 +60,8 @@ TEST(ArmRig, TracksASmoothTrajectoryAtHalfSpeed) {
 TEST(ArmRig, HoldingStillMeasuresTheGravityTorques) {
   // the motor torques of an arm at rest balance gravity: tau_j = -a_j . sum
   // over the links it carries of (c_i - p_j) x m_i g (the tool on link 6)
-  const SceneDef scene = default_scene_def();
+  SceneDef scene = default_scene_def();
+  scene.physics.arm_sleep_steps = 1000000;  // a sleeping arm measures no torque
   TowerDef no_tower;
   no_tower.levels = 0;
   World world(default_arm_model(), scene, no_tower);
