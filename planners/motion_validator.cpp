@@ -13,9 +13,22 @@ constexpr double kInflationSlack = 1e-12;  // m
 
 }  // namespace
 
+std::vector<double> motion_samples(const ArmSpheres& arm, const JointVector& a, const JointVector& b, double margin) {
+  const JointVector d = b - a;
+  const int pieces = std::max(1, static_cast<int>(std::ceil(d.cwiseAbs().sum() / kPieceMotion)));
+  std::vector<double> s;
+  for (int k = 0; k < pieces; ++k) {
+    const double s0 = static_cast<double>(k) / pieces;
+    const double travel = travel_bound_at(arm, a + s0 * d, d / pieces);
+    const int n = std::max(1, static_cast<int>(std::ceil(travel / margin)));
+    for (int j = 1; j <= n; ++j) s.push_back(j == n ? static_cast<double>(k + 1) / pieces : s0 + static_cast<double>(j) / (n * pieces));
+  }
+  s.back() = 1.0;
+  return s;
+}
+
 int motion_steps(const ArmSpheres& arm, const JointVector& a, const JointVector& b, double margin) {
-  const double travel = travel_bound_at(arm, a, b - a);
-  return std::max(1, static_cast<int>(std::ceil(travel / margin)));
+  return static_cast<int>(motion_samples(arm, a, b, margin).size());
 }
 
 SphereMotionValidator::SphereMotionValidator(const ArmChecker& checker, double margin)
@@ -27,23 +40,22 @@ SphereMotionValidator::SphereMotionValidator(const ArmChecker& checker, double m
 
 bool SphereMotionValidator::check_motion(const JointVector& a, const JointVector& b) const {
   count_motion();
-  const int n = motion_steps(checker_.arm(), a, b, margin_);
-  const JointVector d = b - a;
-  // the end first (a new tree node is usually rejected there), then the
-  // interior at s = k/n in bisection order: reversed-bit order over the next
-  // power of two, skipping indices past n
+  // the end first (a new tree node is usually rejected there)
   if (!checker_.is_valid(b)) return false;
-  if (n == 1) return true;
+  const std::vector<double> s = motion_samples(checker_.arm(), a, b, margin_);
+  const int n = static_cast<int>(s.size()) - 1;  // the interior samples, s[0..n-1]
+  if (n <= 0) return true;
+  const JointVector d = b - a;
+  // reversed-bit order over the next power of two, skipping indices past n
   int bits = 0;
   while ((1 << bits) < n) ++bits;
   const int size = 1 << bits;
-  for (int i = 1; i < size; ++i) {
+  for (int i = 0; i < size; ++i) {
     int k = 0;
     for (int bit = 0; bit < bits; ++bit)
       if (i & (1 << bit)) k |= 1 << (bits - 1 - bit);
-    if (k == 0 || k >= n) continue;
-    const JointVector q = a + d * (static_cast<double>(k) / n);
-    if (!checker_.is_valid(q)) return false;
+    if (k >= n) continue;
+    if (!checker_.is_valid(a + d * s[k])) return false;
   }
   return true;
 }

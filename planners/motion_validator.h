@@ -10,6 +10,8 @@
 // whole continuous segment is free for the uninflated spheres.
 #pragma once
 
+#include <vector>
+
 #include "planners/arm_checker.h"
 
 namespace jenga::planners {
@@ -17,9 +19,17 @@ namespace jenga::planners {
 // default margin: 2 mm of sphere travel between samples (1 mm inflation)
 constexpr double kDefaultMargin = 0.002;  // m
 
-// the number of sub-segments the guarantee needs for a -> b, from
-// travel_bound_at (the actual lever arms at a, grown by what the joints
-// downstream can change along the segment)
+// the segment is cut into pieces of at most this much joint motion (sum of
+// |dq_i|, rad); each piece gets its own bound from the lever arms at its start
+constexpr double kPieceMotion = 0.25;  // rad
+
+// the parameters s in (0, 1] (increasing, ending with 1) at which a -> b is
+// checked: per piece of at most kPieceMotion, travel_bound_at (the actual lever
+// arms at the piece's start, grown by what the joints downstream can change
+// along it) sets the number of equal steps, so no sphere centre travels more
+// than `margin` between consecutive parameters (a itself is s = 0)
+std::vector<double> motion_samples(const ArmSpheres& arm, const JointVector& a, const JointVector& b, double margin);
+// the number of checks, motion_samples(...).size()
 int motion_steps(const ArmSpheres& arm, const JointVector& a, const JointVector& b, double margin);
 
 class SphereMotionValidator final : public MotionValidator {
@@ -27,8 +37,8 @@ class SphereMotionValidator final : public MotionValidator {
   // `checker` must inflate by at least margin / 2 (checked: std::invalid_argument)
   SphereMotionValidator(const ArmChecker& checker, double margin);
 
-  // samples s = k / n, k = 1..n, in bisection order (van der Corput) so a
-  // collision mid-segment is found after few checks
+  // checks b first, then the other motion_samples in bisection order (van
+  // der Corput over their indices) so a collision mid-segment is found early
   bool check_motion(const JointVector& a, const JointVector& b) const override;
   double margin() const { return margin_; }
 

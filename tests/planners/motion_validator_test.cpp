@@ -33,13 +33,17 @@ TEST(MotionValidator, NoSphereMovesMoreThanTheMarginBetweenChecks) {
   for (int k = 0; k < 60; ++k) {
     const JointVector a = random_q(rng);
     const JointVector b = a + random_q(rng, 0.6);
-    const int n = motion_steps(s, a, b, margin);
-    for (int j = 0; j < n; ++j) {
-      std::vector<Ball> prev = world_balls(s, X_WB, a + (b - a) * (double(j) / n));
+    std::vector<double> params = motion_samples(s, a, b, margin);
+    params.insert(params.begin(), 0.0);
+    ASSERT_EQ(params.back(), 1.0);
+    for (size_t j = 0; j + 1 < params.size(); ++j) {
+      ASSERT_LT(params[j], params[j + 1]);
+      std::vector<Ball> prev = world_balls(s, X_WB, a + (b - a) * params[j]);
       std::vector<double> travel(prev.size(), 0.0);
       constexpr int kSub = 10;
       for (int m = 1; m <= kSub; ++m) {
-        const std::vector<Ball> w = world_balls(s, X_WB, a + (b - a) * ((j + double(m) / kSub) / n));
+        const double u = params[j] + (params[j + 1] - params[j]) * m / kSub;
+        const std::vector<Ball> w = world_balls(s, X_WB, a + (b - a) * u);
         for (size_t i = 0; i < w.size(); ++i) travel[i] += (w[i].c - prev[i].c).norm();
         prev = w;
       }
@@ -103,6 +107,8 @@ TEST(MotionValidator, ValidSegmentsAreFreeUnderAFineCheck) {
     const JointVector b = a + random_q(rng, 0.3);
     if (!motion.check_motion(a, b)) continue;
     ++valid;
+    // ten times the checks, uniformly: the brute force sees at least ten
+    // samples per checked interval on average
     const int n = 10 * motion_steps(s, a, b, 0.002);
     for (int j = 0; j <= n; ++j)
       ASSERT_EQ(testing::brute_force_check(s, pusher_base(), boxes, a + (b - a) * (double(j) / n)), "");
