@@ -88,8 +88,8 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
   // self-collision between the non-adjacent pairs (arm_spheres.h), on the
   // capsules themselves, each grown by the inflation
   struct Seg {
-    Eigen::Vector3d a, b;
-    double r;
+    Eigen::Vector3d a, b, mid;
+    double r, reach;  // radius; half length + radius (the enclosing sphere about mid)
   };
   constexpr int kMaxCaps = 64;
   Seg segs[kMaxCaps];
@@ -102,7 +102,8 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
     const Eigen::Vector3d& p = f.p[body.joints];
     for (int c = body.cap_first; c < body.cap_first + body.cap_count; ++c) {
       const Capsule& cap = arm_.capsules[c];
-      segs[c] = {R * cap.a + p, R * cap.b + p, cap.radius + infl};
+      const Eigen::Vector3d a = R * cap.a + p, b = R * cap.b + p;
+      segs[c] = {a, b, 0.5 * (a + b), cap.radius + infl, 0.5 * (b - a).norm() + cap.radius + infl};
     }
     caps_ready[b] = true;
   };
@@ -116,6 +117,9 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
       capsules(b);
       for (int i = A.cap_first; i < A.cap_first + A.cap_count; ++i)
         for (int j = B.cap_first; j < B.cap_first + B.cap_count; ++j) {
+          // the capsules' enclosing spheres first
+          const double e = segs[i].reach + segs[j].reach;
+          if ((segs[i].mid - segs[j].mid).squaredNorm() >= e * e) continue;
           const double t = segs[i].r + segs[j].r;
           if (segment_distance2(segs[i].a, segs[i].b, segs[j].a, segs[j].b) < t * t) {
             rep.kind = CollisionReport::Kind::kSelf;

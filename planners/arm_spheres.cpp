@@ -147,7 +147,8 @@ BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, con
     if (k >= 0) {
       // an axis along +-e_k (every UR3 joint): R_i+1 keeps column k of R_i and
       // turns the other two, 12 products instead of a 3x3 product and Rodrigues
-      const double s = std::sin(a[k] * q[i]), c = std::cos(q[i]);
+      // sin(-q) = -sin(q): one argument, so the compiler can fuse sin and cos
+      const double s = a[k] * std::sin(q[i]), c = std::cos(q[i]);
       const int u = (k + 1) % 3, v = (k + 2) % 3;
       f.R[i + 1].col(k) = f.R[i].col(k);
       f.R[i + 1].col(u) = c * f.R[i].col(u) + s * f.R[i].col(v);
