@@ -227,11 +227,12 @@ double percentile(std::vector<double> v, double q) {
 // the aggregate over all problems and seeds; failures count at their time
 void BM_Summary(benchmark::State& state, const std::string& planner) {
   const std::vector<Run>& runs = g_runs[planner];
-  std::vector<double> t;
+  std::vector<double> t, c;
   double total = 0.0, checks = 0.0;
   int solved = 0;
   for (const Run& r : runs) {
     t.push_back(r.seconds);
+    c.push_back(static_cast<double>(r.checks));
     total += r.seconds;
     checks += static_cast<double>(r.checks);
     solved += r.solved;
@@ -242,6 +243,9 @@ void BM_Summary(benchmark::State& state, const std::string& planner) {
   state.counters["median_ms"] = 1e3 * percentile(t, 0.5);
   state.counters["p95_ms"] = 1e3 * percentile(t, 0.95);
   state.counters["checks_per_s"] = total > 0 ? checks / total : 0.0;
+  // configuration checks per run: the machine-independent cost
+  state.counters["median_checks"] = percentile(c, 0.5);
+  state.counters["p95_checks"] = percentile(c, 0.95);
   state.counters["us_per_check"] = checks > 0 ? 1e6 * total / checks : 0.0;
 }
 

@@ -103,7 +103,7 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
     for (int c = body.cap_first; c < body.cap_first + body.cap_count; ++c) {
       const Capsule& cap = arm_.capsules[c];
       const Eigen::Vector3d a = R * cap.a + p, b = R * cap.b + p;
-      segs[c] = {a, b, 0.5 * (a + b), cap.radius + infl, 0.5 * (b - a).norm() + cap.radius + infl};
+      segs[c] = {a, b, 0.5 * (a + b), cap.radius + infl, arm_.capsule_half_length[c] + cap.radius + infl};
     }
     caps_ready[b] = true;
   };

@@ -53,6 +53,7 @@ struct ArmSpheres {
   // tested on them exactly (segment-segment distance), since neighbouring
   // links sit millimetres apart where the spheres' excess would touch
   std::vector<Capsule> capsules;
+  std::vector<double> capsule_half_length;  // |b - a| / 2, fixed by the rigid link
   // lever[i]: an upper bound, over every configuration, on the distance of any
   // sphere centre moved by joint i from joint i's axis. Built from the chain of
   // joint points p_i -> p_{i+1} -> ... -> centre, whose legs are each fixed in
