@@ -212,6 +212,14 @@ void update_sleep(World::Impl& w) {
       }
   }
 
+  // the ring around an arm's contact is awake, so that the load of the
+  // levels above it reaches the block being pushed (a tight block feels it)
+  for (size_t i = 0; i < n; ++i)
+    if (dist[i] <= p.wake_ring && !dBodyIsEnabled(w.blocks[i].body)) {
+      dBodyEnable(w.blocks[i].body);
+      w.blocks[i].idle_steps = 0;
+    }
+
   // an island may sleep when every awake block in it has been slow long enough
   std::vector<bool> island_ready(n, true);
   for (size_t i = 0; i < n; ++i) {
