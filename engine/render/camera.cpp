@@ -23,7 +23,8 @@ Eigen::Matrix4d optical_to_gl() {
 }  // namespace
 
 void Camera::validate() const {
-  require(width > 0 && height > 0, "Camera.width/height: must be positive (got " + std::to_string(width) + "x" +
+  require(width > 0 && height > 0 && width <= kMaxCameraSide && height <= kMaxCameraSide,
+          "Camera.width/height: must be 1.." + std::to_string(kMaxCameraSide) + " (got " + std::to_string(width) + "x" +
                                        std::to_string(height) + ")");
   require(std::isfinite(fx) && std::isfinite(fy) && fx > 0 && fy > 0, "Camera.fx/fy: must be positive and finite");
   require(std::isfinite(cx) && std::isfinite(cy), "Camera.cx/cy: must be finite");

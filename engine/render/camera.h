@@ -21,6 +21,10 @@ struct Ray {
   Eigen::Vector3d direction_W = Eigen::Vector3d::UnitZ();  // unit length
 };
 
+// the largest image side a camera may have: an 8192 x 8192 RGBA target is
+// already 256 MB, and sizes come from users (same as kMaxImageSide)
+constexpr int kMaxCameraSide = 8192;
+
 struct Camera {
   int width = 640;   // pixels
   int height = 480;  // pixels
@@ -30,7 +34,7 @@ struct Camera {
   double near = 0.02;  // m, clip planes of the GL projection
   double far = 20.0;   // m
 
-  // throws std::invalid_argument naming the field for a non-positive size,
+  // throws std::invalid_argument naming the field for a size outside 1..kMaxCameraSide,
   // focal length or clip range, or non-finite values
   void validate() const;
 

@@ -20,6 +20,7 @@ struct BlockBox {
   Eigen::Vector3d size = Eigen::Vector3d::Ones();
 };
 
+// (named apart from the physics' RayHit so both headers can meet in one file)
 struct BoxHit {
   uint32_t id = 0;
   double distance = 0.0;  // m along the ray

@@ -88,8 +88,16 @@ void add_arm(const ArmModel& model, const ArmInput& arm, const std::string& fiel
   require(finite_pose(arm.X_WB), field + ".X_WB: must be finite");
   require(arm.q.allFinite(), field + ".q: must be finite");
   const size_t first = out.size();
-  const LinkPoses poses = fk_links(model, arm.q);
-  for (int i = 0; i <= kNumJoints; ++i) add_visuals(model.links[i].visual, arm.X_WB * poses.X_BL[i], override_m, out);
+  std::array<Eigen::Isometry3d, kNumJoints + 2> X_W;  // links 0..6, then the flange
+  if (arm.frames_W) {
+    X_W = *arm.frames_W;
+    for (const auto& X : X_W) require(finite_pose(X), field + ".frames_W: must be finite");
+  } else {
+    const LinkPoses poses = fk_links(model, arm.q);
+    for (int i = 0; i <= kNumJoints; ++i) X_W[i] = arm.X_WB * poses.X_BL[i];
+    X_W[kNumJoints + 1] = arm.X_WB * poses.X_BF;
+  }
+  for (int i = 0; i <= kNumJoints; ++i) add_visuals(model.links[i].visual, X_W[i], override_m, out);
   if (!arm.tool.empty()) {
     const ToolDef* tool = nullptr;
     try {
@@ -97,7 +105,7 @@ void add_arm(const ArmModel& model, const ArmInput& arm, const std::string& fiel
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(field + ".tool: " + e.what());
     }
-    add_visuals(tool->visual, arm.X_WB * poses.X_BF, override_m, out);
+    add_visuals(tool->visual, X_W[kNumJoints + 1], override_m, out);
   }
   for (size_t i = first; i < out.size(); ++i) out[i].casts_shadow = casts_shadow;
 }

@@ -4,7 +4,9 @@
 // drawables, materials and lights of a RenderScene. No GL.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,10 @@ struct ArmInput {
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // arm base in the world
   JointVector q = JointVector::Zero();                     // rad
   std::string tool;  // a tool of the model ("stick", "suction") or empty for none
+  // when set, the link frames [0..6] and the flange (last) in the world,
+  // e.g. the simulated bodies of a physics snapshot, drawn as they are
+  // instead of fk(q) from X_WB
+  std::optional<std::array<Eigen::Isometry3d, kNumJoints + 2>> frames_W;
 };
 
 // a translucent copy of an arm (an IK solution preview)

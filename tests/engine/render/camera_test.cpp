@@ -84,6 +84,8 @@ TEST(Camera, RejectsBadValues) {
   Camera c;
   c.width = 0;
   EXPECT_THROW(c.validate(), std::invalid_argument);
+  c.width = kMaxCameraSide + 1;
+  EXPECT_THROW(c.validate(), std::invalid_argument);
   OrbitView v;
   v.elevation = 2.0;
   EXPECT_THROW(orbit_camera(v, 64, 48), std::invalid_argument);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/render/default_scene.h"
+#include "robots/kinematics.h"
 #include "robots/model_io.h"
 
 namespace jenga {
@@ -88,6 +89,22 @@ TEST(SceneBuilder, HighlightGhostsAndOverlays) {
   EXPECT_EQ(highlighted, 1);
   EXPECT_EQ(ghost_shapes, static_cast<int>(arm_visual_count(default_arm_model(), "stick")) + 1);
   ASSERT_EQ(s.polylines.size(), 1u);
+}
+
+TEST(SceneBuilder, GivenLinkFramesMatchForwardKinematics) {
+  // a physics snapshot hands link frames; at the same q they must draw the same arm
+  SceneInput in = small_input();
+  const RenderScene from_q = build_scene(in);
+  const LinkPoses poses = fk_links(default_arm_model(), in.arms[0].q);
+  std::array<Eigen::Isometry3d, kNumJoints + 2> frames;
+  for (int i = 0; i <= kNumJoints; ++i) frames[i] = in.arms[0].X_WB * poses.X_BL[i];
+  frames[kNumJoints + 1] = in.arms[0].X_WB * poses.X_BF;
+  in.arms[0].frames_W = frames;
+  in.arms[0].q.setConstant(1.0);  // ignored now
+  const RenderScene from_frames = build_scene(in);
+  ASSERT_EQ(from_q.drawables.size(), from_frames.drawables.size());
+  for (size_t i = 0; i < from_q.drawables.size(); ++i)
+    EXPECT_TRUE(from_q.drawables[i].X_WS.isApprox(from_frames.drawables[i].X_WS, 1e-12)) << i;
 }
 
 TEST(SceneBuilder, RejectsBadInputNamingTheField) {
