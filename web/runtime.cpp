@@ -242,6 +242,11 @@ SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) co
     arm.tool = p.snapshot.arms[a].tool;
     arm.q = p.snapshot.arms[a].joints.q;
     arm.X_WB = scene_.arms[a].X_WB;
+    // draw the simulated bodies where they are, not fk(q)
+    std::array<Eigen::Isometry3d, kNumJoints + 2> frames;
+    for (int i = 0; i <= kNumJoints; ++i) frames[i] = p.snapshot.arms[a].X_WL[i];
+    frames[kNumJoints + 1] = p.snapshot.arms[a].X_WF;
+    arm.frames_W = frames;
     in.arms.push_back(arm);
   }
   if (p.in_play) in.highlighted.push_back(*p.in_play);
