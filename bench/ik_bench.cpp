@@ -103,7 +103,7 @@ void run(benchmark::State& state, Solve solve, AnswerQ answer_q) {
     ok_loose = 0;
     for (int i = 0; i < kPoses; ++i) {
       const auto t0 = Clock::now();
-      const auto answer = solve(i);
+      const auto& answer = solve(i);  // a reference: no copy inside the timing
       const auto t1 = Clock::now();
       const std::optional<JointVector> q = answer_q(i, answer);
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
@@ -130,7 +130,13 @@ void BM_ClosedFormAllSolutions(benchmark::State& state) {
   AnalyticIkOptions opt;
   opt.verify_fk = verify;
   const auto& P = problems();
-  auto solve = [&](int i) { return ik.solve(P[i].X_BF, Eigen::Isometry3d::Identity(), opt); };
+  // one result reused across poses, as a planner's inner loop would
+  AnalyticIkResult result;
+  const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+  auto solve = [&](int i) -> const AnalyticIkResult& {
+    ik.solve_into(P[i].X_BF, I, opt, result);
+    return result;
+  };
   run(state, solve, [&](int i, const AnalyticIkResult& r) -> std::optional<JointVector> {
     // success means the original configuration is among the solutions
     for (const IkSolution& s : r.solutions) {

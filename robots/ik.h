@@ -73,6 +73,9 @@ class AnalyticIk {
   // all solutions for the tool pose X_BT of the tool with flange offset X_FT
   AnalyticIkResult solve(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT,
                          const AnalyticIkOptions& options = {}) const;
+  // the same into `out`, reusing its storage (for loops over many poses)
+  void solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT, const AnalyticIkOptions& options,
+                  AnalyticIkResult& out) const;
 
  private:
   const ArmModel& model_;

@@ -159,10 +159,21 @@ Eigen::Isometry3d AnalyticIk::fk_local(const JointVector& q) const {
 AnalyticIkResult AnalyticIk::solve(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT,
                                    const AnalyticIkOptions& options) const {
   AnalyticIkResult out;
+  solve_into(X_BT, X_FT, options, out);
+  return out;
+}
+
+void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT,
+                            const AnalyticIkOptions& options, AnalyticIkResult& out) const {
+  out.status = IkStatus::kOk;
+  out.solutions.clear();  // keeps its capacity: no allocation in a hot loop
+  out.distance_outside = 0.0;
+  out.only_singular = false;
+  out.message.clear();
   if (!is_valid_pose(X_BT) || !is_valid_pose(X_FT)) {
     out.status = IkStatus::kInvalidInput;
     out.message = "target pose is not finite or not a rigid transform";
-    return out;
+    return;
   }
   const Eigen::Isometry3d X_BF = X_BT * X_FT.inverse();
   const Eigen::Matrix3d W = B_.transpose() * X_BF.linear() * B_ * R_MF_.transpose();
@@ -177,7 +188,7 @@ AnalyticIkResult AnalyticIk::solve(const Eigen::Isometry3d& X_BT, const Eigen::I
     out.distance_outside = std::abs(d_) - r;
     out.message = "wrist centre is " + std::to_string(out.distance_outside * 1e3) +
                   " mm too close to the joint-1 axis";
-    return out;
+    return;
   }
   // q1 = psi +- acos(d / r); sines and cosines by angle sums, trig only for the angles
   const double psi = std::atan2(P.y(), P.x());
@@ -267,12 +278,11 @@ AnalyticIkResult AnalyticIk::solve(const Eigen::Isometry3d& X_BT, const Eigen::I
     out.distance_outside = std::isfinite(best_violation) ? std::max(best_violation, 0.0) : 0.0;
     out.message = "target is " + std::to_string(out.distance_outside * 1e3) +
                   " mm outside the reach of the elbow";
-    return out;
+    return;
   }
   out.only_singular = true;
   for (const IkSolution& s : out.solutions) out.only_singular = out.only_singular && s.singular;
   if (out.only_singular) out.message = "every solution is singular";
-  return out;
 }
 
 }  // namespace jenga
