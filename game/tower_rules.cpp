@@ -82,6 +82,7 @@ Refusal TowerRules::legality(uint32_t id) const {
   auto it = slot_of_.find(id);
   if (it == slot_of_.end()) return Refusal::kUnknownBlock;
   if (in_play_ && *in_play_ == id) return Refusal::kInPlay;
+  if (discarded_.count(id)) return Refusal::kNotInTower;
   if (!it->second) return Refusal::kNotInTower;
   if (it->second->level >= highest_complete_level()) return Refusal::kAboveLimit;
   return Refusal::kNone;
@@ -137,12 +138,18 @@ void TowerRules::place(uint32_t id, LevelSlot p) {
   if (in_play_ && *in_play_ == id) in_play_.reset();
 }
 
+void TowerRules::discard(uint32_t id) {
+  if (!in_play_ || *in_play_ != id) throw std::invalid_argument("discard: block " + std::to_string(id) + " is not in play");
+  in_play_.reset();
+  discarded_.insert(id);
+}
+
 FallReport TowerRules::check_fall(const std::map<uint32_t, Eigen::Isometry3d>& X_WB) const {
   FallReport out;
   const Eigen::Vector2d centre = scene_.pedestal_center;
   const double half = 0.5 * tower_.length + kFootprintMargin;
   for (const auto& [id, place] : slot_of_) {
-    if (!place) continue;  // in play: exempt
+    if (!place) continue;  // in play or discarded: exempt
     auto pose = X_WB.find(id);
     if (pose == X_WB.end()) continue;
     const Eigen::Vector3d p = pose->second.translation();

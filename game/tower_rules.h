@@ -12,6 +12,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,9 @@ class TowerRules {
   // bookkeeping of a turn: the block leaves its place, then lands in the next
   void take(uint32_t id);
   void place(uint32_t id, LevelSlot place);
+  // the block in play is out of the game (dropped beside the tower after it
+  // was pulled out): no longer in the tower, no longer judged by the referee
+  void discard(uint32_t id);
   std::optional<uint32_t> in_play() const { return in_play_; }
 
   // the fall criterion against the live poses (block id -> X_WB); the block in
@@ -95,6 +99,7 @@ class TowerRules {
   std::map<uint32_t, std::optional<LevelSlot>> slot_of_;  // nullopt: in play
   std::map<std::pair<int, int>, uint32_t> at_;            // (level, slot) -> id
   std::optional<uint32_t> in_play_;
+  std::set<uint32_t> discarded_;
 };
 
 }  // namespace jenga::game

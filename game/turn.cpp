@@ -173,8 +173,12 @@ void Turn::finish(Outcome outcome, const std::string& reason) {
   result_.outcome = outcome;
   result_.reason = reason;
   result_.end_time = world_.time();
-  // the block goes back to its place in the books unless it was placed
-  if (rules_.in_play() && *rules_.in_play() == result_.block) rules_.place(result_.block, result_.from);
+  // the block goes back to its place in the books, unless it was placed or
+  // had already left the tower (pulled out): then it is out of the game
+  if (rules_.in_play() && *rules_.in_play() == result_.block) {
+    if (pulled_) rules_.discard(result_.block);
+    else rules_.place(result_.block, result_.from);
+  }
   if (world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
   // the arms hold where they are
   for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
@@ -369,8 +373,26 @@ void Turn::start_stacker_approach() {
       }
       grip_X_WT_ = tool_frame(grip + kUp_W * def_.standoff, -kUp_W, push_dir_W_, 0.0);
       const double pull = pull_distance();
-      plan_free(ArmId::kStacker, rolled(translated(grip_X_WT_, kUp_W * def_.hover), kCupRolls),
-                "reach the protruding end",
+      // the cup's roll fixes how the block hangs from the L-shaped tool, and
+      // so where the wrist must be to place it: keep the rolls from which the
+      // next slot (either way round) has an IK solution, best first
+      const Eigen::Isometry3d X_slot = rules_.slot_pose(rules_.next_placement());
+      const AnalyticIk ik(world_.model());
+      const Eigen::Isometry3d X_BW = world_.base_pose(ArmId::kStacker).inverse();
+      const Eigen::Isometry3d X_FT = world_.model().tool(world_.scene().arms[arm_index(ArmId::kStacker)].tool).X_FT;
+      std::vector<Eigen::Isometry3d> goals, fallback;
+      for (const Eigen::Isometry3d& hover : rolled(translated(grip_X_WT_, kUp_W * def_.hover), kCupRolls)) {
+        const Eigen::Isometry3d X_TB = translated(hover, -kUp_W * def_.hover).inverse() * b.X_WB;
+        bool placeable = false;
+        for (double turn : {0.0, std::numbers::pi}) {
+          const Eigen::Isometry3d place =
+              X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * X_TB.inverse();
+          placeable = placeable || !ik.solve(X_BW * translated(place, kUp_W * def_.hover), X_FT).solutions.empty();
+        }
+        (placeable ? goals : fallback).push_back(hover);
+      }
+      goals.insert(goals.end(), fallback.begin(), fallback.end());
+      plan_free(ArmId::kStacker, goals, "reach the protruding end",
                 {-kUp_W * def_.hover, push_dir_W_ * pull, kUp_W * def_.hover});
 }
 
@@ -430,6 +452,7 @@ void Turn::enter(Phase p) {
       world_.set_suction(ArmId::kStacker, true);
       break;
     case Phase::kPulling: {
+      pulled_ = true;
       Eigen::Isometry3d out = snap.arms[arm_index(ArmId::kStacker)].X_WT;
       out.translation() += push_dir_W_ * pull_distance();
       plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", push_skip_);

@@ -164,7 +164,8 @@ class Turn {
   Eigen::Isometry3d place_X_WT_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_goal_ = Eigen::Isometry3d::Identity();
   std::optional<Outcome> pending_outcome_;
-  bool stacker_prestarted_ = false;  // the stacker set off during the pusher's retract
+  bool stacker_prestarted_ = false;
+  bool pulled_ = false;  // the block has begun to leave the tower  // the stacker set off during the pusher's retract
 };
 
 }  // namespace jenga::game

@@ -110,6 +110,18 @@ TEST(TowerRules, BlockOutOfTheFootprintMeansFallen) {
   EXPECT_NE(r.reason.find("footprint"), std::string::npos);
 }
 
+TEST(TowerRules, DiscardedBlockIsOutOfTheGameAndNotJudged) {
+  Fixture f;
+  f.rules.take(4);
+  f.rules.discard(4);
+  EXPECT_EQ(f.rules.legality(4), Refusal::kNotInTower);
+  EXPECT_FALSE(f.rules.in_play().has_value());
+  auto poses = f.poses();
+  poses[4].translation() << 0.3, 0.0, 0.0;  // lying on the table
+  EXPECT_FALSE(f.rules.check_fall(poses).fallen);
+  EXPECT_THROW(f.rules.discard(5), std::invalid_argument);  // not in play
+}
+
 TEST(TowerRules, DescribeSaysWhyInWords) {
   EXPECT_NE(describe(Refusal::kAboveLimit, 52).find("below the highest completed level"), std::string::npos);
   EXPECT_STREQ(to_string(Refusal::kInPlay), "in_play");
