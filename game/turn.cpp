@@ -192,17 +192,37 @@ void Turn::finish(Outcome outcome, const std::string& reason) {
 Turn::LineChecker::LineChecker(const World& world, ArmId arm, const planners::ArmSpheres& other_spheres,
                                const std::set<uint32_t>& skip, const std::vector<Capsule>& attached)
     : spheres(planners::build_arm_spheres(world.model(), world.scene().arms[arm_index(arm)].tool, attached)),
-      scene([&] {
-        const ArmId o = other(arm);
-        planners::ObstacleArm other_arm;
-        other_arm.spheres = &other_spheres;
-        other_arm.X_WB = world.base_pose(o);
-        other_arm.q = world.joint_state(o).q;
-        other_arm.name = to_string(o);
-        return planners::CollisionWorld(obstacle_boxes(world.scene(), world.snapshot(), skip), {other_arm});
-      }()),
+      scene(obstacle_boxes(world.scene(), world.snapshot(), skip),
+            {other_arm_obstacle(world, other(arm), other_spheres)}),
       checker(spheres, world.base_pose(arm), scene, 0.5 * kLineMargin),
       motion(checker, kLineMargin) {}
+
+planners::ObstacleArm Turn::other_arm_obstacle(const World& world, ArmId arm,
+                                               const planners::ArmSpheres& spheres) {
+  planners::ObstacleArm o;
+  o.spheres = &spheres;
+  o.X_WB = world.base_pose(arm);
+  o.q = world.joint_state(arm).q;
+  o.name = to_string(arm);
+  return o;
+}
+
+planners::PlanRequest Turn::free_move_request(ArmId arm, const std::vector<Capsule>& attached,
+                                              const std::set<uint32_t>& skip) const {
+  planners::PlanRequest req;
+  req.arm.model = &world_.model();
+  req.arm.X_WB = world_.base_pose(arm);
+  req.arm.tool = world_.scene().arms[arm_index(arm)].tool;
+  req.arm.attached = attached;
+  const JointVector q0 = world_.joint_state(arm).q;
+  req.start.assign(q0.data(), q0.data() + kNumJoints);
+  req.obstacles = obstacle_boxes(world_.scene(), world_.snapshot(), skip);
+  req.other_arms.push_back(other_arm_obstacle(world_, other(arm), spheres_of(other(arm))));
+  req.options.max_iterations = def_.plan_iterations;
+  req.options.timing.velocity_scale = def_.velocity_scale;
+  req.options.timing.acceleration_scale = def_.acceleration_scale;
+  return req;
+}
 
 const planners::ArmSpheres& Turn::spheres_of(ArmId arm) const {
   return arm == ArmId::kPusher ? pusher_spheres_ : stacker_spheres_;
@@ -239,26 +259,9 @@ bool Turn::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, con
                      const std::set<uint32_t>& skip) {
   // the lines that follow touch the block in play on purpose
   const std::set<uint32_t> line_skip = {result_.block};
-  const WorldSnapshot snap = world_.snapshot();
   const ArmModel& model = world_.model();
-  const ArmId o = other(arm);
-  planners::PlanRequest req;
-  req.arm.model = &model;
-  req.arm.X_WB = world_.base_pose(arm);
-  req.arm.tool = snap.arms[arm_index(arm)].tool;
-  req.arm.attached = attached;
+  planners::PlanRequest req = free_move_request(arm, attached, skip);
   const JointVector q0 = world_.joint_state(arm).q;
-  req.start.assign(q0.data(), q0.data() + kNumJoints);
-  req.obstacles = obstacle_boxes(world_.scene(), snap, skip);
-  planners::ObstacleArm other_arm;
-  other_arm.spheres = o == ArmId::kPusher ? &pusher_spheres_ : &stacker_spheres_;
-  other_arm.X_WB = world_.base_pose(o);
-  other_arm.q = world_.joint_state(o).q;
-  other_arm.name = to_string(o);
-  req.other_arms.push_back(other_arm);
-  req.options.max_iterations = def_.plan_iterations;
-  req.options.timing.velocity_scale = def_.velocity_scale;
-  req.options.timing.acceleration_scale = def_.acceleration_scale;
 
   const AnalyticIk ik(model);
   const Eigen::Isometry3d X_FT = model.tool(req.arm.tool).X_FT;
@@ -299,27 +302,9 @@ bool Turn::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, con
 }
 
 bool Turn::plan_home(ArmId arm, const std::vector<Capsule>& attached) {
-  const WorldSnapshot snap = world_.snapshot();
-  const ArmId o = other(arm);
-  planners::PlanRequest req;
-  req.arm.model = &world_.model();
-  req.arm.X_WB = world_.base_pose(arm);
-  req.arm.tool = snap.arms[arm_index(arm)].tool;
-  req.arm.attached = attached;
-  const JointVector q0 = world_.joint_state(arm).q;
-  req.start.assign(q0.data(), q0.data() + kNumJoints);
+  planners::PlanRequest req = free_move_request(arm, attached, {});
   const JointVector home = world_.scene().arms[arm_index(arm)].q_home;
   req.goal = planners::JointGoal{std::vector<double>(home.data(), home.data() + kNumJoints)};
-  req.obstacles = obstacle_boxes(world_.scene(), snap);
-  planners::ObstacleArm other_arm;
-  other_arm.spheres = o == ArmId::kPusher ? &pusher_spheres_ : &stacker_spheres_;
-  other_arm.X_WB = world_.base_pose(o);
-  other_arm.q = world_.joint_state(o).q;
-  other_arm.name = to_string(o);
-  req.other_arms.push_back(other_arm);
-  req.options.max_iterations = def_.plan_iterations;
-  req.options.timing.velocity_scale = def_.velocity_scale;
-  req.options.timing.acceleration_scale = def_.acceleration_scale;
   req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
   const planners::PlanResult r = planners::plan(req);
   if (!r.ok()) {
@@ -334,8 +319,7 @@ bool Turn::plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, con
                      const std::set<uint32_t>& skip, const std::vector<Capsule>& attached) {
   const ArmModel& model = world_.model();
   const LineChecker lc(world_, arm, spheres_of(other(arm)), skip, attached);
-  const WorldSnapshot snap = world_.snapshot();
-  const ToolDef& tool = model.tool(snap.arms[arm_index(arm)].tool);
+  const ToolDef& tool = model.tool(world_.scene().arms[arm_index(arm)].tool);
   planners::CartesianOptions opt;
   opt.speed = speed;
   opt.accel = 4.0 * speed;
@@ -533,7 +517,7 @@ void Turn::after_step() {
       filtered_force_ += (raw - filtered_force_) * std::min(1.0, world_.dt() / kForceTau);
       const double force = filtered_force_;
       result_.peak_push_force = std::max(result_.peak_push_force, force);
-      const Eigen::Vector3d tip = world_.snapshot().arms[arm_index(ArmId::kPusher)].X_WT.translation();
+      const Eigen::Vector3d tip = world_.tool_pose(ArmId::kPusher).translation();
       const double travel = (tip - contact_W_).dot(push_dir_W_);  // > 0 once the stick is in contact
       result_.push_distance = (world_.block(BlockId{result_.block}).X_WB.translation() - block_start_W_).dot(push_dir_W_);
       if ((travel < def_.tight_window && force > def_.tight_force) || force > def_.abort_force) {

@@ -23,6 +23,7 @@
 #include "planners/arm_checker.h"
 #include "planners/arm_spheres.h"
 #include "planners/motion_validator.h"
+#include "planners/planner.h"
 #include "planners/trajectory.h"
 
 namespace jenga::game {
@@ -136,6 +137,13 @@ class Turn {
     planners::SphereMotionValidator motion;
   };
   const planners::ArmSpheres& spheres_of(ArmId arm) const;
+  // the other arm where it stands, as the planner's obstacle
+  static planners::ObstacleArm other_arm_obstacle(const World& world, ArmId arm,
+                                                  const planners::ArmSpheres& spheres);
+  // a free-move request for `arm` from where it is: obstacles from the live
+  // blocks (but `skip`), the other arm, the turn's budget and timing
+  planners::PlanRequest free_move_request(ArmId arm, const std::vector<Capsule>& attached,
+                                          const std::set<uint32_t>& skip) const;
 
   World& world_;
   TowerRules& rules_;
