@@ -87,21 +87,25 @@ TEST(ArmChecker, AgreesWithBruteForce) {
   EXPECT_GT(valid, 500);
 }
 
-// a loose timing guard (the bench measures for real); catches a regression by 10x
-TEST(ArmChecker, ConfigurationCheckIsFast) {
+// its speed is bench/planning_bench's business (no wall-clock assertions in
+// tests: they fail under load); here: random configurations on the game scene
+// give both answers, and the same answer twice
+TEST(ArmChecker, RandomConfigurationsGiveBothAnswersRepeatably) {
   Game g;
   const ArmChecker c(g.pusher, pusher_base(), g.world, 0.001);
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u(-M_PI, M_PI);
-  std::vector<JointVector> qs(20000);
-  for (JointVector& q : qs)
-    for (int i = 0; i < kNumJoints; ++i) q[i] = u(rng);
   int valid = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const JointVector& q : qs) valid += c.is_valid(q);
-  const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / qs.size();
-  RecordProperty("us_per_check", std::to_string(us));
-  EXPECT_LT(us, 5.0) << valid;
+  constexpr int kSamples = 2000;
+  for (int n = 0; n < kSamples; ++n) {
+    JointVector q;
+    for (int i = 0; i < kNumJoints; ++i) q[i] = u(rng);
+    const bool v = c.is_valid(q);
+    EXPECT_EQ(v, c.is_valid(q));
+    valid += v;
+  }
+  EXPECT_GT(valid, 0);
+  EXPECT_LT(valid, kSamples);
 }
 
 }  // namespace

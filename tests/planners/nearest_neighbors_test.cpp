@@ -42,22 +42,17 @@ TEST(NearestNeighbors, DuplicatesAndClear) {
 
 // the k-d tree stays fast as the tree grows: at 20000 points a query costs a
 // small fraction of the linear scan (a loose bound; the ratio is ~20x here)
-TEST(NearestNeighbors, StaysFastAsTheTreeGrows) {
+// the k-d tree answers exactly what the linear scan answers on a large tree;
+// how much faster it is belongs to bench/planning_bench, not to a timed test
+// (a wall-clock assertion failed under CI's load)
+TEST(NearestNeighbors, TreeAgreesWithTheLinearScanOnALargeTree) {
   std::mt19937_64 rng(2);
   NearestNeighbors nn;
   for (int i = 0; i < 20000; ++i) nn.add(random_q(rng));
-  std::vector<JointVector> qs(500);
-  for (JointVector& q : qs) q = random_q(rng);
-  int sink = 0;
-  auto t0 = std::chrono::steady_clock::now();
-  for (const JointVector& q : qs) sink += nn.nearest(q);
-  const double kd = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  t0 = std::chrono::steady_clock::now();
-  for (const JointVector& q : qs) sink -= nn.nearest_linear(q);
-  const double lin = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_EQ(sink, 0);
-  RecordProperty("kd_over_linear", std::to_string(kd / lin));
-  EXPECT_LT(kd, 0.5 * lin);
+  for (int k = 0; k < 500; ++k) {
+    const JointVector q = random_q(rng);
+    EXPECT_EQ(nn.nearest(q), nn.nearest_linear(q));
+  }
 }
 
 }  // namespace
