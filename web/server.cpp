@@ -33,7 +33,10 @@ const char* mime_of(const std::string& ext) {
 }  // namespace
 
 Server::Server(GameRuntime& runtime, const ServerOptions& options)
-    : runtime_(runtime), options_(options), http_(std::make_unique<httplib::Server>()) {
+    : runtime_(runtime),
+      options_(options),
+      http_(std::make_unique<httplib::Server>()),
+      router_(std::make_unique<Router>(*http_)) {
   if (options_.ui_dir.empty()) options_.ui_dir = JENGA_UI_DIR;
   const size_t workers = static_cast<size_t>(options_.max_streams + options_.rest_threads);
   http_->new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
@@ -41,32 +44,37 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
   http_->set_keep_alive_timeout(2);
   http_->set_read_timeout(5, 0);
   http_->set_write_timeout(5, 0);
-  http_->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-    std::string what = "internal error";
-    try {
-      if (ep) std::rethrow_exception(ep);
-    } catch (const std::exception& e) {
-      what = e.what();
-    } catch (...) {
-    }
-    set_error(res, 500, "internal", what);
-  });
+  http_->set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "internal error";
+        try {
+          if (ep) std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        set_error(res, 500, "internal", what);
+      });
   http_->set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     // only fill bodies nobody wrote (httplib's own 400/404/413/...)
     if (!res.body.empty()) return;
-    const char* code = res.status == 404 ? "not_found"
+    const char* code = res.status == 404   ? "not_found"
                        : res.status == 413 ? "payload_too_large"
                        : res.status == 405 ? "method_not_allowed"
                                            : "bad_request";
     set_error(res, res.status, code,
-              res.status == 404 ? "no such resource: " + req.path : "the request was refused (HTTP " + std::to_string(res.status) + ")");
+              res.status == 404
+                  ? "no such resource: " + req.path
+                  : "the request was refused (HTTP " + std::to_string(res.status) + ")");
   });
   http_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
     // a GET (or HEAD) carries no body: one that does is refused, not ignored
     if ((req.method == "GET" || req.method == "HEAD") &&
-        (!req.body.empty() || req.has_header("Content-Length") || req.has_header("Transfer-Encoding"))) {
+        (!req.body.empty() || req.has_header("Content-Length") ||
+         req.has_header("Transfer-Encoding"))) {
       const std::string len = req.get_header_value("Content-Length");
-      if (!req.body.empty() || req.has_header("Transfer-Encoding") || (!len.empty() && len != "0")) {
+      if (!req.body.empty() || req.has_header("Transfer-Encoding") ||
+          (!len.empty() && len != "0")) {
         set_error(res, 400, "body_on_get", "a GET request must not carry a body");
         return httplib::Server::HandlerResponse::Handled;
       }
@@ -77,7 +85,9 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
   routes();
 }
 
-Server::~Server() { stop(); }
+Server::~Server() {
+  stop();
+}
 
 int Server::bind() {
   if (options_.port == 0) {
@@ -88,7 +98,9 @@ int Server::bind() {
   return port_;
 }
 
-void Server::listen() { http_->listen_after_bind(); }
+void Server::listen() {
+  http_->listen_after_bind();
+}
 
 void Server::stop() {
   if (stopping_.exchange(true)) return;
@@ -113,7 +125,7 @@ void Server::static_files() {
   if (files_.count("/index.html")) files_["/"] = files_["/index.html"];
   for (const auto& [url, file] : files_) {
     const std::string path = file.first, mime = file.second;
-    http_->Get(url, [path, mime](const httplib::Request&, httplib::Response& res) {
+    http_->Get(path_regex(url), [path, mime](const httplib::Request&, httplib::Response& res) {
       std::ifstream in(path, std::ios::binary);
       if (!in) return set_error(res, 404, "not_found", "file not found");
       std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -126,165 +138,274 @@ void Server::static_files() {
 void Server::routes() {
   GameRuntime& rt = runtime_;
 
-  http_->Get("/api/state", [&rt](const httplib::Request&, httplib::Response& res) {
-    const auto p = rt.published();
-    json state = p->state;
-    state["real_time_factor"] = rt.real_time_factor();
-    const OrbitView v = rt.view();
-    state["camera"] = view_json(v);
-    state["stream"] = {{"width", rt.options().stream_width}, {"height", rt.options().stream_height}};
-    set_json(res, 200, state);
-  });
+  Router& r = *router_;
+  const json e400 = error_response("malformed request (the message names the field)");
 
-  http_->Post("/api/select", [&rt](const httplib::Request& req, httplib::Response& res) {
-    json body;
-    if (!parse_body(req, res, body)) return;
-    const auto p = rt.published();
-    uint32_t block = 0;
-    if (body.contains("block") && body.contains("pixel"))
-      return set_error(res, 400, "bad_request", "give either block or pixel, not both");
-    if (body.contains("block")) {
-      const auto id = read_block_id(body, "block", res);
-      if (!id) return;
-      block = *id;
-    } else if (body.contains("pixel")) {
-      const auto px = read_pixel(body, "pixel", rt.options().stream_width, rt.options().stream_height, res);
-      if (!px) return;
-      const auto hit = rt.pick(px->x(), px->y());
-      if (!hit) return set_error(res, 422, "no_block", "no block under pixel (" + std::to_string(px->x()) + ", " +
-                                                            std::to_string(px->y()) + ")");
-      block = hit->id;
-    } else {
-      return set_error(res, 400, "bad_request", "missing field: block (an id) or pixel ([x, y])");
-    }
-    if (block >= p->legal.size()) return set_error(res, 404, "unknown_block", "no block " + std::to_string(block));
-    if (p->over) return set_error(res, 409, "tower_fallen", "the tower has fallen: start a new game");
-    if (p->busy) return set_error(res, 409, "busy", "a turn is under way; wait for it to end");
-    if (!p->legal[block]) return set_error(res, 422, "illegal", p->why_not[block].empty() ? "block " + std::to_string(block) + " may not be taken now" : p->why_not[block]);
-    rt.select(block);
-    set_json(res, 202, {{"accepted", true}, {"block", block}});
-  });
-
-  http_->Get("/api/pick", [&rt](const httplib::Request& req, httplib::Response& res) {
-    const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
-    if (!x) return;
-    const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
-    if (!y) return;
-    const auto p = rt.published();
-    const auto hit = rt.pick(*x, *y);
-    if (!hit) return set_json(res, 200, {{"block", nullptr}});
-    json out = {{"block", hit->id}, {"point", {hit->point_W.x(), hit->point_W.y(), hit->point_W.z()}},
-                {"legal", hit->id < p->legal.size() && p->legal[hit->id] && !p->busy && !p->over}};
-    for (const auto& b : p->state["tower"])
-      if (b["id"] == hit->id) {
-        out["level"] = b["level"];
-        out["slot"] = b["slot"];
-      }
-    if (hit->id < p->why_not.size() && !p->why_not[hit->id].empty()) out["why_not"] = p->why_not[hit->id];
-    else if (p->busy) out["why_not"] = "a turn is under way";
-    set_json(res, 200, out);
-  });
-
-  http_->Post("/api/game", [&rt](const httplib::Request& req, httplib::Response& res) {
-    json body;
-    if (!parse_body(req, res, body)) return;
-    NewGameRequest g;
-    g.levels = rt.options().levels;
-    if (body.contains("levels")) {
-      const auto v = read_int(body, "levels", 1, rt.scene().max_levels, res);
-      if (!v) return;
-      g.levels = *v;
-    }
-    if (body.contains("seed")) {
-      const auto v = read_int(body, "seed", 0, 1LL << 53, res);
-      if (!v) return;
-      g.seed = static_cast<uint64_t>(*v);
-    }
-    if (body.contains("mode")) {
-      if (!body["mode"].is_string()) return set_error(res, 400, "bad_request", "mode: expected a string");
-      const auto m = game::mode_from_string(body["mode"]);
-      if (!m) return set_error(res, 422, "bad_mode", "mode: one of one-player, two-player, autoplay");
-      g.mode = *m;
-    }
-    rt.new_game(g);
-    set_json(res, 202, {{"accepted", true}, {"levels", g.levels}, {"seed", g.seed}, {"mode", game::to_string(g.mode)}});
-  });
-
-  http_->Post("/api/camera", [&rt](const httplib::Request& req, httplib::Response& res) {
-    json body;
-    if (!parse_body(req, res, body)) return;
-    OrbitView v = rt.view();
-    if (!read_view(body, v, res)) return;
-    rt.set_view(v);
-    set_json(res, 200, view_json(v));
-  });
-
-  http_->Get("/stream.mjpg", [this, &rt](const httplib::Request&, httplib::Response& res) {
-    if (streams_.fetch_add(1) >= options_.max_streams) {
-      streams_.fetch_sub(1);
-      return set_error(res, 503, "too_many_streams",
-                       "at most " + std::to_string(options_.max_streams) + " streams at once; try again later");
-    }
-    rt.frames().add_viewer();
-    auto last = std::make_shared<uint64_t>(0);
-    res.set_header("Cache-Control", "no-cache, no-store");
-    res.set_chunked_content_provider(
-        "multipart/x-mixed-replace; boundary=frame",
-        [&rt, last](size_t, httplib::DataSink& sink) {
-          try {
-            if (rt.frames().closed()) return false;
-            if (*last == 0 && !sink.write("--frame\r\n", 9)) return false;
-            const auto frame = rt.frames().wait_newer(*last, kStreamPoll);
-            if (!frame) return !rt.frames().closed();
-            *last = frame->seq;
-            const std::string head = "Content-Type: image/jpeg\r\nContent-Length: " +
-                                     std::to_string(frame->jpeg.size()) + "\r\n\r\n";
-            // the boundary goes right after the JPEG: the browser shows the
-            // frame at once instead of waiting for the next part to begin
-            return sink.write(head.data(), head.size()) &&
-                   sink.write(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()) &&
-                   sink.write("\r\n--frame\r\n", 11);
-          } catch (...) {
-            return false;
-          }
-        },
-        [this, &rt](bool) {
-          rt.frames().remove_viewer();
-          streams_.fetch_sub(1);
+  r.get("/api/state",
+        {{"summary", "The whole game state"},
+         {"description",
+          "Tower (every block: id, level, slot, pose, legal), arms (joints, tool pose, phase), the "
+          "turn in "
+          "progress, score, players, mode, last outcome, simulated time, real-time factor, camera "
+          "and stream size."},
+         {"responses", {{"200", json_response("the state")}}}},
+        [&rt](const httplib::Request&, httplib::Response& res) {
+          const auto p = rt.published();
+          json state = p->state;
+          state["real_time_factor"] = rt.real_time_factor();
+          const OrbitView v = rt.view();
+          state["camera"] = view_json(v);
+          state["stream"] = {{"width", rt.options().stream_width},
+                             {"height", rt.options().stream_height}};
+          set_json(res, 200, state);
         });
-  });
 
-  http_->Get("/api/events", [this, &rt](const httplib::Request&, httplib::Response& res) {
-    if (streams_.fetch_add(1) >= options_.max_streams) {
-      streams_.fetch_sub(1);
-      return set_error(res, 503, "too_many_streams", "at most " + std::to_string(options_.max_streams) + " streams at once");
-    }
-    auto last = std::make_shared<uint64_t>(rt.events().last_seq());
-    auto idle = std::make_shared<int>(0);
-    res.set_header("Cache-Control", "no-cache");
-    res.set_chunked_content_provider(
-        "text/event-stream",
-        [&rt, last, idle](size_t, httplib::DataSink& sink) {
-          try {
-            if (rt.events().closed()) return false;
-            const auto events = rt.events().wait_after(*last, kStreamPoll);
-            if (events.empty()) {
-              // a comment now and then finds out whether the client is gone
-              if (++*idle % 50 == 0) return sink.write(": ping\n\n", 8);
-              return !rt.events().closed();
-            }
-            for (const Event& e : events) {
-              *last = e.seq;
-              const std::string msg = "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
-              if (!sink.write(msg.data(), msg.size())) return false;
-            }
-            return true;
-          } catch (...) {
-            return false;
+  r.post(
+      "/api/select",
+      {{"summary", "Select a block to play: starts a turn"},
+       {"requestBody", json_body({{"type", "object"},
+                                  {"description", "either block or pixel"},
+                                  {"properties",
+                                   {{"block", {{"type", "integer"}, {"minimum", 0}}},
+                                    {"pixel",
+                                     {{"type", "array"},
+                                      {"items", {{"type", "number"}}},
+                                      {"minItems", 2},
+                                      {"maxItems", 2},
+                                      {"description", "[x, y] in the live stream's picture"}}}}}})},
+       {"responses",
+        {{"202", json_response("the turn starts")},
+         {"400", e400},
+         {"404", error_response("no such block")},
+         {"409", error_response("busy (a turn is under way) or the tower has fallen")},
+         {"422", error_response("the block may not be taken, or no block is under the pixel")}}}},
+      [&rt](const httplib::Request& req, httplib::Response& res) {
+        json body;
+        if (!parse_body(req, res, body)) return;
+        const auto p = rt.published();
+        uint32_t block = 0;
+        if (body.contains("block") && body.contains("pixel"))
+          return set_error(res, 400, "bad_request", "give either block or pixel, not both");
+        if (body.contains("block")) {
+          const auto id = read_block_id(body, "block", res);
+          if (!id) return;
+          block = *id;
+        } else if (body.contains("pixel")) {
+          const auto px =
+              read_pixel(body, "pixel", rt.options().stream_width, rt.options().stream_height, res);
+          if (!px) return;
+          const auto hit = rt.pick(px->x(), px->y());
+          if (!hit)
+            return set_error(res, 422, "no_block",
+                             "no block under pixel (" + std::to_string(px->x()) + ", " +
+                                 std::to_string(px->y()) + ")");
+          block = hit->id;
+        } else {
+          return set_error(res, 400, "bad_request",
+                           "missing field: block (an id) or pixel ([x, y])");
+        }
+        if (block >= p->legal.size())
+          return set_error(res, 404, "unknown_block", "no block " + std::to_string(block));
+        if (p->over)
+          return set_error(res, 409, "tower_fallen", "the tower has fallen: start a new game");
+        if (p->busy) return set_error(res, 409, "busy", "a turn is under way; wait for it to end");
+        if (!p->legal[block])
+          return set_error(res, 422, "illegal",
+                           p->why_not[block].empty()
+                               ? "block " + std::to_string(block) + " may not be taken now"
+                               : p->why_not[block]);
+        rt.select(block);
+        set_json(res, 202, {{"accepted", true}, {"block", block}});
+      });
+
+  r.get(
+      "/api/pick",
+      {{"summary", "Which block is under a pixel of the live stream, and whether it may be taken"},
+       {"parameters",
+        {query_param("x", "pixel column", {{"type", "number"}}, true),
+         query_param("y", "pixel row", {{"type", "number"}}, true)}},
+       {"responses",
+        {{"200", json_response("the block (null when none) with level, slot, legal, why_not")},
+         {"400", e400}}}},
+      [&rt](const httplib::Request& req, httplib::Response& res) {
+        const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
+        if (!x) return;
+        const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
+        if (!y) return;
+        const auto p = rt.published();
+        const auto hit = rt.pick(*x, *y);
+        if (!hit) return set_json(res, 200, {{"block", nullptr}});
+        json out = {
+            {"block", hit->id},
+            {"point", {hit->point_W.x(), hit->point_W.y(), hit->point_W.z()}},
+            {"legal", hit->id < p->legal.size() && p->legal[hit->id] && !p->busy && !p->over}};
+        for (const auto& b : p->state["tower"])
+          if (b["id"] == hit->id) {
+            out["level"] = b["level"];
+            out["slot"] = b["slot"];
           }
-        },
-        [this](bool) { streams_.fetch_sub(1); });
-  });
+        if (hit->id < p->why_not.size() && !p->why_not[hit->id].empty())
+          out["why_not"] = p->why_not[hit->id];
+        else if (p->busy)
+          out["why_not"] = "a turn is under way";
+        set_json(res, 200, out);
+      });
+
+  r.post("/api/game",
+         {{"summary", "Start a new game"},
+          {"requestBody",
+           json_body({{"type", "object"},
+                      {"properties",
+                       {{"levels", {{"type", "integer"}, {"minimum", 1}}},
+                        {"seed", {{"type", "integer"}, {"minimum", 0}}},
+                        {"mode",
+                         {{"type", "string"},
+                          {"enum", {"one-player", "two-player", "autoplay", "build"}}}}}}},
+                     false)},
+          {"responses",
+           {{"202", json_response("the new game starts")},
+            {"400", e400},
+            {"422", error_response("unknown mode")}}}},
+         [&rt](const httplib::Request& req, httplib::Response& res) {
+           json body;
+           if (!parse_body(req, res, body)) return;
+           NewGameRequest g;
+           g.levels = rt.options().levels;
+           if (body.contains("levels")) {
+             const auto v = read_int(body, "levels", 1, rt.scene().max_levels, res);
+             if (!v) return;
+             g.levels = *v;
+           }
+           if (body.contains("seed")) {
+             const auto v = read_int(body, "seed", 0, 1LL << 53, res);
+             if (!v) return;
+             g.seed = static_cast<uint64_t>(*v);
+           }
+           if (body.contains("mode")) {
+             if (!body["mode"].is_string())
+               return set_error(res, 400, "bad_request", "mode: expected a string");
+             const auto m = game::mode_from_string(body["mode"]);
+             if (!m)
+               return set_error(res, 422, "bad_mode",
+                                "mode: one of one-player, two-player, autoplay");
+             g.mode = *m;
+           }
+           rt.new_game(g);
+           set_json(res, 202,
+                    {{"accepted", true},
+                     {"levels", g.levels},
+                     {"seed", g.seed},
+                     {"mode", game::to_string(g.mode)}});
+         });
+
+  r.post("/api/camera",
+         {{"summary", "Move the live stream's camera"},
+          {"requestBody", json_body({{"type", "object"},
+                                     {"properties",
+                                      {{"azimuth", {{"type", "number"}, {"description", "rad"}}},
+                                       {"elevation", {{"type", "number"}, {"description", "rad"}}},
+                                       {"distance", {{"type", "number"}, {"description", "m"}}},
+                                       {"target", {{"$ref", "#/components/schemas/Vector3"}}}}}})},
+          {"responses",
+           {{"200", json_response("the camera now")},
+            {"400", e400},
+            {"422", error_response("a value out of range")}}}},
+         [&rt](const httplib::Request& req, httplib::Response& res) {
+           json body;
+           if (!parse_body(req, res, body)) return;
+           OrbitView v = rt.view();
+           if (!read_view(body, v, res)) return;
+           rt.set_view(v);
+           set_json(res, 200, view_json(v));
+         });
+
+  r.get("/stream.mjpg",
+        {{"summary", "The live picture as a multipart MJPEG stream"},
+         {"responses",
+          {{"200",
+            {{"description", "multipart/x-mixed-replace JPEG frames"},
+             {"content",
+              {{"multipart/x-mixed-replace",
+                {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
+           {"503", error_response("too many streams open")}}}},
+        [this, &rt](const httplib::Request&, httplib::Response& res) {
+          if (streams_.fetch_add(1) >= options_.max_streams) {
+            streams_.fetch_sub(1);
+            return set_error(res, 503, "too_many_streams",
+                             "at most " + std::to_string(options_.max_streams) +
+                                 " streams at once; try again later");
+          }
+          rt.frames().add_viewer();
+          auto last = std::make_shared<uint64_t>(0);
+          res.set_header("Cache-Control", "no-cache, no-store");
+          res.set_chunked_content_provider(
+              "multipart/x-mixed-replace; boundary=frame",
+              [&rt, last](size_t, httplib::DataSink& sink) {
+                try {
+                  if (rt.frames().closed()) return false;
+                  if (*last == 0 && !sink.write("--frame\r\n", 9)) return false;
+                  const auto frame = rt.frames().wait_newer(*last, kStreamPoll);
+                  if (!frame) return !rt.frames().closed();
+                  *last = frame->seq;
+                  const std::string head = "Content-Type: image/jpeg\r\nContent-Length: " +
+                                           std::to_string(frame->jpeg.size()) + "\r\n\r\n";
+                  // the boundary goes right after the JPEG: the browser shows the
+                  // frame at once instead of waiting for the next part to begin
+                  return sink.write(head.data(), head.size()) &&
+                         sink.write(reinterpret_cast<const char*>(frame->jpeg.data()),
+                                    frame->jpeg.size()) &&
+                         sink.write("\r\n--frame\r\n", 11);
+                } catch (...) {
+                  return false;
+                }
+              },
+              [this, &rt](bool) {
+                rt.frames().remove_viewer();
+                streams_.fetch_sub(1);
+              });
+        });
+
+  r.get("/api/events",
+        {{"summary", "Server-sent events: state changes, phases, turn results"},
+         {"responses",
+          {{"200",
+            {{"description", "text/event-stream"},
+             {"content", {{"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
+           {"503", error_response("too many streams open")}}}},
+        [this, &rt](const httplib::Request&, httplib::Response& res) {
+          if (streams_.fetch_add(1) >= options_.max_streams) {
+            streams_.fetch_sub(1);
+            return set_error(
+                res, 503, "too_many_streams",
+                "at most " + std::to_string(options_.max_streams) + " streams at once");
+          }
+          auto last = std::make_shared<uint64_t>(rt.events().last_seq());
+          auto idle = std::make_shared<int>(0);
+          res.set_header("Cache-Control", "no-cache");
+          res.set_chunked_content_provider(
+              "text/event-stream",
+              [&rt, last, idle](size_t, httplib::DataSink& sink) {
+                try {
+                  if (rt.events().closed()) return false;
+                  const auto events = rt.events().wait_after(*last, kStreamPoll);
+                  if (events.empty()) {
+                    // a comment now and then finds out whether the client is gone
+                    if (++*idle % 50 == 0) return sink.write(": ping\n\n", 8);
+                    return !rt.events().closed();
+                  }
+                  for (const Event& e : events) {
+                    *last = e.seq;
+                    const std::string msg = "id: " + std::to_string(e.seq) + "\nevent: " + e.type +
+                                            "\ndata: " + e.data + "\n\n";
+                    if (!sink.write(msg.data(), msg.size())) return false;
+                  }
+                  return true;
+                } catch (...) {
+                  return false;
+                }
+              },
+              [this](bool) { streams_.fetch_sub(1); });
+        });
 
   auto frame_handler = [&rt](bool png) {
     return [&rt, png](const httplib::Request& req, httplib::Response& res) {
@@ -311,33 +432,69 @@ void Server::routes() {
       }
     };
   };
-  http_->Get("/frame.jpg", frame_handler(false));
-  http_->Get("/frame.png", frame_handler(true));
+  auto frame_doc = [&e400](const std::string& mime) {
+    return json{
+        {"summary", "One picture of the scene now (" + mime + ")"},
+        {"parameters",
+         {query_param("width", "pixels, 16 to 2048", {{"type", "integer"}}),
+          query_param("height", "pixels, 16 to 2048", {{"type", "integer"}}),
+          query_param("azimuth", "rad", {{"type", "number"}}),
+          query_param("elevation", "rad", {{"type", "number"}}),
+          query_param("distance", "m", {{"type", "number"}})}},
+        {"responses",
+         {{"200",
+           {{"description", "the picture"},
+            {"content", {{mime, {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
+          {"400", e400}}}};
+  };
+  r.get("/frame.jpg", frame_doc("image/jpeg"), frame_handler(false));
+  r.get("/frame.png", frame_doc("image/png"), frame_handler(true));
 
-  http_->Get("/api/sessions", [&rt](const httplib::Request&, httplib::Response& res) {
-    set_json(res, 200, {{"sessions", list_sessions(rt.options().sessions_dir, rt.published()->session_id)}});
-  });
+  r.get("/api/sessions",
+        {{"summary", "The recorded sessions, newest first"},
+         {"responses", {{"200", json_response("{sessions: [{id, bytes, modified, live}]}")}}}},
+        [&rt](const httplib::Request&, httplib::Response& res) {
+          set_json(
+              res, 200,
+              {{"sessions", list_sessions(rt.options().sessions_dir, rt.published()->session_id)}});
+        });
 
-  http_->Get(R"(/api/sessions/([^/]+))", [&rt](const httplib::Request& req, httplib::Response& res) {
-    const std::string id = req.matches[1];
-    const auto path = session_path(rt.options().sessions_dir, id);
-    if (!path) return set_error(res, 404, "unknown_session", "no session '" + id + "'");
-    // streamed from disk in pieces, never read whole into memory
-    auto in = std::make_shared<std::ifstream>(*path, std::ios::binary);
-    res.set_header("Content-Disposition", "attachment; filename=\"" + id + "\"");
-    res.set_chunked_content_provider("application/x-ndjson", [in](size_t, httplib::DataSink& sink) {
-      try {
-        char buf[16384];
-        in->read(buf, sizeof buf);
-        const std::streamsize n = in->gcount();
-        if (n > 0 && !sink.write(buf, static_cast<size_t>(n))) return false;
-        if (!*in) sink.done();
-        return true;
-      } catch (...) {
-        return false;
-      }
-    });
-  });
+  r.get("/api/sessions/{id}",
+        {{"summary", "One recorded session (JSON Lines), streamed"},
+         {"responses",
+          {{"200",
+            {{"description", "the session file"},
+             {"content", {{"application/x-ndjson", {{"schema", {{"type", "string"}}}}}}}}},
+           {"404", error_response("no such session")}}}},
+        [&rt](const httplib::Request& req, httplib::Response& res) {
+          const std::string id = req.matches[1];
+          const auto path = session_path(rt.options().sessions_dir, id);
+          if (!path) return set_error(res, 404, "unknown_session", "no session '" + id + "'");
+          // streamed from disk in pieces, never read whole into memory
+          auto in = std::make_shared<std::ifstream>(*path, std::ios::binary);
+          res.set_header("Content-Disposition", "attachment; filename=\"" + id + "\"");
+          res.set_chunked_content_provider(
+              "application/x-ndjson", [in](size_t, httplib::DataSink& sink) {
+                try {
+                  char buf[16384];
+                  in->read(buf, sizeof buf);
+                  const std::streamsize n = in->gcount();
+                  if (n > 0 && !sink.write(buf, static_cast<size_t>(n))) return false;
+                  if (!*in) sink.done();
+                  return true;
+                } catch (...) {
+                  return false;
+                }
+              });
+        });
+
+  // the document of every route above (and of itself), from the same table
+  r.get("/api/openapi.json",
+        {{"summary", "This API as an OpenAPI 3 document"},
+         {"responses", {{"200", json_response("the document")}}}},
+        [this](const httplib::Request&, httplib::Response& res) {
+          set_json(res, 200, router_->openapi());
+        });
 }
 
 }  // namespace jenga::web

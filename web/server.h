@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "web/routes.h"
 #include "web/runtime.h"
 
 namespace httplib {
@@ -44,6 +45,8 @@ class Server {
   void stop();
   int port() const { return port_; }
   int active_streams() const { return streams_.load(); }
+  // every API route with its OpenAPI operation (what /api/openapi.json serves)
+  const Router& router() const { return *router_; }
 
  private:
   void routes();
@@ -52,6 +55,7 @@ class Server {
   GameRuntime& runtime_;
   ServerOptions options_;
   std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<Router> router_;
   std::map<std::string, std::pair<std::string, std::string>> files_;  // url -> (path, mime)
   std::atomic<int> streams_{0};
   std::atomic<bool> stopping_{false};
