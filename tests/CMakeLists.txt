@@ -19,7 +19,13 @@ endforeach()
 # the browser tests: node's test runner, Debian's Chromium, playwright-core (scripts/test.sh installs it)
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE AND EXISTS /usr/bin/chromium AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/node_modules/playwright-core)
-  add_test(NAME e2e_browser COMMAND ${NODE_EXECUTABLE} --test ${CMAKE_CURRENT_SOURCE_DIR}/e2e/game.test.mjs
-           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
-  set_tests_properties(e2e_browser PROPERTIES ENVIRONMENT "JENGA_BIN=$<TARGET_FILE:jenga>" TIMEOUT 600 LABELS e2e)
+  # one ctest per tests/e2e/<name>.test.mjs: e2e_<name>
+  file(GLOB JENGA_E2E_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/e2e/*.test.mjs)
+  foreach(e2e_file ${JENGA_E2E_TESTS})
+    get_filename_component(e2e_name ${e2e_file} NAME)
+    string(REPLACE ".test.mjs" "" e2e_name ${e2e_name})
+    add_test(NAME e2e_${e2e_name} COMMAND ${NODE_EXECUTABLE} --test ${e2e_file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/e2e)
+    set_tests_properties(e2e_${e2e_name} PROPERTIES ENVIRONMENT "JENGA_BIN=$<TARGET_FILE:jenga>" TIMEOUT 600 LABELS e2e)
+  endforeach()
 endif()
