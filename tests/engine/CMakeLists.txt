@@ -1,4 +1,4 @@
-foreach(part physics imaging render vision)
+foreach(part physics imaging render vision video)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt" AND TARGET jenga_${part})
     add_subdirectory(${part})
   endif()
