@@ -6,8 +6,8 @@
 //    every solution (up to 8), each checked by FK.
 #pragma once
 
-#include <limits>
 #include <array>
+#include <limits>
 #include <optional>
 #include <random>
 #include <string>
@@ -19,8 +19,8 @@ namespace jenga {
 
 enum class IkStatus {
   kOk,
-  kUnreachable,    // outside the workspace (analytic) or no convergence (newton)
-  kInvalidInput,   // non-finite or non-rigid target
+  kUnreachable,   // outside the workspace (analytic) or no convergence (newton)
+  kInvalidInput,  // non-finite or non-rigid target
 };
 const char* to_string(IkStatus s);
 
@@ -74,13 +74,14 @@ class AnalyticIk {
   AnalyticIkResult solve(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT,
                          const AnalyticIkOptions& options = {}) const;
   // the same into `out`, reusing its storage (for loops over many poses)
-  void solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT, const AnalyticIkOptions& options,
-                  AnalyticIkResult& out) const;
+  void solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry3d& X_FT,
+                  const AnalyticIkOptions& options, AnalyticIkResult& out) const;
 
  private:
   const ArmModel& model_;
   Eigen::Matrix3d B_;        // columns: ex = a2, ey = ez x ex, ez = a1 (the solver's basis)
   Eigen::Matrix3d R_MF_;     // home flange rotation, in the basis
+  Eigen::Matrix3d B_RMF_t_;  // B R_MF^T, folded once
   double d_ = 0.0;           // offset of the joint-5 axis plane from joint 1 along a2
   double d6_ = 0.0;          // flange distance from the 5/6 axis intersection along a6
   Eigen::Vector2d J2_, L1_, L2_, L3_;  // planar chain (y, z) of joints 2-4 to the wrist point

@@ -20,23 +20,20 @@ namespace jenga {
 
 namespace {
 
-constexpr double kParallelTol = 1e-9;  // structural checks on unit axes
-constexpr double kAcosSlack = 1e-10;   // clamp acos arguments this close to +-1 (rounding)
-constexpr double kDuplicateTol = 1e-9; // rad, branches closer than this are one
-constexpr double kWristEpsilon = 1e-12; // |sin q5| below this: q6 is free (exact singularity)
-constexpr double kShoulderScale = 0.1;  // m, turns the shoulder reach into a factor near 1
+constexpr double kParallelTol = 1e-9;    // structural checks on unit axes
+constexpr double kAcosSlack = 1e-10;     // clamp acos arguments this close to +-1 (rounding)
+constexpr double kDuplicateTol = 1e-9;   // rad, branches closer than this are one
+constexpr double kWristEpsilon = 1e-12;  // |sin q5| below this: q6 is free (exact singularity)
+constexpr double kShoulderScale = 0.1;   // m, turns the shoulder reach into a factor near 1
 
-Eigen::Matrix3d rot_x(double c, double s) {
-  Eigen::Matrix3d R;
-  R << 1, 0, 0, 0, c, -s, 0, s, c;
-  return R;
-}
 Eigen::Matrix3d rot_z(double c, double s) {
   Eigen::Matrix3d R;
   R << c, -s, 0, s, c, 0, 0, 0, 1;
   return R;
 }
-double angle_of(const Eigen::Vector2d& v) { return std::atan2(v.y(), v.x()); }
+double angle_of(const Eigen::Vector2d& v) {
+  return std::atan2(v.y(), v.x());
+}
 
 // angles here come from atan2/acos sums within a few pi: loops beat fmod
 double wrap_small(double a) {
@@ -100,7 +97,8 @@ AnalyticIk::AnalyticIk(const ArmModel& model) : model_(model) {
   B_.col(1) = ey;
   B_.col(2) = ez;
 
-  // the wrist point: where the joint-5 axis (through p5 along ez) meets joint 6 (through p6 along ex)
+  // the wrist point: where the joint-5 axis (through p5 along ez) meets joint 6 (through p6 along
+  // ex)
   const Eigen::Vector3d p5 = B_.transpose() * p[4], p6 = B_.transpose() * p[5];
   require(std::abs(p5.y() - p6.y()) < kParallelTol, "axes 5 and 6 do not intersect");
   const Eigen::Vector3d w0(p5.x(), p5.y(), p6.z());  // local coordinates of the wrist point
@@ -111,6 +109,7 @@ AnalyticIk::AnalyticIk(const ArmModel& model) : model_(model) {
           "flange not on the joint-6 axis");
   d6_ = f.x() - w0.x();  // along ex (the home joint-6 direction)
   R_MF_ = B_.transpose() * model.M_flange.linear() * B_;
+  B_RMF_t_ = B_ * R_MF_.transpose();
   d_ = w0.x();
 
   auto yz = [](const Eigen::Vector3d& v) { return Eigen::Vector2d(v.y(), v.z()); };
@@ -176,7 +175,7 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
     return;
   }
   const Eigen::Isometry3d X_BF = X_BT * X_FT.inverse();
-  const Eigen::Matrix3d W = B_.transpose() * X_BF.linear() * B_ * R_MF_.transpose();
+  const Eigen::Matrix3d W = B_.transpose() * (X_BF.linear() * B_RMF_t_);
   // the joint-6 axis now, and the wrist point behind the flange along it
   const Eigen::Vector3d a6 = W.col(0);
   const Eigen::Vector3d P = B_.transpose() * X_BF.translation() - d6_ * a6;
@@ -197,9 +196,11 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
   const double acos1 = std::acos(ca1);
 
   // the flange target in the basis, for the check of each solution
-  Eigen::Isometry3d X_local;
-  X_local.linear() = B_.transpose() * X_BF.linear() * B_;
-  X_local.translation() = B_.transpose() * X_BF.translation();
+  Eigen::Isometry3d X_local = Eigen::Isometry3d::Identity();
+  if (options.verify_fk) {
+    X_local.linear() = B_.transpose() * X_BF.linear() * B_;
+    X_local.translation() = B_.transpose() * X_BF.translation();
+  }
   // shoulder factor: the wrist point's reach in the arm plane (r sin(acos(d/r)))
   const double shoulder = r * sa1 / kShoulderScale;
 
@@ -214,30 +215,40 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
     const double acos5 = std::acos(c5), sin5 = std::sqrt(1.0 - c5 * c5);
     const Eigen::Vector3d Pp = rot_z(c1, -s1) * P;  // wrist point with joint 1 undone
     const int n5 = branch_is_duplicate(acos5) ? 1 : 2;
+    // the q5 = +alpha5 branch fixes q6 and phi = q2 + q3 + q4; the -alpha5
+    // branch has q6 + pi and phi + pi, since Rz(a) Rx(b) = Rx(pi) Rz(-a) Rx(b + pi):
+    // one atan2 each per q1 branch instead of per q5 branch
+    double c6, s6;
+    if (sin5 < kWristEpsilon) {
+      // wrist singularity: axes 4 and 6 line up, only their sum is fixed
+      c6 = std::cos(sign6_ * options.wrist_singular_q6);
+      s6 = std::sin(sign6_ * options.wrist_singular_q6);
+    } else {
+      // row x of A is (c5, -s5 c6, s5 s6)
+      const Eigen::Vector2d cs(-A(0, 1) / sin5, A(0, 2) / sin5);
+      const double n = cs.norm();
+      c6 = cs.x() / n;
+      s6 = cs.y() / n;
+    }
+    const double alpha6_pos = std::atan2(s6, c6);
+    // Rx(phi) = A Rx(-a6) Rz(-a5): only its second column is needed
+    const Eigen::Vector3d rz_col1(sin5, c5, 0.0);  // Rz(-a5) e_y
+    const Eigen::Vector3d bm_col1 =
+        A * Eigen::Vector3d(rz_col1.x(), c6 * rz_col1.y(), -s6 * rz_col1.y());
+    const double cphi_pos = bm_col1.y(), sphi_pos = bm_col1.z();
+    const double phi_pos = std::atan2(sphi_pos, cphi_pos);
     for (int b5 = 0; b5 < n5; ++b5) {
       const double alpha5 = b5 ? -acos5 : acos5;
-      const double s5 = b5 ? -sin5 : sin5;
-      double c6, s6;
-      if (std::abs(s5) < kWristEpsilon) {
-        // wrist singularity: axes 4 and 6 line up, only their sum is fixed
-        c6 = std::cos(sign6_ * options.wrist_singular_q6);
-        s6 = std::sin(sign6_ * options.wrist_singular_q6);
-      } else {
-        // row x of A is (c5, -s5 c6, s5 s6)
-        const Eigen::Vector2d cs(-A(0, 1) / s5, A(0, 2) / s5);
-        const double n = cs.norm();
-        c6 = cs.x() / n;
-        s6 = cs.y() / n;
-      }
-      const double alpha6 = std::atan2(s6, c6);
-      const Eigen::Matrix3d Bm = A * rot_x(c6, -s6) * rot_z(c5, -s5);  // = Rx(phi)
-      const double cphi = Bm(1, 1), sphi = Bm(2, 1);
-      const double phi = std::atan2(sphi, cphi);
+      const double flip = b5 ? -1.0 : 1.0;
+      const double alpha6 = b5 ? wrap_small(alpha6_pos + std::numbers::pi) : alpha6_pos;
+      const double cphi = flip * cphi_pos, sphi = flip * sphi_pos;
+      const double phi = b5 ? wrap_small(phi_pos + std::numbers::pi) : phi_pos;
 
       // planar 3R: E = J2 + R(q2) L1 + R(q2+q3) L2 + R(phi) L3
       const Eigen::Vector2d E(Pp.y(), Pp.z());
       const Eigen::Vector2d W2 =
-          E - J2_ - Eigen::Vector2d(cphi * L3_.x() - sphi * L3_.y(), sphi * L3_.x() + cphi * L3_.y());
+          E - J2_ -
+          Eigen::Vector2d(cphi * L3_.x() - sphi * L3_.y(), sphi * L3_.x() + cphi * L3_.y());
       const double w2_sq = W2.squaredNorm();
       const double c3 = (w2_sq - l1_ * l1_ - l2_ * l2_) / (2.0 * l1_ * l2_);
       if (std::abs(c3) > 1.0 + kAcosSlack) {
@@ -255,7 +266,8 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
         // R(q3) with q3 = +-acos3 - delta, by angle sums
         const double cq3 = c3c * cos_delta_ + sgn3 * sin3 * sin_delta_;
         const double sq3 = sgn3 * sin3 * cos_delta_ - c3c * sin_delta_;
-        const Eigen::Vector2d V = L1_ + Eigen::Vector2d(cq3 * L2_.x() - sq3 * L2_.y(), sq3 * L2_.x() + cq3 * L2_.y());
+        const Eigen::Vector2d V =
+            L1_ + Eigen::Vector2d(cq3 * L2_.x() - sq3 * L2_.y(), sq3 * L2_.x() + cq3 * L2_.y());
         // q2 turns V onto W2
         const double q2 = std::atan2(V.x() * W2.y() - V.y() * W2.x(), V.dot(W2));
         const double q4 = phi - q2 - q3;
@@ -268,7 +280,8 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
         }
         sol.singularity = std::min({sin5, sin3, shoulder});
         sol.singular = sol.singularity < kSingularFactor;
-        if (options.compute_sigma_min) sol.sigma_min = min_singular_value(jacobian_space(model_, sol.q));
+        if (options.compute_sigma_min)
+          sol.sigma_min = min_singular_value(jacobian_space(model_, sol.q));
         out.solutions.push_back(sol);
       }
     }
