@@ -38,7 +38,8 @@ void VideoOptions::validate() const {
   auto side = [](int v, const char* name) {
     if (v < kMinVideoSide || v > kMaxVideoSide)
       throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) + " is outside " +
-                                  std::to_string(kMinVideoSide) + ".." + std::to_string(kMaxVideoSide));
+                                  std::to_string(kMinVideoSide) + ".." +
+                                  std::to_string(kMaxVideoSide));
     if (v % 2 != 0)
       throw std::invalid_argument(std::string(name) + ": " + std::to_string(v) +
                                   " is odd (H.264 4:2:0 needs even sides)");
@@ -46,11 +47,12 @@ void VideoOptions::validate() const {
   side(width, "width");
   side(height, "height");
   if (fps < kMinVideoFps || fps > kMaxVideoFps)
-    throw std::invalid_argument("fps: " + std::to_string(fps) + " is outside " + std::to_string(kMinVideoFps) +
-                                ".." + std::to_string(kMaxVideoFps));
+    throw std::invalid_argument("fps: " + std::to_string(fps) + " is outside " +
+                                std::to_string(kMinVideoFps) + ".." + std::to_string(kMaxVideoFps));
   if (crf < 0 || crf > 51) throw std::invalid_argument("crf: must be 0..51");
   if (threads < 0 || threads > 64) throw std::invalid_argument("threads: must be 0..64");
-  if (queue_depth < 1 || queue_depth > 64) throw std::invalid_argument("queue_depth: must be 1..64");
+  if (queue_depth < 1 || queue_depth > 64)
+    throw std::invalid_argument("queue_depth: must be 1..64");
 }
 
 struct Mp4Writer::Impl {
@@ -159,8 +161,9 @@ struct Mp4Writer::Impl {
   }
 
   SwsContext* make_sws(AVPixelFormat from) const {
-    SwsContext* s = sws_getContext(options.width, options.height, from, options.width, options.height,
-                                   AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr, nullptr);
+    SwsContext* s =
+        sws_getContext(options.width, options.height, from, options.width, options.height,
+                       AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr, nullptr);
     if (!s) throw VideoError("sws_getContext failed");
     set_709(s);
     return s;
@@ -170,7 +173,8 @@ struct Mp4Writer::Impl {
     int* inv = nullptr;
     int* table = nullptr;
     int src_range = 0, dst_range = 0, brightness = 0, contrast = 0, saturation = 0;
-    sws_getColorspaceDetails(s, &inv, &src_range, &table, &dst_range, &brightness, &contrast, &saturation);
+    sws_getColorspaceDetails(s, &inv, &src_range, &table, &dst_range, &brightness, &contrast,
+                             &saturation);
     const int* c709 = sws_getCoefficients(SWS_CS_ITU709);
     sws_setColorspaceDetails(s, c709, src_range, c709, 0, brightness, contrast, saturation);
   }
@@ -234,7 +238,8 @@ struct Mp4Writer::Impl {
   }
 };
 
-Mp4Writer::Mp4Writer(const std::string& path, const VideoOptions& options) : impl_(std::make_unique<Impl>()) {
+Mp4Writer::Mp4Writer(const std::string& path, const VideoOptions& options)
+    : impl_(std::make_unique<Impl>()) {
   options.validate();
   // libx264's statistics and the muxer's notes stay off the terminal; errors
   // still reach the caller through VideoError
@@ -263,7 +268,8 @@ void Mp4Writer::write(const uint8_t* pixels, PixelLayout layout) {
   {
     // wait for room: the queue bounds memory and keeps the caller in step
     std::unique_lock lock(m.mutex);
-    m.cv.wait(lock, [&] { return m.error || static_cast<int>(m.queue.size()) < m.options.queue_depth; });
+    m.cv.wait(lock,
+              [&] { return m.error || static_cast<int>(m.queue.size()) < m.options.queue_depth; });
     if (m.error) std::rethrow_exception(m.error);
     if (!m.spare.empty()) {
       copy = std::move(m.spare.back());
@@ -284,7 +290,8 @@ void Mp4Writer::write(const Image& image) {
   if (image.width != impl_->options.width || image.height != impl_->options.height)
     throw std::invalid_argument("write: image is " + std::to_string(image.width) + "x" +
                                 std::to_string(image.height) + ", the video " +
-                                std::to_string(impl_->options.width) + "x" + std::to_string(impl_->options.height));
+                                std::to_string(impl_->options.width) + "x" +
+                                std::to_string(impl_->options.height));
   write(image.rgb.data(), PixelLayout::kRgbTopDown);
 }
 
@@ -300,8 +307,14 @@ void Mp4Writer::finish() {
   check(avio_closep(&m.format->pb), "closing " + m.path);
 }
 
-int64_t Mp4Writer::frames_written() const { return impl_->frames; }
-const VideoOptions& Mp4Writer::options() const { return impl_->options; }
-std::string Mp4Writer::encoder_name() const { return impl_->codec->codec->name; }
+int64_t Mp4Writer::frames_written() const {
+  return impl_->frames;
+}
+const VideoOptions& Mp4Writer::options() const {
+  return impl_->options;
+}
+std::string Mp4Writer::encoder_name() const {
+  return impl_->codec->codec->name;
+}
 
 }  // namespace jenga

@@ -29,14 +29,14 @@ constexpr int kMinVideoFps = 1;
 constexpr int kMaxVideoFps = 120;
 
 struct VideoOptions {
-  int width = 1280;   // pixels, even
-  int height = 720;   // pixels, even
-  int fps = 30;       // frames a second; frame k is shown at k / fps s
-  int crf = 23;       // x264's constant rate factor: 0 lossless .. 51 worst
+  int width = 1280;                 // pixels, even
+  int height = 720;                 // pixels, even
+  int fps = 30;                     // frames a second; frame k is shown at k / fps s
+  int crf = 23;                     // x264's constant rate factor: 0 lossless .. 51 worst
   std::string preset = "veryfast";  // x264 speed/size trade-off
-  int threads = 0;    // encoder threads, 0: FFmpeg's choice for the machine
-  bool threaded = true;  // convert and encode on the writer's own thread
-  int queue_depth = 3;   // frames waiting for the encoder thread at most
+  int threads = 0;                  // encoder threads, 0: FFmpeg's choice for the machine
+  bool threaded = true;             // convert and encode on the writer's own thread
+  int queue_depth = 3;              // frames waiting for the encoder thread at most
 
   // throws std::invalid_argument naming the field
   void validate() const;
@@ -44,8 +44,8 @@ struct VideoOptions {
 
 // the pixel layouts write() takes
 enum class PixelLayout {
-  kRgbTopDown,      // an Image's rows
-  kRgbaBottomUp,    // the renderer's read-back (FrameView)
+  kRgbTopDown,    // an Image's rows
+  kRgbaBottomUp,  // the renderer's read-back (FrameView)
 };
 
 class Mp4Writer {

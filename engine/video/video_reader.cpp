@@ -52,7 +52,8 @@ VideoInfo probe_video(const std::string& path) {
   info.width = s->codecpar->width;
   info.height = s->codecpar->height;
   info.fps = s->avg_frame_rate.den ? av_q2d(s->avg_frame_rate) : 0.0;
-  if (s->duration != AV_NOPTS_VALUE) info.duration_s = static_cast<double>(s->duration) * av_q2d(s->time_base);
+  if (s->duration != AV_NOPTS_VALUE)
+    info.duration_s = static_cast<double>(s->duration) * av_q2d(s->time_base);
   AVPacket* pkt = av_packet_alloc();
   while (av_read_frame(in.format, pkt) >= 0) {
     if (pkt->stream_index == in.stream) ++info.frames;
@@ -68,9 +69,10 @@ Image decode_video_frame(const std::string& path, int64_t index) {
   const AVStream* s = in.video();
   const AVCodec* dec = avcodec_find_decoder(s->codecpar->codec_id);
   if (!dec) throw VideoError(path + ": no decoder for " + avcodec_get_name(s->codecpar->codec_id));
-  std::unique_ptr<AVCodecContext, void (*)(AVCodecContext*)> ctx(avcodec_alloc_context3(dec),
-                                                                 [](AVCodecContext* c) { avcodec_free_context(&c); });
-  if (avcodec_parameters_to_context(ctx.get(), s->codecpar) < 0 || avcodec_open2(ctx.get(), dec, nullptr) < 0)
+  std::unique_ptr<AVCodecContext, void (*)(AVCodecContext*)> ctx(
+      avcodec_alloc_context3(dec), [](AVCodecContext* c) { avcodec_free_context(&c); });
+  if (avcodec_parameters_to_context(ctx.get(), s->codecpar) < 0 ||
+      avcodec_open2(ctx.get(), dec, nullptr) < 0)
     throw VideoError(path + ": cannot open the decoder");
   AVPacket* pkt = av_packet_alloc();
   AVFrame* frame = av_frame_alloc();
@@ -81,9 +83,9 @@ Image decode_video_frame(const std::string& path, int64_t index) {
     while (avcodec_receive_frame(ctx.get(), frame) == 0) {
       if (seen++ == index) {
         out = Image(frame->width, frame->height);
-        SwsContext* sws =
-            sws_getContext(frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width,
-                           frame->height, AV_PIX_FMT_RGB24, SWS_BICUBIC, nullptr, nullptr, nullptr);
+        SwsContext* sws = sws_getContext(
+            frame->width, frame->height, static_cast<AVPixelFormat>(frame->format), frame->width,
+            frame->height, AV_PIX_FMT_RGB24, SWS_BICUBIC, nullptr, nullptr, nullptr);
         const int* c709 = sws_getCoefficients(SWS_CS_ITU709);
         sws_setColorspaceDetails(sws, c709, 0, c709, 0, 0, 1 << 16, 1 << 16);
         uint8_t* dst[1] = {out.rgb.data()};
@@ -107,7 +109,9 @@ Image decode_video_frame(const std::string& path, int64_t index) {
   }
   av_frame_free(&frame);
   av_packet_free(&pkt);
-  if (!found) throw VideoError(path + ": no frame " + std::to_string(index) + " (it has " + std::to_string(seen) + ")");
+  if (!found)
+    throw VideoError(path + ": no frame " + std::to_string(index) + " (it has " +
+                     std::to_string(seen) + ")");
   return out;
 }
 

@@ -12,14 +12,14 @@
 namespace jenga {
 
 struct VideoInfo {
-  std::string container;   // libavformat's name, e.g. "mov,mp4,m4a,3gp,3g2,mj2"
-  std::string codec;       // e.g. "h264"
+  std::string container;     // libavformat's name, e.g. "mov,mp4,m4a,3gp,3g2,mj2"
+  std::string codec;         // e.g. "h264"
   std::string pixel_format;  // e.g. "yuv420p"
   int width = 0;
   int height = 0;
-  double fps = 0;          // the stream's average frame rate
-  int64_t frames = 0;      // video packets demuxed (one per frame for H.264 in MP4)
-  double duration_s = 0;   // the video stream's duration
+  double fps = 0;         // the stream's average frame rate
+  int64_t frames = 0;     // video packets demuxed (one per frame for H.264 in MP4)
+  double duration_s = 0;  // the video stream's duration
 };
 
 // throws VideoError naming the file when it cannot be opened or has no video

@@ -60,7 +60,8 @@ TEST(Mp4Writer, DecodedFramesMatchWhatWasWritten) {
   for (int k : {0, 4, 9}) {
     const Image decoded = decode_video_frame(path, k);
     ASSERT_EQ(decoded.width, 96);
-    EXPECT_LT(test::mean_abs_diff(decoded, test_frame(96, 64, k)), kCodingTolerance) << "frame " << k;
+    EXPECT_LT(test::mean_abs_diff(decoded, test_frame(96, 64, k)), kCodingTolerance)
+        << "frame " << k;
     // the neighbour differs by the moved square: the comparison can tell frames apart
     const int other = k >= 4 ? k - 4 : 9;
     EXPECT_GT(test::mean_abs_diff(decoded, test_frame(96, 64, other)), 2.0);

@@ -2,11 +2,12 @@
 // moves a few pixels a frame, so every frame differs and motion is coded.
 #pragma once
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "engine/imaging/image.h"
 
@@ -17,9 +18,10 @@ inline Image test_frame(int w, int h, int k) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const bool square = x >= 8 + 3 * k && x < 40 + 3 * k && y >= 16 && y < 48;
-      img.set(x, y,
-              square ? Rgb8{230, 40, 30}
-                     : Rgb8{static_cast<uint8_t>(255 * x / w), static_cast<uint8_t>(255 * y / h), 128});
+      img.set(
+          x, y,
+          square ? Rgb8{230, 40, 30}
+                 : Rgb8{static_cast<uint8_t>(255 * x / w), static_cast<uint8_t>(255 * y / h), 128});
     }
   return img;
 }

@@ -1,0 +1,215 @@
+#include "web/session_export.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "engine/imaging/png_codec.h"
+#include "engine/video/video_reader.h"
+#include "tests/export/fixture.h"
+
+namespace jenga::web {
+namespace {
+
+using test::TempDir;
+
+// x264 at crf 18 and 4:2:0 chroma on a 160x96 picture of thin edges: measured
+// 2.3 levels of 255 on average against the direct render of the same step,
+// 7.6 against the render 0.4 s earlier (the arms moved); a flipped frame or a
+// wrong colour matrix is far more
+constexpr double kVideoTolerance = 3.0;
+// the PNG path writes the renderer's pixels as they are
+constexpr double kPngTolerance = 0.0;
+
+ExportOptions small() {
+  ExportOptions o;
+  o.width = 160;
+  o.height = 96;
+  o.fps = 10;
+  o.crf = 18;
+  return o;
+}
+
+class SessionExport : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    test::record_fixture(dir_->file("fixture.jsonl"));
+    session_ = new game::Session(game::read_session(dir_->file("fixture.jsonl")));
+  }
+  static void TearDownTestSuite() {
+    delete session_;
+    delete dir_;
+  }
+  // the direct render of the replayed state after `step`, as the export draws it
+  static Image direct_render(uint64_t step, const ExportOptions& o) {
+    Renderer renderer(o.render);
+    const Camera camera = orbit_camera(o.view, o.width, o.height);
+    Image out;
+    game::replay_session(
+        *session_, default_arm_model(), default_scene_def(), [&](const game::Game& g) {
+          if (g.world().step_count() == step)
+            out = renderer.render(build_scene(
+                export_scene_input(g, default_scene_def(), default_arm_model(), camera)));
+        });
+    return out;
+  }
+  static TempDir* dir_;
+  static game::Session* session_;
+};
+TempDir* SessionExport::dir_ = nullptr;
+game::Session* SessionExport::session_ = nullptr;
+
+TEST_F(SessionExport, AShortSessionBecomesAnH264Mp4OfTheRightLength) {
+  TempDir out;
+  const ExportResult r = export_session(*session_, default_arm_model(), default_scene_def(),
+                                        out.file("a.mp4"), small());
+  EXPECT_TRUE(r.replay.ok);
+  EXPECT_GE(r.replay.hashes_checked, 6);  // the hashes were checked, as by jenga replay
+  EXPECT_EQ(r.encoder, "libx264");
+  EXPECT_EQ(r.plan.end_step, static_cast<uint64_t>(test::kFixtureSteps));
+  EXPECT_EQ(r.frames, 12);  // 1.2 s at 10 fps
+  const VideoInfo info = probe_video(out.file("a.mp4"));
+  EXPECT_EQ(info.codec, "h264");
+  EXPECT_EQ(info.width, 160);
+  EXPECT_EQ(info.height, 96);
+  EXPECT_EQ(info.frames, 12);
+  EXPECT_NEAR(info.duration_s, 1.2, 1e-9);
+  EXPECT_EQ(out.names(), std::vector<std::string>{"a.mp4"});  // no .part left
+}
+
+TEST_F(SessionExport, DecodedFrameMatchesADirectRenderOfTheSameStep) {
+  TempDir out;
+  const ExportOptions o = small();
+  const ExportResult r =
+      export_session(*session_, default_arm_model(), default_scene_def(), out.file("b.mp4"), o);
+  const int64_t k = 9;
+  const Image decoded = decode_video_frame(out.file("b.mp4"), k);
+  const Image same = direct_render(r.plan.step_of(k), o);
+  const Image earlier = direct_render(r.plan.step_of(k - 4), o);
+  ASSERT_EQ(decoded.width, same.width);
+  const double d_same = test::mean_abs_diff(decoded, same);
+  const double d_earlier = test::mean_abs_diff(decoded, earlier);
+  std::cout << "mean abs diff: same step " << d_same << ", 0.4 s earlier " << d_earlier << "\n";
+  EXPECT_LT(d_same, kVideoTolerance);
+  // the comparison can tell 0.4 s apart: the arms moved
+  EXPECT_GT(d_earlier, d_same * 1.5) << "same " << d_same << ", 0.4 s earlier " << d_earlier;
+}
+
+TEST_F(SessionExport, FromAndToCutTheVideo) {
+  TempDir out;
+  ExportOptions o = small();
+  o.from_s = 0.4;
+  o.to_s = 1.0;
+  const ExportResult r =
+      export_session(*session_, default_arm_model(), default_scene_def(), out.file("c.mp4"), o);
+  EXPECT_EQ(r.frames, 6);
+  EXPECT_EQ(r.plan.step_of(0), 200u);
+  EXPECT_EQ(r.plan.step_of(5), 450u);
+  const VideoInfo info = probe_video(out.file("c.mp4"));
+  EXPECT_EQ(info.frames, 6);
+  EXPECT_NEAR(info.duration_s, 0.6, 1e-9);
+}
+
+TEST_F(SessionExport, PngFramesAreTheRendererPixelsOfEachStep) {
+  TempDir out;
+  ExportOptions o = small();
+  o.frames_dir = out.file("frames");
+  o.from_s = 0.8;
+  const ExportResult r = export_session(*session_, default_arm_model(), default_scene_def(), "", o);
+  EXPECT_EQ(r.encoder, "png");
+  ASSERT_EQ(r.frames, 4);
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(o.frames_dir))
+    names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"frame_000000.png", "frame_000001.png",
+                                             "frame_000002.png", "frame_000003.png"}));
+  const Image png = read_png(o.frames_dir + "/frame_000002.png");
+  EXPECT_LE(test::mean_abs_diff(png, direct_render(r.plan.step_of(2), o)), kPngTolerance);
+}
+
+// each impossible option is refused before anything is written, naming it
+TEST_F(SessionExport, ImpossibleOptionsAreRefusedNamingTheOption) {
+  TempDir out;
+  auto refused = [&](ExportOptions o, const std::string& field, std::string path = "") {
+    if (path.empty()) path = out.file("x.mp4");
+    try {
+      export_session(*session_, default_arm_model(), default_scene_def(), path, o);
+      ADD_FAILURE() << "accepted: " << field;
+    } catch (const ExportError& e) {
+      EXPECT_EQ(e.kind(), ExportError::Kind::kBadInput) << e.what();
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  ExportOptions o = small();
+  o.width = 161;
+  refused(o, "size");  // odd side for 4:2:0
+  o = small();
+  o.height = 8;
+  refused(o, "size");
+  o = small();
+  o.width = 100000;
+  refused(o, "size");
+  o = small();
+  o.fps = 0;
+  refused(o, "fps");
+  o = small();
+  o.fps = 1000;
+  refused(o, "fps");
+  o = small();
+  o.view.distance = -1;
+  refused(o, "camera");
+  o = small();
+  o.from_s = 1.0;
+  o.to_s = 0.5;
+  refused(o, "from");
+  o = small();
+  o.to_s = 5.0;
+  refused(o, "to");
+  o = small();
+  o.from_s = -1;
+  refused(o, "from");
+  refused(small(), "out", out.file("x.avi"));
+  refused(small(), "out", out.file("no/such/dir/x.mp4"));
+  refused(small(), "out", out.path.string() + "/");
+  EXPECT_TRUE(out.names().empty());
+}
+
+TEST_F(SessionExport, AHashMismatchFailsAndLeavesNoFile) {
+  TempDir out;
+  game::Session tampered = *session_;
+  int seen = 0;
+  for (game::SessionEntry& e : tampered.entries)
+    if (e.type == game::EntryType::kHash && ++seen == 4) e.hash ^= 1;
+  try {
+    export_session(tampered, default_arm_model(), default_scene_def(), out.file("d.mp4"), small());
+    FAIL() << "exported a session whose hash differs";
+  } catch (const ExportError& e) {
+    EXPECT_EQ(e.kind(), ExportError::Kind::kMismatch);
+    EXPECT_NE(std::string(e.what()).find("hash differs"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(out.names().empty());  // neither d.mp4 nor d.mp4.part
+}
+
+TEST_F(SessionExport, CancellingFromProgressLeavesNoFile) {
+  TempDir out;
+  int64_t last = 0;
+  try {
+    export_session(*session_, default_arm_model(), default_scene_def(), out.file("e.mp4"), small(),
+                   [&](const ExportProgress& p) {
+                     EXPECT_EQ(p.frames_total, 12);
+                     EXPECT_EQ(p.frames_done, last + 1);
+                     last = p.frames_done;
+                     return p.frames_done < 3;
+                   });
+    FAIL();
+  } catch (const ExportError& e) {
+    EXPECT_EQ(e.kind(), ExportError::Kind::kCancelled);
+  }
+  EXPECT_EQ(last, 3);
+  EXPECT_TRUE(out.names().empty());
+}
+
+}  // namespace
+}  // namespace jenga::web

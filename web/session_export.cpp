@@ -1,0 +1,246 @@
+#include "web/session_export.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <system_error>
+#include <vector>
+
+#include "engine/imaging/png_codec.h"
+#include "engine/video/mp4_writer.h"
+
+namespace jenga::web {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+[[noreturn]] void bad(const std::string& message) {
+  throw ExportError(ExportError::Kind::kBadInput, message);
+}
+
+// a directory we can create files in; names the path and the reason otherwise
+void check_writable_dir(const fs::path& dir, const std::string& what) {
+  std::error_code ec;
+  const fs::path d = dir.empty() ? fs::path(".") : dir;
+  if (!fs::is_directory(d, ec)) bad(what + ": " + d.string() + " is not a directory");
+  const fs::path probe = d / (".jenga-write-probe-" + std::to_string(::getpid()));
+  {
+    std::ofstream f(probe);
+    if (!f) bad(what + ": cannot create files in " + d.string());
+  }
+  fs::remove(probe, ec);
+}
+
+// removes what an export made unless released: the .part file, the frames
+struct Cleanup {
+  std::vector<fs::path> paths;
+  bool released = false;
+  ~Cleanup() {
+    if (released) return;
+    std::error_code ec;
+    for (const fs::path& p : paths) fs::remove(p, ec);
+  }
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string frame_name(int64_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%06lld.png", static_cast<long long>(k));
+  return buf;
+}
+
+}  // namespace
+
+uint64_t ExportPlan::step_of(int64_t frame) const {
+  const double t = from_s + static_cast<double>(frame) / fps;
+  const auto n = static_cast<int64_t>(std::llround(t / dt));
+  return static_cast<uint64_t>(std::max<int64_t>(1, n));
+}
+
+ExportPlan plan_export(const game::Session& session, const SceneDef& scene,
+                       const ExportOptions& o) {
+  ExportPlan p;
+  const bool mp4 = o.frames_dir.empty();
+  // sizes and rates: the video writer's limits (PNG frames need no even sides)
+  if (o.width < kMinVideoSide || o.width > kMaxVideoSide || o.height < kMinVideoSide ||
+      o.height > kMaxVideoSide)
+    bad("size: " + std::to_string(o.width) + "x" + std::to_string(o.height) + " is outside " +
+        std::to_string(kMinVideoSide) + ".." + std::to_string(kMaxVideoSide) + " a side");
+  if (mp4 && (o.width % 2 || o.height % 2))
+    bad("size: " + std::to_string(o.width) + "x" + std::to_string(o.height) +
+        " has an odd side (H.264 4:2:0 needs even sides)");
+  if (o.fps < kMinVideoFps || o.fps > kMaxVideoFps)
+    bad("fps: " + std::to_string(o.fps) + " is outside " + std::to_string(kMinVideoFps) + ".." +
+        std::to_string(kMaxVideoFps));
+  try {
+    o.view.validate();
+  } catch (const std::invalid_argument& e) {
+    bad(std::string("camera: ") + e.what());
+  }
+  if (o.crf < 0 || o.crf > 51) bad("crf: must be 0..51");
+  p.dt = scene.physics.dt;
+  p.fps = o.fps;
+  for (const game::SessionEntry& e : session.entries) p.end_step = std::max(p.end_step, e.step);
+  p.session_s = static_cast<double>(p.end_step) * p.dt;
+  p.from_s = o.from_s;
+  p.to_s = o.to_s.value_or(p.session_s);
+  if (!std::isfinite(p.from_s) || p.from_s < 0) bad("from: must be a time >= 0 s");
+  if (!std::isfinite(p.to_s)) bad("to: must be a finite time");
+  // a step's rounding of slack: --to equal to the printed session length is fine
+  if (p.to_s > p.session_s + 0.5 * p.dt)
+    bad("to: " + std::to_string(p.to_s) + " s is past the session's end (" +
+        std::to_string(p.session_s) + " s)");
+  p.to_s = std::min(p.to_s, p.session_s);
+  if (p.from_s >= p.to_s)
+    bad("from: " + std::to_string(p.from_s) + " s is not before to (" + std::to_string(p.to_s) +
+        " s)");
+  // floor with a tolerance for binary fractions (0.1 s at 30 fps is 3 frames)
+  p.frames = static_cast<int64_t>(std::floor((p.to_s - p.from_s) * o.fps + 1e-6));
+  if (p.frames < 1)
+    bad("from/to: " + std::to_string(p.to_s - p.from_s) + " s holds no frame at " +
+        std::to_string(o.fps) + " fps");
+  return p;
+}
+
+SceneInput export_scene_input(const game::Game& game, const SceneDef& scene, const ArmModel& model,
+                              const Camera& camera) {
+  const WorldSnapshot snap = game.world().snapshot();
+  SceneInput in;
+  in.table_size = scene.table_size;
+  in.table_top_z = scene.table_top_z;
+  in.pedestal_size = scene.pedestal_size;
+  in.pedestal_center = scene.pedestal_center;
+  in.model = &model;
+  for (const BlockState& b : snap.blocks) in.blocks.push_back({b.id.index, b.X_WB, b.size});
+  for (int a = 0; a < kNumArms; ++a) {
+    ArmInput arm;
+    arm.name = snap.arms[a].name;
+    arm.tool = snap.arms[a].tool;
+    arm.q = snap.arms[a].joints.q;
+    arm.X_WB = scene.arms[a].X_WB;
+    // the simulated link bodies where they are, not fk(q)
+    std::array<Eigen::Isometry3d, kNumJoints + 2> frames;
+    for (int i = 0; i <= kNumJoints; ++i) frames[i] = snap.arms[a].X_WL[i];
+    frames[kNumJoints + 1] = snap.arms[a].X_WF;
+    arm.frames_W = frames;
+    in.arms.push_back(arm);
+  }
+  if (game.busy()) {
+    const nlohmann::json state = game.state_json();
+    if (state["turn"].is_object()) in.highlighted.push_back(state["turn"]["block"].get<uint32_t>());
+  }
+  in.camera = camera;
+  return in;
+}
+
+ExportResult export_session(const game::Session& session, const ArmModel& model,
+                            const SceneDef& scene, const std::string& out_path,
+                            const ExportOptions& o,
+                            const std::function<bool(const ExportProgress&)>& progress) {
+  ExportResult result;
+  result.plan = plan_export(session, scene, o);
+  const ExportPlan& plan = result.plan;
+  const bool mp4 = o.frames_dir.empty();
+  Cleanup cleanup;
+  std::unique_ptr<Mp4Writer> writer;
+  std::string part;
+  if (mp4) {
+    if (out_path.empty()) bad("out: give an output file");
+    if (!ends_with(out_path, ".mp4")) bad("out: " + out_path + " must end in .mp4");
+    const fs::path out(out_path);
+    std::error_code ec;
+    if (fs::is_directory(out, ec)) bad("out: " + out_path + " is a directory");
+    check_writable_dir(out.parent_path(), "out");
+    part = out_path + ".part";
+    cleanup.paths.push_back(part);
+    VideoOptions vo;
+    vo.width = o.width;
+    vo.height = o.height;
+    vo.fps = o.fps;
+    vo.crf = o.crf;
+    vo.threaded = o.threaded_encoder;
+    try {
+      writer = std::make_unique<Mp4Writer>(part, vo);
+    } catch (const VideoError& e) {
+      throw ExportError(ExportError::Kind::kEncoder, e.what());
+    }
+    result.encoder = writer->encoder_name();
+    result.out = out_path;
+  } else {
+    std::error_code ec;
+    fs::create_directories(o.frames_dir, ec);
+    check_writable_dir(o.frames_dir, "frames");
+    result.encoder = "png";
+    result.out = o.frames_dir;
+  }
+
+  Renderer renderer(o.render);
+  const Camera camera = orbit_camera(o.view, o.width, o.height);
+  ExportProgress prog;
+  prog.frames_total = plan.frames;
+  prog.steps_total = plan.end_step;
+  int64_t next = 0;  // the next frame to render
+  auto on_step = [&](const game::Game& g) {
+    prog.steps_done = g.world().step_count();
+    while (next < plan.frames && plan.step_of(next) == prog.steps_done) {
+      const RenderScene rs = build_scene(export_scene_input(g, scene, model, camera));
+      if (mp4) {
+        const FrameView fv = renderer.render_frame(rs);
+        writer->write(fv.rgba, PixelLayout::kRgbaBottomUp);
+      } else {
+        const fs::path final_name = fs::path(o.frames_dir) / frame_name(next);
+        const fs::path tmp = final_name.string() + ".part";
+        cleanup.paths.push_back(tmp);
+        write_png(tmp.string(), renderer.render(rs));
+        fs::rename(tmp, final_name);
+        cleanup.paths.push_back(final_name);
+      }
+      ++next;
+      prog.frames_done = next;
+      if (progress && !progress(prog))
+        throw ExportError(ExportError::Kind::kCancelled, "export cancelled");
+    }
+  };
+  try {
+    result.replay = game::replay_session(session, model, scene, on_step);
+  } catch (const game::SessionError& e) {
+    throw ExportError(ExportError::Kind::kBadInput, std::string(e.kind_name()) + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw ExportError(ExportError::Kind::kBadInput, std::string("session header: ") + e.what());
+  } catch (const VideoError& e) {
+    throw ExportError(ExportError::Kind::kEncoder, e.what());
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const ExportError*>(&e)) throw;
+    throw ExportError(ExportError::Kind::kEncoder, std::string("writing frames: ") + e.what());
+  }
+  if (!result.replay.ok) throw ExportError(ExportError::Kind::kMismatch, result.replay.message);
+  if (next != plan.frames)
+    throw ExportError(ExportError::Kind::kMismatch, "the replay ended at step " +
+                                                        std::to_string(result.replay.steps) +
+                                                        " after " + std::to_string(next) + " of " +
+                                                        std::to_string(plan.frames) + " frames");
+  if (mp4) {
+    try {
+      writer->finish();
+    } catch (const VideoError& e) {
+      throw ExportError(ExportError::Kind::kEncoder, e.what());
+    }
+    std::error_code ec;
+    fs::rename(part, out_path, ec);
+    if (ec)
+      throw ExportError(ExportError::Kind::kEncoder, "renaming " + part + ": " + ec.message());
+  }
+  result.frames = next;
+  cleanup.released = true;
+  return result;
+}
+
+}  // namespace jenga::web
