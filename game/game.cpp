@@ -109,6 +109,8 @@ void Game::record_command(const nlohmann::json& command) {
 std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& source) {
   if (over_) return CommandRefusal{"tower_fallen", "the tower has fallen: the game is over; start a new game"};
   if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
+  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker})
+    if (moving(arm)) return CommandRefusal{"busy", std::string("the ") + jenga::to_string(arm) + " is moving (lab mode)"};
   const game::Refusal why = rules_.legality(block);
   if (why != game::Refusal::kNone) {
     const std::string code = why == game::Refusal::kUnknownBlock ? "unknown_block" : "illegal";
@@ -118,6 +120,20 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
   const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_++);
   turn_ = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed);
   if (turn_->done()) end_turn();  // failed at once (e.g. no path to the block)
+  return std::nullopt;
+}
+
+std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointVector>& waypoints,
+                                             const std::string& source) {
+  if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
+  if (const auto why = check_move(model_, world_.joint_state(arm).q, waypoints)) return CommandRefusal{"bad_move", *why};
+  nlohmann::json wps = nlohmann::json::array();
+  for (const JointVector& q : waypoints) wps.push_back(std::vector<double>(q.data(), q.data() + kNumJoints));
+  record_command({{"op", "move_arm"}, {"arm", jenga::to_string(arm)}, {"waypoints", wps}, {"source", source}});
+  planners::TimingOptions timing;
+  timing.velocity_scale = options_.turn.velocity_scale;
+  timing.acceleration_scale = options_.turn.acceleration_scale;
+  motions_[arm_index(arm)].emplace(model_, arm, waypoints, timing, world_.time());
   return std::nullopt;
 }
 
@@ -161,8 +177,12 @@ void Game::step() {
     if (!history_.empty() && history_.back().outcome == Outcome::kFailed) tight_.insert(history_.back().block);
     if (const auto choice = autoplay_choice()) select(*choice, "autoplay");
   }
+  for (const auto& m : motions_)
+    if (m) m->before_step(world_);
   if (turn_) turn_->before_step();
   world_.step();
+  for (auto& m : motions_)
+    if (m && m->done(world_)) m.reset();
   if (turn_) {
     turn_->after_step();
     if (turn_->done()) end_turn();
@@ -178,6 +198,7 @@ void Game::run_turn(uint64_t max_steps) {
 ArmActivity Game::activity(ArmId arm) const {
   if (turn_) return turn_->activity(arm);
   ArmActivity a;
+  if (moving(arm)) a.phase = "moving";
   a.force = world_.tool_force(arm).norm();
   return a;
 }

@@ -5,6 +5,7 @@
 // in GameOptions, and every planning budget counts iterations.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "engine/physics/world.h"
+#include "game/arm_motion.h"
 #include "game/session.h"
 #include "game/tower_rules.h"
 #include "game/turn.h"
@@ -56,6 +58,17 @@ class Game {
   void run_turn(uint64_t max_steps);
 
   bool busy() const { return turn_ != nullptr; }
+  // lab mode (issue 9): moves `arm` through its servos along `waypoints`
+  // (joint configurations; the first is the arm's measured one within
+  // kMoveStartTolerance), timed by the planners' time parameterization.
+  // Refused while a turn or the build runs, or for bad waypoints (the words
+  // name the waypoint and joint); a motion of the same arm under way is
+  // replaced. Recorded as {"op":"move_arm","arm","waypoints","source"}.
+  std::optional<CommandRefusal> move_arm(ArmId arm, const std::vector<JointVector>& waypoints,
+                                         const std::string& source = "lab");
+  // a lab motion of this arm (of either arm) is under way
+  bool moving(ArmId arm) const { return motions_[arm_index(arm)].has_value(); }
+  bool moving() const { return moving(ArmId::kPusher) || moving(ArmId::kStacker); }
   bool over() const { return over_; }
   int score(int player) const { return score_[player]; }
   int current_player() const { return player_; }
@@ -91,6 +104,7 @@ class Game {
   planners::ArmSpheres pusher_spheres_;
   planners::ArmSpheres stacker_spheres_;
   std::unique_ptr<Turn> turn_;
+  std::array<std::optional<ArmMotion>, kNumArms> motions_;  // lab motions (move_arm)
   std::vector<TurnResult> history_;
   std::set<uint32_t> tight_;
   std::mt19937_64 autoplay_rng_;

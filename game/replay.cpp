@@ -15,6 +15,41 @@ GameOptions options_from_header(const SessionHeader& h) {
   return o;
 }
 
+namespace {
+
+// {"arm": "pusher"|"stacker", "waypoints": [[6 numbers], ...]} of a move_arm command
+std::optional<std::pair<ArmId, std::vector<JointVector>>> move_from_json(const nlohmann::json& body,
+                                                                        std::string& why) {
+  const std::string arm = body.contains("arm") && body["arm"].is_string() ? body["arm"].get<std::string>() : "";
+  if (arm != "pusher" && arm != "stacker") {
+    why = "arm: expected pusher or stacker";
+    return std::nullopt;
+  }
+  if (!body.contains("waypoints") || !body["waypoints"].is_array()) {
+    why = "waypoints: expected an array";
+    return std::nullopt;
+  }
+  std::vector<JointVector> wps;
+  for (const auto& w : body["waypoints"]) {
+    if (!w.is_array() || w.size() != kNumJoints) {
+      why = "waypoints: each one six numbers";
+      return std::nullopt;
+    }
+    JointVector q;
+    for (int i = 0; i < kNumJoints; ++i) {
+      if (!w[i].is_number()) {
+        why = "waypoints: each one six numbers";
+        return std::nullopt;
+      }
+      q[i] = w[i].get<double>();
+    }
+    wps.push_back(q);
+  }
+  return std::make_pair(arm == "pusher" ? ArmId::kPusher : ArmId::kStacker, wps);
+}
+
+}  // namespace
+
 ReplayReport replay_session(const Session& session, const ArmModel& model, const SceneDef& scene,
                             const std::function<void(const Game&)>& on_step) {
   ReplayReport report;
@@ -41,6 +76,20 @@ ReplayReport replay_session(const Session& session, const ArmModel& model, const
           if (const auto refused = game.select(e.body["block"].get<uint32_t>(), source)) {
             report.first_mismatch_step = e.step;
             report.message = "the recorded selection was refused on replay: " + refused->message;
+            return report;
+          }
+        }
+        if (op == "move_arm") {
+          // a lab motion (issue 9): the recorded waypoints, exactly
+          std::string why;
+          const auto move = move_from_json(e.body, why);
+          if (!move) {
+            report.message = "command at step " + std::to_string(e.step) + ": " + why;
+            return report;
+          }
+          if (const auto refused = game.move_arm(move->first, move->second, source)) {
+            report.first_mismatch_step = e.step;
+            report.message = "the recorded arm motion was refused on replay: " + refused->message;
             return report;
           }
         }

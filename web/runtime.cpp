@@ -7,6 +7,7 @@
 #include "engine/imaging/jpeg.h"
 #include "engine/render/renderer.h"
 #include "engine/render/scene_builder.h"
+#include "robots/kinematics.h"
 
 namespace jenga::web {
 
@@ -33,6 +34,16 @@ std::string timestamp() {
 
 GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options)
     : model_(model), scene_(scene), options_(options) {
+  for (int a = 0; a < kNumArms; ++a)
+    spheres_[a] = std::make_unique<planners::ArmSpheres>(planners::build_arm_spheres(model_, scene_.arms[a].tool));
+  const planners::ArmSpheres* spheres[kNumArms] = {spheres_[0].get(), spheres_[1].get()};
+  plans_ = std::make_unique<PlanJobs>(
+      model_, scene_, spheres, [this] { return published()->snapshot; },
+      [this](ArmId arm, std::vector<JointVector> waypoints, uint64_t id) { move_arm(arm, std::move(waypoints), id); },
+      [this](const nlohmann::json& event) {
+        ++overlay_seq_;  // a finished plan may bring its trace into the picture
+        events_.publish("plan", event.dump());
+      });
   std::filesystem::create_directories(options_.sessions_dir);
   // build the first game here so a bad --levels fails before the server starts
   make_game({options.levels, options.seed, options.mode});
@@ -44,11 +55,13 @@ GameRuntime::~GameRuntime() { stop(); }
 void GameRuntime::start() {
   stop_ = false;
   sim_thread_ = std::thread([this] { sim_loop(); });
+  plans_->start();
   render_thread_ = std::thread([this] { render_loop(); });
 }
 
 void GameRuntime::stop() {
   stop_ = true;
+  if (plans_) plans_->stop();
   command_cv_.notify_all();
   frames_.close();
   events_.close();
@@ -64,15 +77,84 @@ std::shared_ptr<const Published> GameRuntime::published() const {
 void GameRuntime::select(uint32_t block) {
   {
     std::lock_guard lock(command_mutex_);
-    commands_.push_back({Command::Kind::kSelect, block, {}});
+    Command c;
+    c.kind = Command::Kind::kSelect;
+    c.block = block;
+    commands_.push_back(std::move(c));
   }
   command_cv_.notify_all();
+}
+
+void GameRuntime::push_command(Command c) {
+  {
+    std::lock_guard lock(command_mutex_);
+    commands_.push_back(std::move(c));
+  }
+  command_cv_.notify_all();
+}
+
+void GameRuntime::move_arm(ArmId arm, std::vector<JointVector> waypoints, uint64_t plan_id) {
+  Command c;
+  c.kind = Command::Kind::kMoveArm;
+  c.arm = arm;
+  c.waypoints = std::move(waypoints);
+  c.plan_id = plan_id;
+  push_command(std::move(c));
+}
+
+void GameRuntime::jog(ArmId arm, const JointVector& target) {
+  Command c;
+  c.kind = Command::Kind::kJog;
+  c.arm = arm;
+  c.waypoints = {target};
+  push_command(std::move(c));
+}
+
+LabOverlays GameRuntime::overlays() const {
+  std::lock_guard lock(overlay_mutex_);
+  return overlays_;
+}
+
+void GameRuntime::set_overlays(const LabOverlays& overlays) {
+  {
+    std::lock_guard lock(overlay_mutex_);
+    overlays_ = overlays;
+  }
+  ++overlay_seq_;
+}
+
+ArmScene GameRuntime::arm_scene(ArmId arm, const WorldSnapshot& snap) const {
+  return ArmScene(scene_, snap, arm, *spheres_[arm_index(arm)], *spheres_[1 - arm_index(arm)]);
+}
+
+void GameRuntime::apply_lab(const Command& c) {
+  const char* arm = to_string(c.arm);
+  auto refuse = [&](const std::string& code, const std::string& message) {
+    events_.publish("refused", nlohmann::json({{"arm", arm}, {"code", code}, {"message", message}}).dump());
+    if (c.plan_id) plans_->set_execution(c.plan_id, "refused", message);
+  };
+  std::vector<JointVector> waypoints = c.waypoints;
+  if (c.kind == Command::Kind::kJog) {
+    // from where the arm is now, checked against the world as it is now
+    const JointVector q0 = game_->world().joint_state(c.arm).q;
+    const JointVector target = c.waypoints.front();
+    if (const auto hit = arm_scene(c.arm, game_->world().snapshot()).segment_collision(q0, target))
+      return refuse("collision", std::string("the ") + arm + " would collide: " + *hit);
+    waypoints = {q0, target};
+  }
+  if (const auto refused = game_->move_arm(c.arm, waypoints, c.plan_id ? "plan" : "lab"))
+    return refuse(refused->code, refused->message);
+  if (c.plan_id) plans_->set_execution(c.plan_id, "started", "");
+  events_.publish("move", nlohmann::json({{"arm", arm}, {"waypoints", waypoints.size()}, {"plan", c.plan_id}}).dump());
 }
 
 void GameRuntime::new_game(const NewGameRequest& request) {
   {
     std::lock_guard lock(command_mutex_);
-    commands_.push_back({Command::Kind::kNewGame, 0, request});
+    Command c;
+    c.kind = Command::Kind::kNewGame;
+    c.game = request;
+    commands_.push_back(std::move(c));
   }
   command_cv_.notify_all();
 }
@@ -135,6 +217,7 @@ void GameRuntime::publish() {
   p->state["session"] = session_id_;
   p->snapshot = game_->world().snapshot();
   p->busy = game_->busy();
+  p->moving = game_->moving();
   p->over = game_->over();
   p->session_id = session_id_;
   size_t n = 0;
@@ -166,7 +249,13 @@ void GameRuntime::sim_loop() {
       batch.swap(commands_);
     }
     for (const Command& c : batch) {
-      if (c.kind == Command::Kind::kSelect) {
+      if (c.kind == Command::Kind::kMoveArm || c.kind == Command::Kind::kJog) {
+        try {
+          apply_lab(c);
+        } catch (const std::exception& e) {
+          events_.publish("error", nlohmann::json({{"message", e.what()}}).dump());
+        }
+      } else if (c.kind == Command::Kind::kSelect) {
         if (const auto refused = game_->select(c.block))
           events_.publish("refused", nlohmann::json({{"block", c.block}, {"code", refused->code},
                                                      {"message", refused->message}}).dump());
@@ -184,6 +273,13 @@ void GameRuntime::sim_loop() {
       publish();
     }
 
+    if (options_.paused) {
+      // the world stands still: only accepted commands change the state
+      std::unique_lock lock(command_mutex_);
+      command_cv_.wait_for(lock, std::chrono::milliseconds(50),
+                           [&] { return stop_.load() || !commands_.empty(); });
+      continue;
+    }
     if (options_.real_time) {
       // stay in step with the wall clock; sleep (waking for commands) when ahead
       const double wall = std::chrono::duration<double>(Clock::now() - wall0).count();
@@ -228,6 +324,62 @@ void GameRuntime::sim_loop() {
   game_->close_session();
 }
 
+void GameRuntime::add_lab_overlays(const Published& p, SceneInput& in) const {
+  const LabOverlays lab = overlays();
+  // colours of the overlays: each arm its own sphere colour, the axes yellow
+  const Color kSphereColor[kNumArms] = {{1.0f, 0.35f, 0.3f}, {0.3f, 0.85f, 0.45f}};
+  const Color kAxisColor{1.0f, 0.85f, 0.2f};
+  const Color kTraceColor{1.0f, 0.45f, 0.1f};
+  constexpr double kAxisHalfLength = 0.12;  // m each side of the joint point: out of the link
+  for (int a = 0; a < kNumArms; ++a) {
+    const JointVector& q = p.snapshot.arms[a].joints.q;
+    const Eigen::Isometry3d& X_WB = scene_.arms[a].X_WB;
+    if (lab.spheres[a]) {
+      for (const planners::Ball& b : planners::world_balls(*spheres_[a], X_WB, q)) {
+        SphereOverlay s;
+        s.center_W = b.c;
+        s.radius = b.r;
+        s.color = kSphereColor[a];
+        s.alpha = 0.35f;
+        in.spheres.push_back(s);
+      }
+    }
+    if (lab.screw_axes[a]) {
+      // the space-frame screw axis of joint i at q: its home axis (a_i through
+      // p_i) moved by e^[S1]q1 ... e^[Si]qi, in the world through the base
+      const planners::BodyFrames frames = planners::body_frames(model_, X_WB, q);
+      for (int i = 0; i < kNumJoints; ++i) {
+        const Eigen::Vector3d c = frames.apply(i + 1, model_.joint_point[i]);
+        const Eigen::Vector3d d = frames.R[i + 1] * model_.joint_axis[i];
+        Polyline line;
+        line.points_W = {c - kAxisHalfLength * d, c + kAxisHalfLength * d};
+        line.radius = 0.002;
+        line.color = kAxisColor;
+        in.paths.push_back(line);
+      }
+    }
+  }
+  for (const LabOverlays::Ghost& g : lab.ghosts) {
+    GhostArm ghost;
+    const int a = arm_index(g.arm);
+    ghost.arm.name = scene_.arms[a].name;
+    ghost.arm.tool = scene_.arms[a].tool;
+    ghost.arm.X_WB = scene_.arms[a].X_WB;
+    ghost.arm.q = g.q;
+    in.ghosts.push_back(ghost);
+  }
+  if (lab.trace) {
+    const uint64_t id = lab.trace_plan ? lab.trace_plan : latest_plan();
+    if (const auto trace = plans_->trace(id); trace && trace->size() >= 2) {
+      Polyline line;
+      line.points_W = *trace;
+      line.radius = 0.002;
+      line.color = kTraceColor;
+      in.paths.push_back(line);
+    }
+  }
+}
+
 SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) const {
   SceneInput in;
   in.table_size = scene_.table_size;
@@ -250,6 +402,7 @@ SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) co
     in.arms.push_back(arm);
   }
   if (p.in_play) in.highlighted.push_back(*p.in_play);
+  add_lab_overlays(p, in);
   in.camera = camera;
   return in;
 }
@@ -267,6 +420,7 @@ void GameRuntime::render_loop() {
   jpeg.quality = options_.jpeg_quality;
   uint64_t frame_seq = 0;
   uint64_t rendered_state = 0;
+  uint64_t rendered_overlay = 0;
   OrbitView rendered_view;
   const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
   auto next = Clock::now();
@@ -299,7 +453,8 @@ void GameRuntime::render_loop() {
     const bool same_view = v.target_W == rendered_view.target_W && v.azimuth == rendered_view.azimuth &&
                            v.elevation == rendered_view.elevation && v.distance == rendered_view.distance;
     // nothing moved and the camera stands still: the last frame is still true
-    if (p->seq == rendered_state && same_view && frames_.latest()) continue;
+    const uint64_t overlay_seq = overlay_seq_.load();
+    if (p->seq == rendered_state && same_view && overlay_seq == rendered_overlay && frames_.latest()) continue;
     try {
       const Camera cam = orbit_camera(v, options_.stream_width, options_.stream_height);
       const FrameView fv = renderer->render_frame(build_scene(scene_input(*p, cam)));
@@ -311,6 +466,7 @@ void GameRuntime::render_loop() {
       frame->jpeg = bytes;
       frames_.publish(std::move(frame));
       rendered_state = p->seq;
+      rendered_overlay = overlay_seq;
       rendered_view = v;
     } catch (const std::exception& e) {
       events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());

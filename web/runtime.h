@@ -15,6 +15,7 @@
 #include <future>
 #include <memory>
 #include <mutex>
+#include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -24,7 +25,9 @@
 #include "engine/render/camera.h"
 #include "engine/render/pick.h"
 #include "game/game.h"
+#include "planners/arm_spheres.h"
 #include "web/hub.h"
+#include "web/plan_jobs.h"
 
 namespace jenga::web {
 
@@ -38,6 +41,7 @@ struct RuntimeOptions {
   double stream_fps = 30.0;
   int jpeg_quality = 80;
   bool real_time = true;  // pace the simulation to the wall clock
+  bool paused = false;    // apply commands but never step (tests comparing states)
 };
 
 // what HTTP threads read: the state after some step, never changed once made
@@ -50,6 +54,7 @@ struct Published {
   std::vector<bool> legal;             // by block id
   std::vector<std::string> why_not;    // by block id, empty when legal
   bool busy = false;
+  bool moving = false;                 // a lab motion of an arm is under way
   bool over = false;
   std::optional<uint32_t> in_play;
   std::string session_id;              // the recording's file name
@@ -60,6 +65,21 @@ struct NewGameRequest {
   uint64_t seed = 1;
   game::Mode mode = game::Mode::kOnePlayer;
 };
+
+// what lab mode draws over the picture (issue 9)
+struct LabOverlays {
+  struct Ghost {
+    ArmId arm = ArmId::kPusher;
+    JointVector q = JointVector::Zero();
+  };
+  std::array<bool, kNumArms> spheres{};     // the planner's collision spheres at the arm's q
+  std::array<bool, kNumArms> screw_axes{};  // lines through the joints along their axes
+  std::vector<Ghost> ghosts;                // translucent arms (IK previews)
+  bool trace = false;                       // the tool trace of plan `trace_plan`
+  uint64_t trace_plan = 0;                  // 0: the latest plan
+};
+// at most this many ghosts at once (the closed form has up to 8 solutions per arm)
+constexpr size_t kMaxGhosts = 16;
 
 class GameRuntime {
  public:
@@ -76,6 +96,22 @@ class GameRuntime {
   // commands, applied by the sim thread at the next step boundary
   void select(uint32_t block);
   void new_game(const NewGameRequest& request);
+  // lab mode: moves `arm` along `waypoints` (Game::move_arm; refusals come as
+  // "refused" events, and for a plan as its execution state)
+  void move_arm(ArmId arm, std::vector<JointVector> waypoints, uint64_t plan_id = 0);
+  // lab mode: a straight joint move from where the arm is (on the sim thread)
+  // to `target`, refused in words if the segment would collide
+  void jog(ArmId arm, const JointVector& target);
+
+  LabOverlays overlays() const;
+  void set_overlays(const LabOverlays& overlays);
+  PlanJobs& plans() { return *plans_; }
+  uint64_t latest_plan() const { return latest_plan_.load(); }
+  void set_latest_plan(uint64_t id) { latest_plan_ = id; }
+  // the planner's view of the published snapshot for `arm`
+  ArmScene arm_scene(ArmId arm, const WorldSnapshot& snap) const;
+  const planners::ArmSpheres& spheres(ArmId arm) const { return *spheres_[arm_index(arm)]; }
+  const ArmModel& model() const { return model_; }
 
   // the view of the live stream (shared by the renderer and picking)
   OrbitView view() const;
@@ -96,9 +132,12 @@ class GameRuntime {
 
  private:
   struct Command {
-    enum class Kind { kSelect, kNewGame } kind = Kind::kSelect;
+    enum class Kind { kSelect, kNewGame, kMoveArm, kJog } kind = Kind::kSelect;
     uint32_t block = 0;
     NewGameRequest game;
+    ArmId arm = ArmId::kPusher;
+    std::vector<JointVector> waypoints;  // kMoveArm; kJog: the target alone
+    uint64_t plan_id = 0;
   };
   struct RenderJob {
     OrbitView view;
@@ -110,11 +149,15 @@ class GameRuntime {
   void render_loop();
   void make_game(const NewGameRequest& request);
   void publish();
+  void apply_lab(const Command& c);
+  void push_command(Command c);
   SceneInput scene_input(const Published& p, const Camera& camera) const;
+  void add_lab_overlays(const Published& p, SceneInput& in) const;
 
   const ArmModel& model_;
   SceneDef scene_;
   RuntimeOptions options_;
+  std::unique_ptr<planners::ArmSpheres> spheres_[kNumArms];
 
   // sim thread only
   std::unique_ptr<game::Game> game_;
@@ -139,6 +182,11 @@ class GameRuntime {
 
   FrameHub frames_;
   EventHub events_;
+  mutable std::mutex overlay_mutex_;
+  LabOverlays overlays_;
+  std::atomic<uint64_t> overlay_seq_{0};  // changes with the overlays (the picture must be redrawn)
+  std::atomic<uint64_t> latest_plan_{0};
+  std::unique_ptr<PlanJobs> plans_;
   std::atomic<bool> stop_{false};
   std::atomic<double> rtf_{0.0};
   std::thread sim_thread_, render_thread_;

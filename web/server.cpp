@@ -9,6 +9,7 @@
 #include "engine/imaging/jpeg.h"
 #include "engine/imaging/png_codec.h"
 #include "web/api.h"
+#include "web/lab_routes.h"
 
 namespace jenga::web {
 
@@ -487,6 +488,8 @@ void Server::routes() {
                 }
               });
         });
+
+  register_lab_routes(r, rt);  // lab mode, /api/ik, /api/plan (web/lab_routes.cpp)
 
   // the document of every route above (and of itself), from the same table
   r.get("/api/openapi.json",
