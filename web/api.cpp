@@ -36,7 +36,11 @@ std::optional<json> parse_object(const std::string& text, std::string& error) {
       if (depth > kMaxJsonDepth) too_deep = true;
       return !too_deep;
     });
-  } catch (const json::parse_error& e) {
+  } catch (const json::out_of_range& e) {
+    // a number JSON allows but a double cannot hold (1e999)
+    error = std::string("body has a number out of range: ") + e.what();
+    return std::nullopt;
+  } catch (const json::exception& e) {
     error = too_deep ? "body nests deeper than " + std::to_string(kMaxJsonDepth) + " levels"
                      : std::string("body is not valid JSON: ") + e.what();
     return std::nullopt;

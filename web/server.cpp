@@ -1,6 +1,7 @@
 #include "web/server.h"
 
 #include <httplib.h>
+#include <strings.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "engine/imaging/png_codec.h"
 #include "web/api.h"
 #include "web/lab_routes.h"
+#include "web/http_transport.h"
 
 namespace jenga::web {
 
@@ -20,6 +22,25 @@ using nlohmann::json;
 
 constexpr auto kStreamPoll = std::chrono::milliseconds(100);  // streams notice stop() this fast
 constexpr int kMaxFrameSide = 2048;                           // px, /frame.jpg size limit
+
+// every game mode's name, from the enum itself (to_string says "unknown"
+// past the last one), so the API lists the modes the game has
+std::vector<std::string> mode_names() {
+  std::vector<std::string> names;
+  for (int i = 0; i < 64; ++i) {
+    const std::string name = game::to_string(static_cast<game::Mode>(i));
+    if (name == "unknown") break;
+    names.push_back(name);
+  }
+  return names;
+}
+
+std::string joined(const std::vector<std::string>& words) {
+  std::string out;
+  for (size_t i = 0; i < words.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
+  return out;
+}
 
 const char* mime_of(const std::string& ext) {
   if (ext == ".html") return "text/html; charset=utf-8";
@@ -36,7 +57,7 @@ const char* mime_of(const std::string& ext) {
 Server::Server(GameRuntime& runtime, const ServerOptions& options)
     : runtime_(runtime),
       options_(options),
-      http_(std::make_unique<httplib::Server>()),
+      http_(std::make_unique<HardenedHttp>()),
       router_(std::make_unique<Router>(*http_)) {
   if (options_.ui_dir.empty()) options_.ui_dir = JENGA_UI_DIR;
   const size_t workers = static_cast<size_t>(options_.max_streams + options_.rest_threads);
@@ -62,6 +83,7 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
     const char* code = res.status == 404   ? "not_found"
                        : res.status == 413 ? "payload_too_large"
                        : res.status == 405 ? "method_not_allowed"
+                       : res.status == 414 ? "uri_too_long"
                                            : "bad_request";
     set_error(res, res.status, code,
               res.status == 404
@@ -69,17 +91,38 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
                   : "the request was refused (HTTP " + std::to_string(res.status) + ")");
   });
   http_->set_pre_routing_handler([](const httplib::Request& req, httplib::Response& res) {
+    // runs before httplib reads any body. The framing must be unambiguous, or
+    // a body could be read as the next request (smuggling); a refusal here is
+    // a 400, after which HardenedHttp ends the connection, unread bytes and all
+    const auto refuse = [&res](const std::string& code, const std::string& message) {
+      set_error(res, 400, code, message);
+      return httplib::Server::HandlerResponse::Handled;
+    };
+    const size_t lengths = req.get_header_value_count("Content-Length");
+    const size_t codings = req.get_header_value_count("Transfer-Encoding");
+    const std::string len = req.get_header_value("Content-Length");
+    if (lengths > 1) return refuse("bad_framing", "more than one Content-Length header");
+    if (lengths == 1 && (len.empty() || len.size() > 18 ||
+                         len.find_first_not_of("0123456789") != std::string::npos))
+      return refuse("bad_framing", "Content-Length must be a decimal number of bytes");
+    if (codings > 0 && lengths > 0)
+      return refuse("bad_framing", "both Content-Length and Transfer-Encoding given");
+    if (codings > 1 || (codings == 1 &&
+                         ::strcasecmp(req.get_header_value("Transfer-Encoding").c_str(), "chunked") != 0))
+      return refuse("bad_framing", "the only Transfer-Encoding accepted is chunked");
+    // httplib reads a body framed by neither until the connection closes (RFC
+    // 9112 says there is none): ask for the length instead of waiting
+    if ((req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+         req.method == "DELETE" || req.method == "PRI") &&
+        lengths == 0 && codings == 0) {
+      set_error(res, 411, "length_required",
+                "a " + req.method + " request needs Content-Length (0 for no body)");
+      return httplib::Server::HandlerResponse::Handled;
+    }
     // a GET (or HEAD) carries no body: one that does is refused, not ignored
     if ((req.method == "GET" || req.method == "HEAD") &&
-        (!req.body.empty() || req.has_header("Content-Length") ||
-         req.has_header("Transfer-Encoding"))) {
-      const std::string len = req.get_header_value("Content-Length");
-      if (!req.body.empty() || req.has_header("Transfer-Encoding") ||
-          (!len.empty() && len != "0")) {
-        set_error(res, 400, "body_on_get", "a GET request must not carry a body");
-        return httplib::Server::HandlerResponse::Handled;
-      }
-    }
+        (!req.body.empty() || codings > 0 || (lengths == 1 && std::stoull(len) != 0)))
+      return refuse("body_on_get", "a GET request must not carry a body");
     return httplib::Server::HandlerResponse::Unhandled;
   });
   static_files();
@@ -96,6 +139,8 @@ int Server::bind() {
   } else {
     port_ = http_->bind_to_port(options_.host, options_.port) ? options_.port : -1;
   }
+  // 0.11.4 listens with a backlog of 5: a burst of viewers would be refused
+  if (port_ > 0 && !static_cast<HardenedHttp&>(*http_).set_backlog(options_.listen_backlog)) port_ = -1;
   return port_;
 }
 
@@ -260,8 +305,7 @@ void Server::routes() {
                        {{"levels", {{"type", "integer"}, {"minimum", 1}}},
                         {"seed", {{"type", "integer"}, {"minimum", 0}}},
                         {"mode",
-                         {{"type", "string"},
-                          {"enum", {"one-player", "two-player", "autoplay", "build"}}}}}}},
+                         {{"type", "string"}, {"enum", mode_names()}}}}}},
                      false)},
           {"responses",
            {{"202", json_response("the new game starts")},
@@ -287,8 +331,7 @@ void Server::routes() {
                return set_error(res, 400, "bad_request", "mode: expected a string");
              const auto m = game::mode_from_string(body["mode"]);
              if (!m)
-               return set_error(res, 422, "bad_mode",
-                                "mode: one of one-player, two-player, autoplay");
+               return set_error(res, 422, "bad_mode", "mode: one of " + joined(mode_names()));
              g.mode = *m;
            }
            rt.new_game(g);

@@ -30,6 +30,7 @@ struct ServerOptions {
   int max_streams = 8;             // concurrent MJPEG + SSE connections
   int rest_threads = 8;            // workers beyond the streams, for REST
   size_t max_payload = 64 * 1024;  // bytes of a request body
+  int listen_backlog = 128;        // pending connections the kernel queues (httplib's is 5)
 };
 
 class Server {

@@ -1,0 +1,172 @@
+#include "web/http_transport.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+
+namespace jenga::web {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// how often a connection waiting for its next request looks at stop()
+constexpr int kIdlePollMs = 100;
+// a refused connection is drained this long / this much before it is closed
+constexpr int kLingerMs = 200;
+constexpr size_t kLingerBytes = 1 << 20;
+
+// set by close_after_response() or the logger; read by the connection loop
+// of the same thread after each request
+thread_local bool t_close_connection = false;
+
+int to_ms(time_t sec, time_t usec) {
+  return static_cast<int>(sec * 1000 + usec / 1000);
+}
+
+// true when fd is ready for `events` within `ms`, false on timeout or error
+bool wait_for(int fd, short events, int ms) {
+  pollfd p{fd, events, 0};
+  const int n = ::poll(&p, 1, ms);
+  return n > 0 && (p.revents & events) && !(p.revents & (POLLERR | POLLNVAL));
+}
+
+void ip_and_port(const sockaddr_storage& a, std::string& ip, int& port) {
+  char buf[INET6_ADDRSTRLEN] = "";
+  if (a.ss_family == AF_INET) {
+    const auto* v4 = reinterpret_cast<const sockaddr_in*>(&a);
+    ::inet_ntop(AF_INET, &v4->sin_addr, buf, sizeof buf);
+    port = ntohs(v4->sin_port);
+  } else if (a.ss_family == AF_INET6) {
+    const auto* v6 = reinterpret_cast<const sockaddr_in6*>(&a);
+    ::inet_ntop(AF_INET6, &v6->sin6_addr, buf, sizeof buf);
+    port = ntohs(v6->sin6_port);
+  }
+  ip = buf;
+}
+
+// a connected socket as httplib's Stream, reading through a small buffer
+// (httplib reads request lines a byte at a time)
+class SocketStream final : public httplib::Stream {
+ public:
+  SocketStream(int fd, int read_ms, int write_ms) : fd_(fd), read_ms_(read_ms), write_ms_(write_ms) {}
+
+  bool is_readable() const override { return pos_ < len_ || wait_for(fd_, POLLIN, read_ms_); }
+  bool is_writable() const override { return wait_for(fd_, POLLOUT, write_ms_); }
+
+  ssize_t read(char* ptr, size_t size) override {
+    if (pos_ == len_) {
+      if (!wait_for(fd_, POLLIN, read_ms_)) return -1;
+      const ssize_t n = ::recv(fd_, buf_, sizeof buf_, 0);
+      if (n <= 0) return n;
+      pos_ = 0;
+      len_ = static_cast<size_t>(n);
+    }
+    const size_t n = std::min(size, len_ - pos_);
+    std::copy(buf_ + pos_, buf_ + pos_ + n, ptr);
+    pos_ += n;
+    return static_cast<ssize_t>(n);
+  }
+
+  ssize_t write(const char* ptr, size_t size) override {
+    if (!is_writable()) return -1;
+    return ::send(fd_, ptr, size, MSG_NOSIGNAL);
+  }
+
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    sockaddr_storage a{};
+    socklen_t n = sizeof a;
+    if (::getpeername(fd_, reinterpret_cast<sockaddr*>(&a), &n) == 0) ip_and_port(a, ip, port);
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    sockaddr_storage a{};
+    socklen_t n = sizeof a;
+    if (::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &n) == 0) ip_and_port(a, ip, port);
+  }
+  socket_t socket() const override { return fd_; }
+
+  bool buffered() const { return pos_ < len_; }
+
+ private:
+  int fd_;
+  int read_ms_, write_ms_;
+  char buf_[4096];
+  size_t pos_ = 0, len_ = 0;
+};
+
+// ends a connection whose request was refused: the answer goes out first,
+// then what the client still sends is read and dropped for a moment, so that
+// closing with unread bytes does not reset the connection before the client
+// has read the answer (a "lingering close")
+void linger_close(int fd) {
+  ::shutdown(fd, SHUT_WR);
+  char sink[4096];
+  const auto deadline = Clock::now() + std::chrono::milliseconds(kLingerMs);
+  size_t dropped = 0;
+  while (dropped < kLingerBytes && Clock::now() < deadline) {
+    if (!wait_for(fd, POLLIN, kLingerMs)) break;
+    const ssize_t n = ::recv(fd, sink, sizeof sink, 0);
+    if (n <= 0) break;
+    dropped += static_cast<size_t>(n);
+  }
+  ::close(fd);
+}
+
+}  // namespace
+
+HardenedHttp::HardenedHttp() {
+  // the logger runs after every answer is written, on the connection's thread
+  set_logger([](const httplib::Request&, const httplib::Response& res) {
+    if (ends_connection(res.status)) t_close_connection = true;
+  });
+}
+
+bool HardenedHttp::set_backlog(int backlog) {
+  const socket_t s = svr_sock_;
+  return s != INVALID_SOCKET && backlog > 0 && ::listen(s, backlog) == 0;
+}
+
+void HardenedHttp::close_after_response() {
+  t_close_connection = true;
+}
+
+bool HardenedHttp::ends_connection(int status) {
+  return status == 400 || status == 408 || status == 411 || status == 413 || status == 414 ||
+         status == 431 || status >= 500;
+}
+
+bool HardenedHttp::process_and_close_socket(socket_t sock) {
+  SocketStream strm(sock, to_ms(read_timeout_sec_, read_timeout_usec_),
+                    to_ms(write_timeout_sec_, write_timeout_usec_));
+  bool ok = true;
+  for (size_t left = keep_alive_max_count_; left > 0 && svr_sock_ != INVALID_SOCKET; --left) {
+    // wait for the next request, noticing stop() and the keep-alive timeout
+    const auto deadline = Clock::now() + std::chrono::seconds(keep_alive_timeout_sec_);
+    bool ready = strm.buffered();
+    while (!ready && svr_sock_ != INVALID_SOCKET && Clock::now() < deadline) {
+      pollfd p{sock, POLLIN, 0};
+      const int n = ::poll(&p, 1, kIdlePollMs);
+      if (n < 0 || (n > 0 && (p.revents & (POLLERR | POLLNVAL)))) break;
+      ready = n > 0;
+    }
+    if (!ready) break;
+    t_close_connection = false;
+    bool closed = false;
+    ok = process_request(strm, left == 1, closed, nullptr);
+    if (t_close_connection) {
+      linger_close(sock);
+      t_close_connection = false;
+      return ok;
+    }
+    if (!ok || closed) break;
+  }
+  ::shutdown(sock, SHUT_RDWR);
+  ::close(sock);
+  return ok;
+}
+
+}  // namespace jenga::web
