@@ -269,6 +269,13 @@ nlohmann::json Game::state_json() const {
                       {"state_hash", hash_to_hex(snap.state_hash)}};
   j["loser"] = loser_ ? nlohmann::json(*loser_) : nlohmann::json(nullptr);
   j["last_outcome"] = history_.empty() ? nlohmann::json(nullptr) : to_json(history_.back());
+  // the latest turns, oldest first, so a page opened mid-game can draw its log
+  constexpr size_t kHistoryInState = 50;
+  nlohmann::json recent = nlohmann::json::array();
+  for (size_t i = history_.size() > kHistoryInState ? history_.size() - kHistoryInState : 0;
+       i < history_.size(); ++i)
+    recent.push_back(to_json(history_[i]));
+  j["history"] = recent;
   return j;
 }
 
