@@ -282,7 +282,7 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
           return set_error(res, 422, "bad_pose", "pose: " + sols.message);
         if (sols.status == IkStatus::kUnreachable) {
           char words[160];
-          std::snprintf(words, sizeof words, "the pose is %.1f mm outside the %s's workspace",
+          std::snprintf(words, sizeof words, "the pose is %.3g mm outside the %s's workspace",
                         1e3 * sols.distance_outside, to_string(*arm));
           json out = {{"error", {{"code", "unreachable"}, {"message", std::string(words) + ": " + sols.message}}},
                       {"distance_outside", sols.distance_outside},

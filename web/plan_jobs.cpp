@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "game/planning_scene.h"
 #include "game/turn_def.h"
@@ -53,11 +54,15 @@ const char* status_code(planners::PlanStatus s) {
   return "unknown";
 }
 
-// words for a failure a user can act on
+// words for a failure a user can act on (the planner's message without its
+// own "goal in collision: " prefix, which the words repeat)
 std::string failure_words(const planners::PlanResult& r) {
+  auto rest = [&](const std::string& prefix) {
+    return r.message.rfind(prefix, 0) == 0 ? r.message.substr(prefix.size()) : r.message;
+  };
   switch (r.status) {
-    case planners::PlanStatus::kStartInCollision: return "the start is in collision: " + r.message;
-    case planners::PlanStatus::kGoalInCollision: return "the goal is in collision: " + r.message;
+    case planners::PlanStatus::kStartInCollision: return "the start is in collision: " + rest("start in collision: ");
+    case planners::PlanStatus::kGoalInCollision: return "the goal is in collision: " + rest("goal in collision: ");
     case planners::PlanStatus::kGoalUnreachable: return "the goal is unreachable: " + r.message;
     case planners::PlanStatus::kNoPath: return "no path within the budget: " + r.message;
     default: return r.message;
@@ -280,7 +285,10 @@ void PlanJobs::run(Job& job) {
     out["message"] = failure_words(r);
     if (r.status == planners::PlanStatus::kNoPath) out["goal_joints"] = joints_json(r.goal_q);
   } else {
-    out["message"] = "planned: " + std::to_string(r.path.size()) + " waypoints, " + std::to_string(r.duration) + " s";
+    char words[96];
+    std::snprintf(words, sizeof words, "planned: %zu waypoints, %.2f rad, %.2f s", r.path.size(), r.length,
+                  r.duration);
+    out["message"] = words;
     out["goal_joints"] = joints_json(r.goal_q);
     out["length"] = r.length;
     out["duration"] = r.duration;
