@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <random>
 #include <thread>
 
 #include "robots/kinematics.h"
@@ -334,6 +335,30 @@ TEST_F(LabTest, APlanIntoCollisionFailsInWords) {
   EXPECT_EQ(job["result"]["status"], "goal_in_collision");
   EXPECT_NE(job["result"]["message"].get<std::string>().find("the goal is in collision"), std::string::npos);
   EXPECT_EQ(job["execution"], "not started");
+}
+
+TEST_F(LabTest, APlanOutOfBudgetSaysNoPathInWords) {
+  // a free goal whose straight segment from here collides: one RRT-Connect
+  // iteration cannot go around the obstacle
+  const auto p = runtime_->published();
+  const ArmScene scene = runtime_->arm_scene(ArmId::kPusher, p->snapshot);
+  const JointVector q0 = p->snapshot.arms[0].joints.q;
+  std::optional<JointVector> detour;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> turn(-2.5, 2.5);
+  for (int k = 0; k < 5000 && !detour; ++k) {
+    JointVector q = q0;
+    for (int i = 0; i < 3; ++i) q[i] += turn(rng);
+    if (default_arm_model().within_limits(q) && scene.checker.is_valid(q) && scene.segment_collision(q0, q)) detour = q;
+  }
+  ASSERT_TRUE(detour.has_value()) << "no free goal behind an obstacle found";
+  const auto r = post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", to_json(*detour)}}}, {"max_iterations", 1}});
+  ASSERT_EQ(r->status, 202);
+  const json job = wait_plan(json::parse(r->body)["plan"], false);
+  EXPECT_EQ(job["result"]["ok"], false);
+  EXPECT_EQ(job["result"]["status"], "no_path") << job.dump();
+  EXPECT_NE(job["result"]["message"].get<std::string>().find("no path"), std::string::npos);
+  EXPECT_EQ(job["result"]["stats"]["iterations"], 1);
 }
 
 TEST_F(LabTest, PlanValidatesItsInput) {
