@@ -10,6 +10,7 @@
 #include "engine/imaging/jpeg.h"
 #include "engine/imaging/png_codec.h"
 #include "web/api.h"
+#include "web/export_routes.h"
 #include "web/lab_routes.h"
 #include "web/http_transport.h"
 
@@ -154,6 +155,7 @@ void Server::stop() {
   runtime_.frames().close();
   runtime_.events().close();
   http_->stop();
+  if (exports_) exports_->shutdown();  // the running export's child is stopped, its .part removed
 }
 
 void Server::static_files() {
@@ -533,6 +535,13 @@ void Server::routes() {
         });
 
   register_lab_routes(r, rt);  // lab mode, /api/ik, /api/plan (web/lab_routes.cpp)
+
+  // video exports of recorded sessions, run by a child jenga (web/export_routes.cpp)
+  ExportJobsOptions xo;
+  xo.sessions_dir = rt.options().sessions_dir;
+  xo.executable = options_.jenga_executable;
+  exports_ = std::make_unique<ExportJobs>(xo);
+  register_export_routes(r, *exports_, rt);
 
   // the document of every route above (and of itself), from the same table
   r.get("/api/openapi.json",

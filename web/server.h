@@ -14,6 +14,7 @@
 #include <string>
 #include <thread>
 
+#include "web/export_jobs.h"
 #include "web/routes.h"
 #include "web/runtime.h"
 
@@ -31,6 +32,7 @@ struct ServerOptions {
   int rest_threads = 8;            // workers beyond the streams, for REST
   size_t max_payload = 64 * 1024;  // bytes of a request body
   int listen_backlog = 128;        // pending connections the kernel queues (httplib's is 5)
+  std::string jenga_executable;    // runs the export jobs; empty: this process's own
 };
 
 class Server {
@@ -57,6 +59,7 @@ class Server {
   ServerOptions options_;
   std::unique_ptr<httplib::Server> http_;
   std::unique_ptr<Router> router_;
+  std::unique_ptr<ExportJobs> exports_;  // video exports; stopped with the server
   std::map<std::string, std::pair<std::string, std::string>> files_;  // url -> (path, mime)
   std::atomic<int> streams_{0};
   std::atomic<bool> stopping_{false};

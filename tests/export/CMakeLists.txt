@@ -1,3 +1,13 @@
 # issue 8: exporting sessions to video (web/session_export, web/export_jobs,
 # app/cmd_export). The CLI and job tests run the jenga executable.
 jenga_add_test(session_export_test session_export_test.cpp jenga_web jenga_robots_io)
+jenga_add_test(cmd_export_test cmd_export_test.cpp jenga_web jenga_robots_io)
+target_compile_definitions(cmd_export_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
+add_dependencies(cmd_export_test jenga)
+jenga_add_test(export_jobs_test export_jobs_test.cpp jenga_web jenga_robots_io)
+target_compile_definitions(export_jobs_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
+add_dependencies(export_jobs_test jenga)
+find_library(HTTPLIB_LIBRARY_EXPORT_TEST NAMES cpp-httplib REQUIRED)
+jenga_add_test(export_routes_test export_routes_test.cpp jenga_web jenga_robots_io ${HTTPLIB_LIBRARY_EXPORT_TEST})
+target_compile_definitions(export_routes_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
+add_dependencies(export_routes_test jenga)

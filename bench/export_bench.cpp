@@ -1,0 +1,225 @@
+// Issue 8's benchmark: export a 30 s session at 1280x720, 30 fps (900 frames)
+// and report the ratio to real time (target >= 2x), beside the anchor a user
+// would otherwise reach for: the same frames, as raw RGB down a pipe, encoded
+// by the ffmpeg program with libx264 (same preset and crf as ours).
+//
+//   export_bench [SECONDS]   (default 30; a shorter run for a quick look)
+//
+// Runs, in one process on the same session:
+//   1. replay only: the physics and hash checks, no pictures
+//   2. replay + render: the renderer's share (stream settings)
+//   3. encode only: 90 rendered frames cycled to the length, through our
+//      Mp4Writer and through `ffmpeg -f rawvideo ... -i -` from a pipe
+//   4. end to end: export_session with the encoder on its own thread, on the
+//      caller's thread, and replay + render piped into ffmpeg
+// Wall times on a shared machine: the load average is printed beside them.
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bench/machine.h"
+#include "engine/video/mp4_writer.h"
+#include "engine/video/video_reader.h"
+#include "robots/model_io.h"
+#include "web/session_export.h"
+
+namespace {
+
+using namespace jenga;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kWidth = 1280, kHeight = 720, kFps = 30, kCrf = 23;
+const char* kPreset = "veryfast";
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  rusage c{};
+  getrusage(RUSAGE_CHILDREN, &c);
+  auto s = [](const rusage& r) {
+    return r.ru_utime.tv_sec + r.ru_stime.tv_sec + (r.ru_utime.tv_usec + r.ru_stime.tv_usec) * 1e-6;
+  };
+  return s(u) + s(c);
+}
+
+std::string load_average() {
+  std::ifstream f("/proc/loadavg");
+  std::string a, b, c;
+  f >> a >> b >> c;
+  return a + " " + b + " " + c;
+}
+
+// a session of at least `seconds`: one player, the robots' own choice of
+// block each turn (deterministic from the seed), idle steps between turns
+std::string record_session(const std::string& path, double seconds) {
+  game::GameOptions o;
+  o.levels = 18;
+  o.seed = 1;
+  o.record_path = path;
+  game::Game g(default_arm_model(), default_scene_def(), o);
+  const uint64_t steps = static_cast<uint64_t>(seconds / g.world().dt()) + 1;
+  while (g.world().step_count() < steps) {
+    if (!g.busy() && !g.over())
+      if (const auto b = g.autoplay_choice()) g.select(*b);
+    g.step();
+  }
+  g.close_session();
+  return path;
+}
+
+struct Row {
+  std::string name;
+  double wall = 0, cpu = 0;
+  int64_t frames = 0;
+  double video_s = 0;
+};
+
+void print(const Row& r) {
+  std::printf("%-46s %8.2f s wall %8.2f s cpu %6.1f fps %6.2fx real time\n", r.name.c_str(), r.wall,
+              r.cpu, r.frames / r.wall, r.video_s / r.wall);
+  std::fflush(stdout);
+}
+
+Row timed(const std::string& name, int64_t frames, const std::function<void()>& body) {
+  Row r;
+  r.name = name;
+  r.frames = frames;
+  r.video_s = static_cast<double>(frames) / kFps;
+  const double cpu0 = cpu_seconds();
+  const auto t0 = Clock::now();
+  body();
+  r.wall = seconds_since(t0);
+  r.cpu = cpu_seconds() - cpu0;
+  print(r);
+  return r;
+}
+
+FILE* open_ffmpeg(const std::string& out) {
+  const std::string cmd = "ffmpeg -y -loglevel error -f rawvideo -pix_fmt rgb24 -s " +
+                          std::to_string(kWidth) + "x" + std::to_string(kHeight) + " -r " +
+                          std::to_string(kFps) + " -i - -c:v libx264 -preset " + kPreset +
+                          " -crf " + std::to_string(kCrf) + " -pix_fmt yuv420p " + out;
+  FILE* p = popen(cmd.c_str(), "w");
+  if (!p) throw std::runtime_error("cannot start ffmpeg");
+  return p;
+}
+
+void close_ffmpeg(FILE* p) {
+  if (pclose(p) != 0) throw std::runtime_error("ffmpeg failed");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 30.0;
+  const fs::path dir =
+      fs::temp_directory_path() / ("jenga_export_bench_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::printf("export_bench: %.0f s session, %dx%d at %d fps, x264 %s crf %d\n", seconds, kWidth,
+              kHeight, kFps, kPreset, kCrf);
+  std::printf("machine: %s\nload average before: %s\n\n", bench::machine_description().c_str(),
+              load_average().c_str());
+
+  const std::string session_path = record_session((dir / "s.jsonl").string(), seconds);
+  const game::Session session = game::read_session(session_path);
+  const SceneDef scene = default_scene_def();
+  const ArmModel& model = default_arm_model();
+  web::ExportOptions o;
+  o.width = kWidth;
+  o.height = kHeight;
+  o.fps = kFps;
+  o.crf = kCrf;
+  o.to_s = seconds;
+  const web::ExportPlan plan = web::plan_export(session, scene, o);
+  const int64_t n = plan.frames;
+
+  // 1. the replay alone
+  timed("replay only (physics, hashes)", n, [&] {
+    const auto r = game::replay_session(session, model, scene);
+    if (!r.ok) throw std::runtime_error(r.message);
+  });
+
+  // 2. replay + render, keeping 90 frames for the encode-only runs
+  std::vector<std::vector<uint8_t>> kept;  // RGB top-down
+  const int64_t keep_every = std::max<int64_t>(1, n / 90);
+  const Row render = timed("replay + render (no encode)", n, [&] {
+    Renderer renderer(o.render);
+    const Camera camera = orbit_camera(o.view, kWidth, kHeight);
+    int64_t next = 0;
+    game::replay_session(session, model, scene, [&](const game::Game& g) {
+      while (next < n && plan.step_of(next) == g.world().step_count()) {
+        const FrameView f =
+            renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
+        if (next % keep_every == 0 && kept.size() < 90) kept.push_back(to_image(f).rgb);
+        ++next;
+      }
+    });
+  });
+  std::printf("%-46s %8.1f ms a frame\n\n", "  render share",
+              1e3 * render.wall / static_cast<double>(n));
+
+  // 3. encode only, the same frames cycled to the same count
+  timed("encode only: Mp4Writer (libavcodec libx264)", n, [&] {
+    VideoOptions vo;
+    vo.width = kWidth;
+    vo.height = kHeight;
+    vo.fps = kFps;
+    vo.crf = kCrf;
+    vo.preset = kPreset;
+    Mp4Writer w((dir / "enc.mp4").string(), vo);
+    for (int64_t k = 0; k < n; ++k)
+      w.write(kept[static_cast<size_t>(k) % kept.size()].data(), PixelLayout::kRgbTopDown);
+    w.finish();
+  });
+  timed("encode only: ffmpeg from a pipe (anchor)", n, [&] {
+    FILE* p = open_ffmpeg((dir / "enc_ffmpeg.mp4").string());
+    for (int64_t k = 0; k < n; ++k)
+      fwrite(kept[static_cast<size_t>(k) % kept.size()].data(), 1, kept[0].size(), p);
+    close_ffmpeg(p);
+  });
+  std::printf("\n");
+
+  // 4. end to end
+  const std::string out = (dir / "export.mp4").string();
+  timed("jenga export (encoder thread)", n,
+        [&] { web::export_session(session, model, scene, out, o); });
+  const VideoInfo info = probe_video(out);
+  web::ExportOptions one = o;
+  one.threaded_encoder = false;
+  timed("jenga export (one thread)", n,
+        [&] { web::export_session(session, model, scene, (dir / "export1.mp4").string(), one); });
+  timed("replay + render | ffmpeg pipe (anchor)", n, [&] {
+    FILE* p = open_ffmpeg((dir / "pipe.mp4").string());
+    Renderer renderer(o.render);
+    const Camera camera = orbit_camera(o.view, kWidth, kHeight);
+    int64_t next = 0;
+    game::replay_session(session, model, scene, [&](const game::Game& g) {
+      while (next < n && plan.step_of(next) == g.world().step_count()) {
+        const FrameView f =
+            renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
+        const Image img = to_image(f);
+        fwrite(img.rgb.data(), 1, img.rgb.size(), p);
+        ++next;
+      }
+    });
+    close_ffmpeg(p);
+  });
+  std::printf("\nexported: %s %dx%d, %lld frames, %.3f s, %llu KB\n", info.codec.c_str(),
+              info.width, info.height, static_cast<long long>(info.frames), info.duration_s,
+              static_cast<unsigned long long>(fs::file_size(out) / 1024));
+  std::printf("load average after: %s\n", load_average().c_str());
+  fs::remove_all(dir);
+  return 0;
+}
