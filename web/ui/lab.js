@@ -324,7 +324,15 @@ function init() {
   layer.addEventListener('click', pickAt);
   $('stage').appendChild(layer);
 
-  $('mode-game').addEventListener('click', () => setMode('game'));
+  $('mode-game').addEventListener('click', async () => {
+    if (!lab.active) return;
+    setMode('game');
+    // the overlays are the server's, seen by every viewer: leaving the lab takes them away
+    for (const id of ['lab-spheres-pusher', 'lab-spheres-stacker', 'lab-axes-pusher', 'lab-axes-stacker']) $(id).checked = false;
+    lab.previews.clear();
+    document.querySelectorAll('.lab-preview').forEach((b) => b.setAttribute('aria-pressed', 'false'));
+    await api('POST', '/api/lab/overlays', { spheres: false, screw_axes: false, ghosts: [], trace: false }).catch(() => {});
+  });
   $('mode-lab').addEventListener('click', () => setMode('lab'));
   $('lab-arm').addEventListener('change', async (ev) => {
     lab.arm = ev.target.value;
