@@ -1,7 +1,6 @@
 #include "web/server.h"
 
 #include <httplib.h>
-#include <strings.h>
 
 #include <filesystem>
 #include <fstream>
@@ -108,22 +107,21 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
       return refuse("bad_framing", "Content-Length must be a decimal number of bytes");
     if (codings > 0 && lengths > 0)
       return refuse("bad_framing", "both Content-Length and Transfer-Encoding given");
-    if (codings > 1 || (codings == 1 &&
-                         ::strcasecmp(req.get_header_value("Transfer-Encoding").c_str(), "chunked") != 0))
-      return refuse("bad_framing", "the only Transfer-Encoding accepted is chunked");
-    // httplib reads a body framed by neither until the connection closes (RFC
-    // 9112 says there is none): ask for the length instead of waiting
-    if ((req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
-         req.method == "DELETE" || req.method == "PRI") &&
-        lengths == 0 && codings == 0) {
+    // httplib reads a body for these methods only; for the others (GET, HEAD,
+    // OPTIONS, ...) a body would be left unread: it is refused, not ignored
+    const bool reads_body = req.method == "POST" || req.method == "PUT" ||
+                            req.method == "PATCH" || req.method == "DELETE" || req.method == "PRI";
+    if (!reads_body && (codings > 0 || (lengths == 1 && std::stoull(len) != 0)))
+      return refuse("body_on_get", "a " + req.method + " request must not carry a body");
+    // a body comes with its length. httplib reads a body framed by nothing
+    // until the connection closes (RFC 9112: there is none), and applies no
+    // payload limit to a chunked one; browsers send Content-Length anyway
+    if (reads_body && (lengths == 0 || codings > 0)) {
       set_error(res, 411, "length_required",
-                "a " + req.method + " request needs Content-Length (0 for no body)");
+                "a " + req.method + " request needs Content-Length (0 for no body)" +
+                    (codings > 0 ? "; chunked bodies are not accepted" : ""));
       return httplib::Server::HandlerResponse::Handled;
     }
-    // a GET (or HEAD) carries no body: one that does is refused, not ignored
-    if ((req.method == "GET" || req.method == "HEAD") &&
-        (!req.body.empty() || codings > 0 || (lengths == 1 && std::stoull(len) != 0)))
-      return refuse("body_on_get", "a GET request must not carry a body");
     return httplib::Server::HandlerResponse::Unhandled;
   });
   static_files();

@@ -3,3 +3,4 @@ jenga_add_test(server_test server_test.cpp jenga_web jenga_robots_io ${HTTPLIB_L
 jenga_add_test(openapi_test openapi_test.cpp jenga_web jenga_robots_io ${HTTPLIB_LIBRARY_TEST})
 jenga_add_test(fuzz_test fuzz_test.cpp jenga_web jenga_robots_io ${HTTPLIB_LIBRARY_TEST})
 jenga_add_test(lab_test lab_test.cpp jenga_web jenga_robots_io ${HTTPLIB_LIBRARY_TEST})
+jenga_add_test(api_test api_test.cpp jenga_web jenga_robots_io ${HTTPLIB_LIBRARY_TEST})

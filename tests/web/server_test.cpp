@@ -1,6 +1,7 @@
 // API tests of the server: a real runtime (physics, renderer) on a small
 // tower, the server bound to any free port, an httplib client.
 #include "web/server.h"
+#include "tests/web/test_server.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -250,6 +251,248 @@ TEST_F(ServerTest, NewGameValidates) {
   EXPECT_EQ(code_of(c.Post("/api/game", R"({"mode":"chess"})", "application/json")), "bad_mode");
   EXPECT_EQ(code_of(c.Post("/api/game", R"({"levels":0})", "application/json")), "out_of_range");
   EXPECT_EQ(code_of(c.Post("/api/game", R"({"levels":"many"})", "application/json")), "bad_request");
+}
+
+TEST_F(ServerTest, MoreWrongTypesAndNumbers) {
+  auto c = client();
+  const auto post = [&c](const char* path, const std::string& body) {
+    return code_of(c.Post(path, body, "application/json"));
+  };
+  // numbers JSON allows but a double cannot hold, and tokens JSON does not have
+  EXPECT_EQ(post("/api/select", R"({"block":1e999})"), "bad_json");
+  EXPECT_EQ(post("/api/select", R"({"pixel":[NaN, 3]})"), "bad_json");
+  EXPECT_EQ(post("/api/camera", R"({"azimuth":Infinity})"), "bad_json");
+  EXPECT_EQ(post("/api/camera", R"({"azimuth":1e308})"), "out_of_range");
+  EXPECT_EQ(post("/api/camera", R"({"target":[0,0,1e300]})"), "out_of_range");
+  EXPECT_EQ(post("/api/camera", R"({"target":[0,0]})"), "bad_request");
+  EXPECT_EQ(post("/api/select", R"({"block":3.0})"), "bad_request");
+  EXPECT_EQ(post("/api/select", R"({"block":true})"), "bad_request");
+  EXPECT_EQ(post("/api/select", R"({"block":null})"), "bad_request");
+  EXPECT_EQ(post("/api/select", R"({"block":18446744073709551615})"), "unknown_block");
+  EXPECT_EQ(post("/api/select", R"({"block":1,"pixel":[1,1]})"), "bad_request");
+  EXPECT_EQ(post("/api/select", R"({"pixel":["a",1]})"), "bad_request");
+  EXPECT_EQ(post("/api/select", R"({"pixel":[1,1]})"), "no_block");  // the sky in the corner
+  EXPECT_EQ(post("/api/game", R"({"seed":-1})"), "out_of_range");
+  EXPECT_EQ(post("/api/game", R"({"seed":1e30})"), "bad_request");
+  EXPECT_EQ(post("/api/game", R"({"seed":9223372036854775808})"), "out_of_range");
+  EXPECT_EQ(post("/api/game", R"({"levels":1000})"), "out_of_range");
+  EXPECT_EQ(post("/api/game", R"({"mode":7})"), "bad_request");
+  EXPECT_EQ(code_of(c.Get("/api/pick?x=NaN&y=2")), "bad_request");
+  EXPECT_EQ(code_of(c.Get("/api/pick?x=inf&y=2")), "bad_request");
+  EXPECT_EQ(code_of(c.Get("/api/pick?x=1e999&y=2")), "bad_request");
+  EXPECT_EQ(code_of(c.Get("/api/pick?x=-1&y=2")), "out_of_range");
+  EXPECT_EQ(code_of(c.Get("/frame.jpg?width=abc")), "bad_request");
+  EXPECT_EQ(code_of(c.Get("/frame.jpg?height=8")), "out_of_range");
+  EXPECT_EQ(code_of(c.Get("/frame.png?azimuth=NaN")), "bad_request");
+  EXPECT_EQ(code_of(c.Get("/frame.png?distance=100")), "out_of_range");
+}
+
+TEST_F(ServerTest, ModeErrorListsEveryMode) {
+  auto c = client();
+  auto r = c.Post("/api/game", R"({"mode":"chess"})", "application/json");
+  ASSERT_EQ(r->status, 422);
+  const std::string msg = json::parse(r->body)["error"]["message"];
+  // the modes the API describes are the modes the error names
+  const json doc = server_->router().openapi();
+  const json modes =
+      doc["paths"]["/api/game"]["post"]["requestBody"]["content"]["application/json"]["schema"]
+         ["properties"]["mode"]["enum"];
+  ASSERT_GE(modes.size(), 3u);
+  for (const auto& m : modes) EXPECT_NE(msg.find(m.get<std::string>()), std::string::npos) << msg;
+}
+
+TEST_F(ServerTest, OversizedAndBadlyFramedBodies) {
+  auto c = client();
+  // a chunked body (past the payload limit)
+  auto sent = std::make_shared<size_t>(0);
+  auto r = c.Post(
+      "/api/camera",
+      [sent](size_t, httplib::DataSink& sink) {
+        const std::string piece(1024, ' ');
+        if (*sent >= 20 * 1024) {
+          sink.done();
+          return true;
+        }
+        *sent += piece.size();
+        return sink.write(piece.data(), piece.size());
+      },
+      "application/json");
+  // httplib 0.11.4 applies no payload limit to chunked bodies: they are refused
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 411);
+  EXPECT_EQ(code_of(r), "length_required");
+  const auto raw = [](const std::string& bytes) {
+    return testing::raw_exchange(server_->port(), bytes);
+  };
+  auto a = raw("POST /api/camera HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nContent-Length: 3\r\n\r\n{}");
+  EXPECT_EQ(a.status, 400);
+  EXPECT_NE(a.body.find("bad_framing"), std::string::npos) << a.body;
+  a = raw("POST /api/camera HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n");
+  EXPECT_NE(a.body.find("bad_framing"), std::string::npos) << a.body;
+  a = raw("POST /api/camera HTTP/1.1\r\nHost: x\r\n\r\n{}");
+  EXPECT_EQ(a.status, 411);
+  EXPECT_NE(a.body.find("length_required"), std::string::npos) << a.body;
+  a = raw("GET /api/state HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n");
+  EXPECT_NE(a.body.find("body_on_get"), std::string::npos) << a.body;
+  // a GET with Content-Length: 0 is a GET without a body
+  a = raw("GET /api/state HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n");
+  EXPECT_EQ(a.status, 200);
+}
+
+TEST_F(ServerTest, KeepAliveServesManyRequestsOnOneConnection) {
+  // three pipelined requests on one connection, all answered
+  const std::string one = "GET /api/sessions HTTP/1.1\r\nHost: x\r\n\r\n";
+  const auto a = testing::raw_exchange(server_->port(), one + one + one);
+  int answers = 0;
+  for (size_t at = a.bytes.find("HTTP/1.1 200"); at != std::string::npos;
+       at = a.bytes.find("HTTP/1.1 200", at + 1))
+    ++answers;
+  EXPECT_EQ(answers, 3);
+}
+
+// a server whose world stands still: commands change the state, time does not
+class PausedServerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    RuntimeOptions ro = testing::small_runtime();
+    ro.paused = true;
+    ServerOptions so;
+    so.max_streams = 2;
+    server_ = new testing::TestServer("server_test_paused", ro, so);
+  }
+  static void TearDownTestSuite() { delete server_; }
+  static json state() { return json::parse(server_->client().Get("/api/state")->body); }
+  static inline testing::TestServer* server_ = nullptr;
+};
+
+TEST_F(PausedServerTest, EventsAreServerSentAndCapped) {
+  // an SSE stream: a new game is announced on it
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(server_->port()));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  timeval patience{10, 0};  // a recv that waits longer fails the test instead of hanging it
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &patience, sizeof patience);
+  const std::string req = "GET /api/events HTTP/1.1\r\nHost: x\r\n\r\n";
+  ::send(fd, req.data(), req.size(), 0);
+  std::string got;
+  char buf[4096];
+  // the head first
+  while (got.find("\r\n\r\n") == std::string::npos) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    ASSERT_GT(n, 0);
+    got.append(buf, static_cast<size_t>(n));
+  }
+  EXPECT_NE(got.find("200"), std::string::npos);
+  EXPECT_NE(got.find("text/event-stream"), std::string::npos);
+  auto c = server_->client();
+  // the other stream slot, then the cap
+  httplib::Client second = server_->client();
+  std::atomic<bool> stop{false};
+  std::thread holder([&] {
+    second.Get("/api/events", [&](const char*, size_t) { return !stop.load(); });
+  });
+  for (int i = 0; i < 500 && server_->server->active_streams() < 2; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  auto capped = c.Get("/api/events");
+  ASSERT_TRUE(capped);
+  EXPECT_EQ(capped->status, 503);
+  ASSERT_EQ(c.Post("/api/game", R"({"levels":4,"seed":9})", "application/json")->status, 202);
+  while (got.find("event: game") == std::string::npos) {
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    ASSERT_GT(n, 0) << got;
+    got.append(buf, static_cast<size_t>(n));
+  }
+  EXPECT_NE(got.find("\"seed\":9"), std::string::npos) << got;
+  ::close(fd);
+  // the holder leaves at its next event
+  stop = true;
+  ASSERT_EQ(c.Post("/api/game", R"({"levels":4,"seed":1})", "application/json")->status, 202);
+  holder.join();
+}
+
+TEST_F(PausedServerTest, BusyWhileATurnIsUnderWay) {
+  auto c = server_->client();
+  ASSERT_EQ(c.Post("/api/game", R"({"levels":4,"seed":1})", "application/json")->status, 202);
+  // the new game is published when the sim thread applies the command
+  json s;
+  for (int i = 0; i < 500; ++i) {
+    s = state();
+    if (s["seed"] == 1 && s["turn"].is_null() && s["turns"] == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::vector<uint32_t> legal;
+  for (const auto& b : s["tower"])
+    if (b["legal"]) legal.push_back(b["id"]);
+  ASSERT_GE(legal.size(), 2u);
+  auto r = c.Post("/api/select", json({{"block", legal[0]}}).dump(), "application/json");
+  ASSERT_EQ(r->status, 202);
+  EXPECT_EQ(json::parse(r->body)["block"], legal[0]);
+  for (int i = 0; i < 500 && state()["turn"].is_null(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_FALSE(state()["turn"].is_null());
+  // the world stands still, so the turn is under way for as long as we look
+  r = c.Post("/api/select", json({{"block", legal[1]}}).dump(), "application/json");
+  EXPECT_EQ(r->status, 409);
+  EXPECT_EQ(json::parse(r->body)["error"]["code"], "busy");
+  auto hover = c.Get(("/api/pick?x=1&y=1"));
+  EXPECT_EQ(hover->status, 200);
+}
+
+// N threads read the state and pick while a turn runs (real time)
+TEST(ServerLoadTest, ConcurrentReadsWhileATurnRuns) {
+  testing::TestServer server("server_test_turn", testing::small_runtime(), ServerOptions{});
+  auto c = server.client();
+  const json s0 = json::parse(c.Get("/api/state")->body);
+  uint32_t block = 0;
+  for (const auto& b : s0["tower"])
+    if (b["legal"]) block = b["id"];
+  ASSERT_EQ(c.Post("/api/select", json({{"block", block}}).dump(), "application/json")->status, 202);
+  // the turn has begun once the sim thread took the command
+  for (int i = 0; i < 1000 && json::parse(c.Get("/api/state")->body)["turn"].is_null(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_FALSE(json::parse(c.Get("/api/state")->body)["turn"].is_null());
+  constexpr int kThreads = 6, kRequests = 40;
+  std::atomic<int> ok{0}, bad{0}, busy{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      auto tc = server.client();
+      double last_time = -1;
+      for (int i = 0; i < kRequests; ++i) {
+        if (i % 3 == 2) {
+          auto r = tc.Get(("/api/pick?x=" + std::to_string(100 + 10 * t) + "&y=" + std::to_string(60 + i)).c_str());
+          (r && r->status == 200 && json::parse(r->body).contains("block")) ? ++ok : ++bad;
+        } else if (i % 10 == 9) {
+          // a select during the turn is refused as busy (or, if it ended, judged)
+          auto r = tc.Post("/api/select", json({{"block", block}}).dump(), "application/json");
+          if (r && (r->status == 409 || r->status == 422 || r->status == 404)) {
+            ++busy;
+          } else {
+            ++bad;
+          }
+        } else {
+          auto r = tc.Get("/api/state");
+          if (!r || r->status != 200) {
+            ++bad;
+            continue;
+          }
+          const json s = json::parse(r->body);
+          // snapshots only move forward
+          const double t_sim = s["sim_time"];
+          (t_sim >= last_time) ? ++ok : ++bad;
+          last_time = t_sim;
+        }
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_EQ(ok.load() + busy.load(), kThreads * kRequests);
+  int selects = 0;  // per thread: the loop's select slots
+  for (int i = 0; i < kRequests; ++i) selects += (i % 3 != 2 && i % 10 == 9) ? 1 : 0;
+  EXPECT_EQ(busy.load(), kThreads * selects);
 }
 
 }  // namespace
