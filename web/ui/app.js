@@ -13,20 +13,52 @@ function toast(message, kind = 'error') {
   setTimeout(() => el.remove(), kind === 'error' ? 6000 : 3500);
 }
 
+// a fetch that answers JSON or throws an Error whose message is for people:
+// the server's own words when it sent an error, else what went wrong
 async function api(method, path, body) {
-  const res = await fetch(path, {
-    method,
-    headers: body ? { 'Content-Type': 'application/json' } : {},
-    body: body ? JSON.stringify(body) : undefined,
-  });
+  let res;
+  try {
+    res = await fetch(path, {
+      method,
+      headers: body ? { 'Content-Type': 'application/json' } : {},
+      body: body ? JSON.stringify(body) : undefined,
+    });
+  } catch {
+    throw new Error('The server is not answering. Is jenga serve still running?');
+  }
   let data = null;
   try { data = await res.json(); } catch { /* empty */ }
   if (!res.ok) {
-    const msg = data && data.error ? data.error.message : `${res.status} ${res.statusText}`;
-    throw new Error(msg);
+    const msg = data && data.error ? data.error.message : `The server answered ${res.status} ${res.statusText}`.trim();
+    const err = new Error(msg.charAt(0).toUpperCase() + msg.slice(1));
+    err.code = data?.error?.code;
+    throw err;
   }
   return data;
 }
+
+// a banner over the view while the server or the live picture is away
+function banner(id, message) {
+  let el = document.getElementById(id);
+  if (!message) { el?.remove(); return; }
+  if (!el) {
+    el = document.createElement('div');
+    el.id = id;
+    el.className = 'banner';
+    el.setAttribute('role', 'alert');
+    $('stage').appendChild(el);
+  }
+  el.textContent = message;
+}
+
+// the live picture: a refused or broken stream says so and is retried
+let streamRetry = null;
+view.addEventListener('error', () => {
+  banner('stream-banner', 'The live picture is not available (the server may be busy with other viewers). Retrying…');
+  clearTimeout(streamRetry);
+  streamRetry = setTimeout(() => { view.src = `/stream.mjpg?t=${Date.now()}`; }, 3000);
+});
+view.addEventListener('load', () => banner('stream-banner', null));
 
 // pixel of the stream under a mouse event (the image is scaled to fit)
 function streamPixel(ev) {
@@ -118,7 +150,6 @@ $('new-game').addEventListener('submit', async (ev) => {
   const f = new FormData(ev.target);
   try {
     await api('POST', '/api/game', { mode: f.get('mode'), levels: Number(f.get('levels')), seed: Number(f.get('seed')) });
-    $('log').innerHTML = '';
     toast('New game', 'info');
   } catch (e) { toast(e.message); }
 });
@@ -126,12 +157,11 @@ $('autoplay').addEventListener('click', async () => {
   const f = new FormData($('new-game'));
   try {
     await api('POST', '/api/game', { mode: 'autoplay', levels: Number(f.get('levels')), seed: Number(f.get('seed')) });
-    $('log').innerHTML = '';
   } catch (e) { toast(e.message); }
 });
 
 // the panel
-const modeNames = { 'one-player': 'One player', 'two-player': 'Two players', autoplay: 'Autoplay' };
+const modeNames = { 'one-player': 'One player', 'two-player': 'Two players', autoplay: 'Autoplay', build: 'Build' };
 function render(s) {
   state = s;
   stream = s.stream || stream;
@@ -155,6 +185,14 @@ function render(s) {
     o.textContent = s.last_outcome.reason;
   } else { o.hidden = true; }
   if (s.session) $('download').href = `/api/sessions/${encodeURIComponent(s.session)}`;
+  const b = $('build');
+  if (s.build) {
+    b.hidden = false;
+    b.textContent = s.build.done
+      ? (s.build.ok ? `Built: ${s.build.placed} of ${s.build.total} blocks placed` : `Build stopped: ${s.build.reason}`)
+      : `Building: ${s.build.placed} of ${s.build.total} placed · ${s.build.phase}`;
+  } else { b.hidden = true; }
+  drawLog(s);
 }
 function setPhase(id, phase) {
   const el = $(id);
@@ -162,22 +200,49 @@ function setPhase(id, phase) {
   el.classList.toggle('active', phase !== 'idle');
 }
 
-function logTurn(t) {
+// the turn log, newest first, drawn from the state's history: the same after
+// a reload as before it
+let logKey = '';
+function drawLog(s) {
+  const history = s.history || [];
+  const key = `${s.session}:${s.turns}:${history.length}`;
+  if (key === logKey) return;
+  logKey = key;
+  const log = $('log');
+  log.replaceChildren(...history.slice().reverse().map(turnItem));
+  const earlier = (s.turns || 0) - history.length;
+  if (earlier > 0) {
+    const li = document.createElement('li');
+    li.className = 'earlier';
+    li.textContent = `… ${earlier} earlier turn${earlier > 1 ? 's' : ''} (in the session file)`;
+    log.append(li);
+  }
+  $('log-empty').hidden = history.length > 0;
+}
+function turnItem(t) {
   const li = document.createElement('li');
   li.className = `o-${t.outcome}`;
   const to = t.to ? ` → level ${t.to.level}` : '';
-  li.textContent = `Block ${t.block} (level ${t.from.level}${to}): ${t.outcome} — ${t.reason} [${t.sim_seconds.toFixed(1)} s, ${t.peak_push_force.toFixed(2)} N]`;
-  $('log').prepend(li);
+  const figures = [t.sim_seconds != null ? `${t.sim_seconds.toFixed(1)} s` : null,
+    t.peak_push_force != null ? `${t.peak_push_force.toFixed(2)} N` : null].filter(Boolean).join(', ');
+  li.innerHTML = `<span class="what">Block ${t.block} <span class="muted">(level ${t.from.level}${to})</span></span>` +
+    `<span class="outcome-word">${escapeHtml(t.outcome)}</span>` +
+    `<span class="why">${escapeHtml(t.reason)}${figures ? ` <span class="muted">· ${figures}</span>` : ''}</span>`;
+  return li;
 }
 
 async function poll() {
-  try { render(await api('GET', '/api/state')); } catch (e) { /* the server may restart */ }
+  try {
+    render(await api('GET', '/api/state'));
+    banner('server-banner', null);
+  } catch (e) {
+    banner('server-banner', `${e.message} Retrying…`);
+  }
   setTimeout(poll, 300);
 }
 
 function listen() {
   const es = new EventSource('/api/events');
-  es.addEventListener('turn', (ev) => logTurn(JSON.parse(ev.data)));
   es.addEventListener('refused', (ev) => toast(JSON.parse(ev.data).message));
   es.addEventListener('error', (ev) => { if (ev.data) toast(JSON.parse(ev.data).message); });
 }
