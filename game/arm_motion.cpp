@@ -16,14 +16,15 @@ std::optional<std::string> check_move(const ArmModel& model, const JointVector& 
       if (!std::isfinite(v)) return where + ": not a finite number";
       const JointLimits& lim = model.limits[i];
       if (v < lim.lower || v > lim.upper)
-        return where + ": " + std::to_string(v) + " rad is outside joint " + std::to_string(i + 1) + "'s limits [" +
-               std::to_string(lim.lower) + ", " + std::to_string(lim.upper) + "]";
+        return where + ": " + std::to_string(v) + " rad is outside joint " + std::to_string(i + 1) +
+               "'s limits [" + std::to_string(lim.lower) + ", " + std::to_string(lim.upper) + "]";
     }
   }
   const double off = (waypoints.front() - q_now).cwiseAbs().maxCoeff();
   if (off > kMoveStartTolerance)
-    return "waypoints[0] is " + std::to_string(off) + " rad from the arm's configuration (at most " +
-           std::to_string(kMoveStartTolerance) + "): the arm has moved since the motion was made";
+    return "waypoints[0] is " + std::to_string(off) +
+           " rad from the arm's configuration (at most " + std::to_string(kMoveStartTolerance) +
+           "): the arm has moved since the motion was made";
   return std::nullopt;
 }
 
@@ -32,11 +33,13 @@ ArmMotion::ArmMotion(const ArmModel& model, ArmId arm, const std::vector<JointVe
     : arm_(arm), waypoints_(waypoints), t0_(t0) {
   if (waypoints_.size() == 1) {
     // a single configuration: hold it (a trajectory of one knot)
-    trajectory_ = planners::Trajectory({planners::TrajectoryKnot{0.0, waypoints_.front(), JointVector::Zero()}});
+    trajectory_ = planners::Trajectory(
+        {planners::TrajectoryKnot{0.0, waypoints_.front(), JointVector::Zero()}});
   } else {
     trajectory_ = planners::time_parameterize(waypoints_, model, timing);
     if (trajectory_.empty())
-      trajectory_ = planners::Trajectory({planners::TrajectoryKnot{0.0, waypoints_.back(), JointVector::Zero()}});
+      trajectory_ = planners::Trajectory(
+          {planners::TrajectoryKnot{0.0, waypoints_.back(), JointVector::Zero()}});
   }
 }
 

@@ -39,7 +39,8 @@ std::optional<ArmId> read_arm(const json& body, const std::string& key, httplib:
   }
   if (v == "pusher") return ArmId::kPusher;
   if (v == "stacker") return ArmId::kStacker;
-  set_error(res, 400, "unknown_arm", label + ": no arm '" + v.get<std::string>() + "' (pusher or stacker)");
+  set_error(res, 400, "unknown_arm",
+            label + ": no arm '" + v.get<std::string>() + "' (pusher or stacker)");
   return std::nullopt;
 }
 
@@ -55,7 +56,8 @@ std::optional<std::vector<double>> read_numbers(const json& v, const std::string
   std::vector<double> out;
   for (size_t i = 0; i < n; ++i) {
     if (!v[i].is_number() || !std::isfinite(v[i].get<double>())) {
-      set_error(res, 400, "bad_request", field + "[" + std::to_string(i) + "]: expected a finite number");
+      set_error(res, 400, "bad_request",
+                field + "[" + std::to_string(i) + "]: expected a finite number");
       return std::nullopt;
     }
     out.push_back(v[i].get<double>());
@@ -63,8 +65,8 @@ std::optional<std::vector<double>> read_numbers(const json& v, const std::string
   return out;
 }
 
-std::optional<JointVector> read_joints(const json& body, const std::string& field, httplib::Response& res,
-                                       std::string label = "") {
+std::optional<JointVector> read_joints(const json& body, const std::string& field,
+                                       httplib::Response& res, std::string label = "") {
   if (label.empty()) label = field;
   if (!body.contains(field)) {
     set_error(res, 400, "bad_request", label + ": missing (six joint angles, rad)");
@@ -76,12 +78,14 @@ std::optional<JointVector> read_joints(const json& body, const std::string& fiel
 }
 
 // 422 naming the joint when q is outside the model's limits
-bool check_limits(const ArmModel& model, const JointVector& q, const std::string& field, httplib::Response& res) {
+bool check_limits(const ArmModel& model, const JointVector& q, const std::string& field,
+                  httplib::Response& res) {
   for (int i = 0; i < kNumJoints; ++i)
     if (q[i] < model.limits[i].lower || q[i] > model.limits[i].upper) {
       set_error(res, 422, "out_of_limits",
-                field + "[" + std::to_string(i) + "]: " + std::to_string(q[i]) + " rad is outside joint " +
-                    std::to_string(i + 1) + "'s limits [" + std::to_string(model.limits[i].lower) + ", " +
+                field + "[" + std::to_string(i) + "]: " + std::to_string(q[i]) +
+                    " rad is outside joint " + std::to_string(i + 1) + "'s limits [" +
+                    std::to_string(model.limits[i].lower) + ", " +
                     std::to_string(model.limits[i].upper) + "]");
       return false;
     }
@@ -90,8 +94,8 @@ bool check_limits(const ArmModel& model, const JointVector& q, const std::string
 
 // a pose {position, rpy} or {matrix: 4x4 rows}, in the world (default) or the
 // arm's base frame ("frame": "base"); returned in the world
-std::optional<Eigen::Isometry3d> read_pose(const json& body, const std::string& field, const Eigen::Isometry3d& X_WB,
-                                           httplib::Response& res) {
+std::optional<Eigen::Isometry3d> read_pose(const json& body, const std::string& field,
+                                           const Eigen::Isometry3d& X_WB, httplib::Response& res) {
   if (!body.contains(field) || !body[field].is_object()) {
     set_error(res, 400, "bad_request", field + ": expected {position, rpy} or {matrix}");
     return std::nullopt;
@@ -116,7 +120,8 @@ std::optional<Eigen::Isometry3d> read_pose(const json& body, const std::string& 
     }
     X.matrix() = M;
     if (!is_valid_pose(X)) {
-      set_error(res, 422, "bad_pose", field + ".matrix: the rotation is not orthonormal with determinant 1");
+      set_error(res, 422, "bad_pose",
+                field + ".matrix: the rotation is not orthonormal with determinant 1");
       return std::nullopt;
     }
   } else {
@@ -154,7 +159,8 @@ std::optional<uint64_t> read_seed(const json& body, httplib::Response& res) {
 
 json overlays_json(const LabOverlays& o, uint64_t latest_plan) {
   json ghosts = json::array();
-  for (const auto& g : o.ghosts) ghosts.push_back({{"arm", to_string(g.arm)}, {"joints", joints_json(g.q)}});
+  for (const auto& g : o.ghosts)
+    ghosts.push_back({{"arm", to_string(g.arm)}, {"joints", joints_json(g.q)}});
   json trace = o.trace ? (o.trace_plan ? json(o.trace_plan) : json(true)) : json(false);
   return {{"spheres", {{"pusher", o.spheres[0]}, {"stacker", o.spheres[1]}}},
           {"screw_axes", {{"pusher", o.screw_axes[0]}, {"stacker", o.screw_axes[1]}}},
@@ -172,7 +178,8 @@ bool read_arm_flags(const json& body, const std::string& field, std::array<bool,
     return true;
   }
   if (!v.is_object()) {
-    set_error(res, 400, "bad_request", field + ": expected true/false or {pusher: bool, stacker: bool}");
+    set_error(res, 400, "bad_request",
+              field + ": expected true/false or {pusher: bool, stacker: bool}");
     return false;
   }
   for (const auto& [key, value] : v.items()) {
@@ -197,7 +204,8 @@ const json kJointsSchema = {{"type", "array"},
                             {"description", "six joint angles (rad)"}};
 const json kPoseSchema = {
     {"type", "object"},
-    {"description", "a tool pose: position (m) and roll/pitch/yaw (rad, R = Rz Ry Rx), or a 4x4 matrix (rows)"},
+    {"description",
+     "a tool pose: position (m) and roll/pitch/yaw (rad, R = Rz Ry Rx), or a 4x4 matrix (rows)"},
     {"properties",
      {{"position", {{"$ref", "#/components/schemas/Vector3"}}},
       {"rpy", {{"$ref", "#/components/schemas/Vector3"}}},
@@ -205,7 +213,11 @@ const json kPoseSchema = {
        {{"type", "array"},
         {"minItems", 4},
         {"maxItems", 4},
-        {"items", {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 4}, {"maxItems", 4}}}}}}}};
+        {"items",
+         {{"type", "array"},
+          {"items", {{"type", "number"}}},
+          {"minItems", 4},
+          {"maxItems", 4}}}}}}}};
 
 }  // namespace
 
@@ -216,19 +228,22 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
       "/api/ik",
       {{"summary", "Every closed-form IK solution of a tool pose, and the seed's Newton-Raphson"},
        {"description",
-        "Pure kinematics against the published snapshot: each closed-form solution (up to 8) with its joints "
-        "(unwrapped toward the current configuration), singular flag, whether it is within the joint limits "
-        "and free of collision with the scene as published; the one nearest the current configuration; and "
-        "Newton-Raphson from the current configuration (or seed_joints) with its iterations and time. An "
+        "Pure kinematics against the published snapshot: each closed-form solution (up to 8) with "
+        "its joints "
+        "(unwrapped toward the current configuration), singular flag, whether it is within the "
+        "joint limits "
+        "and free of collision with the scene as published; the one nearest the current "
+        "configuration; and "
+        "Newton-Raphson from the current configuration (or seed_joints) with its iterations and "
+        "time. An "
         "unreachable pose answers 422 saying how far outside the workspace it is."},
-       {"requestBody",
-        json_body({{"type", "object"},
-                   {"required", {"arm", "pose"}},
-                   {"properties",
-                    {{"arm", kArmSchema},
-                     {"pose", kPoseSchema},
-                     {"frame", {{"type", "string"}, {"enum", {"world", "base"}}}},
-                     {"seed_joints", kJointsSchema}}}})},
+       {"requestBody", json_body({{"type", "object"},
+                                  {"required", {"arm", "pose"}},
+                                  {"properties",
+                                   {{"arm", kArmSchema},
+                                    {"pose", kPoseSchema},
+                                    {"frame", {{"type", "string"}, {"enum", {"world", "base"}}}},
+                                    {"seed_joints", kJointsSchema}}}})},
        {"responses",
         {{"200", json_response("solutions, nearest, newton, timings")},
          {"400", e400},
@@ -258,21 +273,24 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
         AnalyticIkOptions opt;
         opt.compute_sigma_min = true;
         AnalyticIkResult sols = ik.solve(X_BT, X_FT, opt);
-        const double closed_us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+        const double closed_us =
+            std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 
         std::mt19937_64 rng(1);
         const auto t1 = Clock::now();
         const NewtonIkResult nr = ik_newton(model, X_BT, X_FT, q_seed, rng);
-        const double newton_us = std::chrono::duration<double, std::micro>(Clock::now() - t1).count();
-        json newton = {{"converged", nr.status == IkStatus::kOk},
-                       {"status", to_string(nr.status)},
-                       {"iterations", nr.iterations},
-                       {"restarts", nr.restarts},
-                       {"error", nr.status == IkStatus::kOk ? pose_error(X_BT, fk(model, nr.solution.q, X_FT))
-                                                            : nr.solution.residual},
-                       {"microseconds", newton_us},
-                       {"start", joints_json(q_seed)},
-                       {"message", nr.message}};
+        const double newton_us =
+            std::chrono::duration<double, std::micro>(Clock::now() - t1).count();
+        json newton = {
+            {"converged", nr.status == IkStatus::kOk},
+            {"status", to_string(nr.status)},
+            {"iterations", nr.iterations},
+            {"restarts", nr.restarts},
+            {"error", nr.status == IkStatus::kOk ? pose_error(X_BT, fk(model, nr.solution.q, X_FT))
+                                                 : nr.solution.residual},
+            {"microseconds", newton_us},
+            {"start", joints_json(q_seed)},
+            {"message", nr.message}};
         if (nr.status == IkStatus::kOk) {
           newton["joints"] = joints_json(nr.solution.q);
           newton["singular"] = nr.solution.singular;
@@ -284,10 +302,12 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
           char words[160];
           std::snprintf(words, sizeof words, "the pose is %.3g mm outside the %s's workspace",
                         1e3 * sols.distance_outside, to_string(*arm));
-          json out = {{"error", {{"code", "unreachable"}, {"message", std::string(words) + ": " + sols.message}}},
-                      {"distance_outside", sols.distance_outside},
-                      {"newton", newton},
-                      {"closed_form_microseconds", closed_us}};
+          json out = {
+              {"error",
+               {{"code", "unreachable"}, {"message", std::string(words) + ": " + sols.message}}},
+              {"distance_outside", sols.distance_outside},
+              {"newton", newton},
+              {"closed_form_microseconds", closed_us}};
           return set_json(res, 422, out);
         }
         for (IkSolution& s : sols.solutions) s.q = unwrap_near(model, s.q, q_now);
@@ -330,11 +350,15 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
 
   r.post(
       "/api/plan",
-      {{"summary", "Plan a collision-free motion of one arm (queued; the answer gives the plan's id)"},
+      {{"summary",
+        "Plan a collision-free motion of one arm (queued; the answer gives the plan's id)"},
        {"description",
-        "The planner worker plans from the latest published snapshot (the blocks, the other arm where it "
-        "stands) with the closed-form IK for a pose goal and RRT-Connect, then shortcuts and times the path. "
-        "Follow GET /api/plans/{id} or the \"plan\" server-sent events. With execute true a successful plan is "
+        "The planner worker plans from the latest published snapshot (the blocks, the other arm "
+        "where it "
+        "stands) with the closed-form IK for a pose goal and RRT-Connect, then shortcuts and times "
+        "the path. "
+        "Follow GET /api/plans/{id} or the \"plan\" server-sent events. With execute true a "
+        "successful plan is "
         "handed to the simulation, which refuses it if the arm moved meanwhile or a turn started."},
        {"requestBody",
         json_body({{"type", "object"},
@@ -350,7 +374,8 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
                          {"frame", {{"type", "string"}, {"enum", {"world", "base"}}}}}}}},
                      {"execute", {{"type", "boolean"}}},
                      {"seed", {{"type", "integer"}, {"minimum", 0}}},
-                     {"max_iterations", {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxPlanIterations}}}}}})},
+                     {"max_iterations",
+                      {{"type", "integer"}, {"minimum", 1}, {"maximum", kMaxPlanIterations}}}}}})},
        {"responses",
         {{"202", json_response("{plan: id, status, href}")},
          {"400", e400},
@@ -363,7 +388,8 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
         const auto arm = read_arm(body, "arm", res);
         if (!arm) return;
         if (!body.contains("goal") || !body["goal"].is_object())
-          return set_error(res, 400, "bad_request", "goal: expected {joints: [6]} or {pose: {...}}");
+          return set_error(res, 400, "bad_request",
+                           "goal: expected {joints: [6]} or {pose: {...}}");
         const json& goal = body["goal"];
         PlanJobRequest job;
         job.arm = *arm;
@@ -378,10 +404,12 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
           if (!X) return;
           job.goal = *X;
         } else {
-          return set_error(res, 400, "bad_request", "goal: expected {joints: [6]} or {pose: {...}}");
+          return set_error(res, 400, "bad_request",
+                           "goal: expected {joints: [6]} or {pose: {...}}");
         }
         if (body.contains("execute")) {
-          if (!body["execute"].is_boolean()) return set_error(res, 400, "bad_request", "execute: expected true or false");
+          if (!body["execute"].is_boolean())
+            return set_error(res, 400, "bad_request", "execute: expected true or false");
           job.execute = body["execute"].get<bool>();
         }
         const auto seed = read_seed(body, res);
@@ -396,21 +424,27 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
           return set_error(res, 409, "busy", "a turn is under way: the plan could not be executed");
         const auto id = rt.plans().submit(job);
         if (!id)
-          return set_error(res, 503, "too_many_plans",
-                           "at most " + std::to_string(PlanJobs::kMaxQueued) + " plans wait at once; try again");
+          return set_error(
+              res, 503, "too_many_plans",
+              "at most " + std::to_string(PlanJobs::kMaxQueued) + " plans wait at once; try again");
         rt.set_latest_plan(*id);
-        set_json(res, 202,
-                 {{"plan", *id}, {"status", "queued"}, {"href", "/api/plans/" + std::to_string(*id)}});
+        set_json(
+            res, 202,
+            {{"plan", *id}, {"status", "queued"}, {"href", "/api/plans/" + std::to_string(*id)}});
       });
 
   r.get("/api/plans/{id}",
         {{"summary", "A plan's status and result"},
          {"description",
           "status queued, planning or done; when done, result: ok, status (ok, start_in_collision, "
-          "goal_in_collision, goal_unreachable, no_path, ...), message in words, stats (iterations, tree "
-          "sizes, collision checks, planning_ms), length (rad), duration (s), waypoints, the tool trace "
-          "(points in the world); execution: not requested, pending, started, refused (with the words)."},
-         {"responses", {{"200", json_response("the plan")}, {"404", error_response("no such plan")}}}},
+          "goal_in_collision, goal_unreachable, no_path, ...), message in words, stats "
+          "(iterations, tree "
+          "sizes, collision checks, planning_ms), length (rad), duration (s), waypoints, the tool "
+          "trace "
+          "(points in the world); execution: not requested, pending, started, refused (with the "
+          "words)."},
+         {"responses",
+          {{"200", json_response("the plan")}, {"404", error_response("no such plan")}}}},
         [&rt](const httplib::Request& req, httplib::Response& res) {
           const std::string s = req.matches[1];
           if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
@@ -420,65 +454,81 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
           set_json(res, 200, *j);
         });
 
-  r.post(
-      "/api/lab/jog",
-      {{"summary", "Move an arm's joints through its servos (a straight joint move, collision-checked)"},
-       {"description",
-        "{arm, joints: [6]} sets every joint; {arm, joint: 1..6, value} one of them. The segment from the "
-        "arm's configuration is checked against the scene (blocks, table, the other arm) and refused in "
-        "words if it would collide; the simulation checks it again where the arm is when it applies it."},
-       {"requestBody",
-        json_body({{"type", "object"},
-                   {"required", {"arm"}},
-                   {"properties",
-                    {{"arm", kArmSchema},
-                     {"joints", kJointsSchema},
-                     {"joint", {{"type", "integer"}, {"minimum", 1}, {"maximum", 6}}},
-                     {"value", {{"type", "number"}, {"description", "rad"}}}}}})},
-       {"responses",
-        {{"202", json_response("{accepted, arm, from, to}")},
-         {"400", e400},
-         {"409", error_response("a turn is under way, or the tower is being built")},
-         {"422", error_response("out of the joint limits, or the move would collide")}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
-        json body;
-        if (!parse_body(req, res, body)) return;
-        const auto arm = read_arm(body, "arm", res);
-        if (!arm) return;
-        const auto p = rt.published();
-        const JointVector q_now = p->snapshot.arms[arm_index(*arm)].joints.q;
-        JointVector target = q_now;
-        if (body.contains("joints") && body.contains("joint"))
-          return set_error(res, 400, "bad_request", "give joints (all six) or joint and value, not both");
-        if (body.contains("joints")) {
-          const auto q = read_joints(body, "joints", res);
-          if (!q) return;
-          target = *q;
-        } else if (body.contains("joint")) {
-          const auto j = read_int(body, "joint", 1, kNumJoints, res);
-          if (!j) return;
-          if (!body.contains("value") || !body["value"].is_number() || !std::isfinite(body["value"].get<double>()))
-            return set_error(res, 400, "bad_request", "value: expected a finite number (rad)");
-          target[*j - 1] = body["value"].get<double>();
-        } else {
-          return set_error(res, 400, "bad_request", "missing field: joints ([6]) or joint (1..6) and value");
-        }
-        if (!check_limits(rt.model(), target, "joints", res)) return;
-        if (p->busy) return set_error(res, 409, "busy", "a turn is under way; the arms are the game's until it ends");
-        const ArmScene scene = rt.arm_scene(*arm, p->snapshot);
-        if (const auto hit = scene.segment_collision(q_now, target))
-          return set_error(res, 422, "collision", std::string("the ") + to_string(*arm) + " would collide: " + *hit);
-        rt.jog(*arm, target);
-        set_json(res, 202,
-                 {{"accepted", true}, {"arm", to_string(*arm)}, {"from", joints_json(q_now)}, {"to", joints_json(target)}});
-      });
+  r.post("/api/lab/jog",
+         {{"summary",
+           "Move an arm's joints through its servos (a straight joint move, collision-checked)"},
+          {"description",
+           "{arm, joints: [6]} sets every joint; {arm, joint: 1..6, value} one of them. The "
+           "segment from the "
+           "arm's configuration is checked against the scene (blocks, table, the other arm) and "
+           "refused in "
+           "words if it would collide; the simulation checks it again where the arm is when it "
+           "applies it."},
+          {"requestBody",
+           json_body({{"type", "object"},
+                      {"required", {"arm"}},
+                      {"properties",
+                       {{"arm", kArmSchema},
+                        {"joints", kJointsSchema},
+                        {"joint", {{"type", "integer"}, {"minimum", 1}, {"maximum", 6}}},
+                        {"value", {{"type", "number"}, {"description", "rad"}}}}}})},
+          {"responses",
+           {{"202", json_response("{accepted, arm, from, to}")},
+            {"400", e400},
+            {"409", error_response("a turn is under way, or the tower is being built")},
+            {"422", error_response("out of the joint limits, or the move would collide")}}}},
+         [&rt](const httplib::Request& req, httplib::Response& res) {
+           json body;
+           if (!parse_body(req, res, body)) return;
+           const auto arm = read_arm(body, "arm", res);
+           if (!arm) return;
+           const auto p = rt.published();
+           const JointVector q_now = p->snapshot.arms[arm_index(*arm)].joints.q;
+           JointVector target = q_now;
+           if (body.contains("joints") && body.contains("joint"))
+             return set_error(res, 400, "bad_request",
+                              "give joints (all six) or joint and value, not both");
+           if (body.contains("joints")) {
+             const auto q = read_joints(body, "joints", res);
+             if (!q) return;
+             target = *q;
+           } else if (body.contains("joint")) {
+             const auto j = read_int(body, "joint", 1, kNumJoints, res);
+             if (!j) return;
+             if (!body.contains("value") || !body["value"].is_number() ||
+                 !std::isfinite(body["value"].get<double>()))
+               return set_error(res, 400, "bad_request", "value: expected a finite number (rad)");
+             target[*j - 1] = body["value"].get<double>();
+           } else {
+             return set_error(res, 400, "bad_request",
+                              "missing field: joints ([6]) or joint (1..6) and value");
+           }
+           if (!check_limits(rt.model(), target, "joints", res)) return;
+           if (p->busy)
+             return set_error(res, 409, "busy",
+                              "a turn is under way; the arms are the game's until it ends");
+           const ArmScene scene = rt.arm_scene(*arm, p->snapshot);
+           if (const auto hit = scene.segment_collision(q_now, target))
+             return set_error(res, 422, "collision",
+                              std::string("the ") + to_string(*arm) + " would collide: " + *hit);
+           rt.jog(*arm, target);
+           set_json(res, 202,
+                    {{"accepted", true},
+                     {"arm", to_string(*arm)},
+                     {"from", joints_json(q_now)},
+                     {"to", joints_json(target)}});
+         });
 
   r.post(
       "/api/lab/overlays",
-      {{"summary", "What lab mode draws over the picture: collision spheres, screw axes, ghosts, the plan's trace"},
+      {{"summary",
+        "What lab mode draws over the picture: collision spheres, screw axes, ghosts, the plan's "
+        "trace"},
        {"description",
-        "Every field is optional and replaces its part of the state: spheres and screw_axes as true/false for "
-        "both arms or {pusher, stacker}; ghosts a list of {arm, joints} drawn as translucent arms (IK "
+        "Every field is optional and replaces its part of the state: spheres and screw_axes as "
+        "true/false for "
+        "both arms or {pusher, stacker}; ghosts a list of {arm, joints} drawn as translucent arms "
+        "(IK "
         "previews); trace true (the latest plan), false, or a plan id."},
        {"requestBody",
         json_body({{"type", "object"},
@@ -504,18 +554,23 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
         LabOverlays o = rt.overlays();
         for (const auto& [key, value] : body.items())
           if (key != "spheres" && key != "screw_axes" && key != "ghosts" && key != "trace")
-            return set_error(res, 400, "bad_request", key + ": unknown field (spheres, screw_axes, ghosts, trace)");
+            return set_error(res, 400, "bad_request",
+                             key + ": unknown field (spheres, screw_axes, ghosts, trace)");
         if (body.contains("spheres") && !read_arm_flags(body, "spheres", o.spheres, res)) return;
-        if (body.contains("screw_axes") && !read_arm_flags(body, "screw_axes", o.screw_axes, res)) return;
+        if (body.contains("screw_axes") && !read_arm_flags(body, "screw_axes", o.screw_axes, res))
+          return;
         if (body.contains("ghosts")) {
           const json& g = body["ghosts"];
-          if (!g.is_array()) return set_error(res, 400, "bad_request", "ghosts: expected a list of {arm, joints}");
+          if (!g.is_array())
+            return set_error(res, 400, "bad_request", "ghosts: expected a list of {arm, joints}");
           if (g.size() > kMaxGhosts)
-            return set_error(res, 400, "bad_request", "ghosts: at most " + std::to_string(kMaxGhosts));
+            return set_error(res, 400, "bad_request",
+                             "ghosts: at most " + std::to_string(kMaxGhosts));
           o.ghosts.clear();
           for (size_t i = 0; i < g.size(); ++i) {
             const std::string f = "ghosts[" + std::to_string(i) + "]";
-            if (!g[i].is_object()) return set_error(res, 400, "bad_request", f + ": expected {arm, joints}");
+            if (!g[i].is_object())
+              return set_error(res, 400, "bad_request", f + ": expected {arm, joints}");
             const auto a = read_arm(g[i], "arm", res, f + ".arm");
             if (!a) return;
             const auto q = read_joints(g[i], "joints", res, f + ".joints");
@@ -543,38 +598,46 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
         set_json(res, 200, overlays_json(o, rt.latest_plan()));
       });
 
-  r.get("/api/lab/pick",
-        {{"summary", "The point under a pixel of the live stream: on a block, or on the table"},
-         {"description",
-          "For choosing a target in the picture: the first block the pixel's ray enters (its id, the point "
-          "and the face's outward normal), else the table top's point; null when the ray misses both."},
-         {"parameters",
-          {query_param("x", "pixel column", {{"type", "number"}}, true),
-           query_param("y", "pixel row", {{"type", "number"}}, true)}},
-         {"responses", {{"200", json_response("{on: block|table|null, block, point, normal}")}, {"400", e400}}}},
-        [&rt](const httplib::Request& req, httplib::Response& res) {
-          const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
-          if (!x) return;
-          const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
-          if (!y) return;
-          auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
-          if (const auto hit = rt.pick(*x, *y))
-            return set_json(res, 200,
-                            {{"on", "block"}, {"block", hit->id}, {"point", vec(hit->point_W)}, {"normal", vec(hit->normal_W)}});
-          const Ray ray = rt.stream_camera().pixel_to_ray(*x, *y);
-          const double z = rt.scene().table_top_z;
-          const Eigen::Vector3d half = 0.5 * rt.scene().table_size;
-          if (std::abs(ray.direction_W.z()) > 1e-9) {
-            const double t = (z - ray.origin_W.z()) / ray.direction_W.z();
-            const Eigen::Vector3d p = ray.origin_W + t * ray.direction_W;
-            if (t > 0 && std::abs(p.x()) <= half.x() && std::abs(p.y()) <= half.y())
-              return set_json(res, 200, {{"on", "table"}, {"point", vec(p)}, {"normal", {0, 0, 1}}});
-          }
-          set_json(res, 200, {{"on", nullptr}});
-        });
+  r.get(
+      "/api/lab/pick",
+      {{"summary", "The point under a pixel of the live stream: on a block, or on the table"},
+       {"description",
+        "For choosing a target in the picture: the first block the pixel's ray enters (its id, the "
+        "point "
+        "and the face's outward normal), else the table top's point; null when the ray misses "
+        "both."},
+       {"parameters",
+        {query_param("x", "pixel column", {{"type", "number"}}, true),
+         query_param("y", "pixel row", {{"type", "number"}}, true)}},
+       {"responses",
+        {{"200", json_response("{on: block|table|null, block, point, normal}")}, {"400", e400}}}},
+      [&rt](const httplib::Request& req, httplib::Response& res) {
+        const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
+        if (!x) return;
+        const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
+        if (!y) return;
+        auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
+        if (const auto hit = rt.pick(*x, *y))
+          return set_json(res, 200,
+                          {{"on", "block"},
+                           {"block", hit->id},
+                           {"point", vec(hit->point_W)},
+                           {"normal", vec(hit->normal_W)}});
+        const Ray ray = rt.stream_camera().pixel_to_ray(*x, *y);
+        const double z = rt.scene().table_top_z;
+        const Eigen::Vector3d half = 0.5 * rt.scene().table_size;
+        if (std::abs(ray.direction_W.z()) > 1e-9) {
+          const double t = (z - ray.origin_W.z()) / ray.direction_W.z();
+          const Eigen::Vector3d p = ray.origin_W + t * ray.direction_W;
+          if (t > 0 && std::abs(p.x()) <= half.x() && std::abs(p.y()) <= half.y())
+            return set_json(res, 200, {{"on", "table"}, {"point", vec(p)}, {"normal", {0, 0, 1}}});
+        }
+        set_json(res, 200, {{"on", nullptr}});
+      });
 
   r.get("/api/lab",
-        {{"summary", "Lab mode's overlay state, the latest plan, and each arm's joints and tool pose"},
+        {{"summary",
+          "Lab mode's overlay state, the latest plan, and each arm's joints and tool pose"},
          {"responses", {{"200", json_response("overlays, latest_plan, arms")}}}},
         [&rt](const httplib::Request&, httplib::Response& res) {
           const auto p = rt.published();
@@ -585,12 +648,14 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
             const ArmDef& def = rt.scene().arms[a];
             json limits = json::array();
             for (const JointLimits& l : rt.model().limits) limits.push_back({l.lower, l.upper});
-            arms.push_back({{"name", s.name},
-                            {"joints", joints_json(s.joints.q)},
-                            {"home", joints_json(def.q_home)},
-                            {"limits", limits},
-                            {"tool_pose", pose_json(s.X_WT)},
-                            {"tool_pose_fk", pose_json(def.X_WB * fk(rt.model(), s.joints.q, rt.model().tool(def.tool).X_FT))}});
+            arms.push_back(
+                {{"name", s.name},
+                 {"joints", joints_json(s.joints.q)},
+                 {"home", joints_json(def.q_home)},
+                 {"limits", limits},
+                 {"tool_pose", pose_json(s.X_WT)},
+                 {"tool_pose_fk", pose_json(def.X_WB * fk(rt.model(), s.joints.q,
+                                                          rt.model().tool(def.tool).X_FT))}});
           }
           out["arms"] = arms;
           out["moving"] = p->moving;

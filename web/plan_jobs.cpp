@@ -25,7 +25,9 @@ planners::ObstacleArm arm_obstacle(const SceneDef& scene, const WorldSnapshot& s
   return o;
 }
 
-ArmId other(ArmId a) { return a == ArmId::kPusher ? ArmId::kStacker : ArmId::kPusher; }
+ArmId other(ArmId a) {
+  return a == ArmId::kPusher ? ArmId::kStacker : ArmId::kPusher;
+}
 
 json stats_json(const planners::PlanStats& s) {
   return {{"iterations", s.rrt.iterations},
@@ -44,12 +46,18 @@ json stats_json(const planners::PlanStats& s) {
 // the API's machine-readable code of a plan's status
 const char* status_code(planners::PlanStatus s) {
   switch (s) {
-    case planners::PlanStatus::kOk: return "ok";
-    case planners::PlanStatus::kInvalidInput: return "invalid_input";
-    case planners::PlanStatus::kStartInCollision: return "start_in_collision";
-    case planners::PlanStatus::kGoalInCollision: return "goal_in_collision";
-    case planners::PlanStatus::kGoalUnreachable: return "goal_unreachable";
-    case planners::PlanStatus::kNoPath: return "no_path";
+    case planners::PlanStatus::kOk:
+      return "ok";
+    case planners::PlanStatus::kInvalidInput:
+      return "invalid_input";
+    case planners::PlanStatus::kStartInCollision:
+      return "start_in_collision";
+    case planners::PlanStatus::kGoalInCollision:
+      return "goal_in_collision";
+    case planners::PlanStatus::kGoalUnreachable:
+      return "goal_unreachable";
+    case planners::PlanStatus::kNoPath:
+      return "no_path";
   }
   return "unknown";
 }
@@ -61,17 +69,24 @@ std::string failure_words(const planners::PlanResult& r) {
     return r.message.rfind(prefix, 0) == 0 ? r.message.substr(prefix.size()) : r.message;
   };
   switch (r.status) {
-    case planners::PlanStatus::kStartInCollision: return "the start is in collision: " + rest("start in collision: ");
-    case planners::PlanStatus::kGoalInCollision: return "the goal is in collision: " + rest("goal in collision: ");
-    case planners::PlanStatus::kGoalUnreachable: return "the goal is unreachable: " + r.message;
-    case planners::PlanStatus::kNoPath: return "no path within the budget: " + r.message;
-    default: return r.message;
+    case planners::PlanStatus::kStartInCollision:
+      return "the start is in collision: " + rest("start in collision: ");
+    case planners::PlanStatus::kGoalInCollision:
+      return "the goal is in collision: " + rest("goal in collision: ");
+    case planners::PlanStatus::kGoalUnreachable:
+      return "the goal is unreachable: " + r.message;
+    case planners::PlanStatus::kNoPath:
+      return "no path within the budget: " + r.message;
+    default:
+      return r.message;
   }
 }
 
 }  // namespace
 
-nlohmann::json joints_json(const JointVector& q) { return std::vector<double>(q.data(), q.data() + kNumJoints); }
+nlohmann::json joints_json(const JointVector& q) {
+  return std::vector<double>(q.data(), q.data() + kNumJoints);
+}
 
 nlohmann::json pose_json(const Eigen::Isometry3d& X) {
   const Eigen::Vector3d p = X.translation(), rpy = matrix_to_rpy(X.linear());
@@ -84,29 +99,34 @@ nlohmann::json pose_json(const Eigen::Isometry3d& X) {
   return {{"position", {p.x(), p.y(), p.z()}}, {"rpy", {rpy.x(), rpy.y(), rpy.z()}}, {"matrix", m}};
 }
 
-ArmScene::ArmScene(const SceneDef& scene, const WorldSnapshot& snap, ArmId arm, const planners::ArmSpheres& self,
-                   const planners::ArmSpheres& other_spheres, double margin)
-    : world(game::obstacle_boxes(scene, snap), {arm_obstacle(scene, snap, other(arm), other_spheres)}),
+ArmScene::ArmScene(const SceneDef& scene, const WorldSnapshot& snap, ArmId arm,
+                   const planners::ArmSpheres& self, const planners::ArmSpheres& other_spheres,
+                   double margin)
+    : world(game::obstacle_boxes(scene, snap),
+            {arm_obstacle(scene, snap, other(arm), other_spheres)}),
       checker(self, scene.arms[arm_index(arm)].X_WB, world, 0.5 * margin),
       motion(checker, margin) {}
 
-std::optional<std::string> ArmScene::segment_collision(const JointVector& a, const JointVector& b) const {
+std::optional<std::string> ArmScene::segment_collision(const JointVector& a,
+                                                       const JointVector& b) const {
   // the validator's samples in order from a, so the first hit is the first contact
-  const std::vector<double> samples = planners::motion_samples(checker.arm(), a, b, motion.margin());
+  const std::vector<double> samples =
+      planners::motion_samples(checker.arm(), a, b, motion.margin());
   for (double s : samples) {
     const JointVector q = a + s * (b - a);
     const planners::CollisionReport rep = checker.first_collision(q);
     if (rep.collision()) {
       const int percent = static_cast<int>(std::lround(100.0 * s));
-      return describe(rep, *checker.arm().model, world) + " at " + std::to_string(percent) + "% of the way";
+      return describe(rep, *checker.arm().model, world) + " at " + std::to_string(percent) +
+             "% of the way";
     }
   }
   return std::nullopt;
 }
 
 std::vector<Eigen::Vector3d> tool_trace(const ArmModel& model, const Eigen::Isometry3d& X_WB,
-                                        const Eigen::Isometry3d& X_FT, const planners::Trajectory& trajectory,
-                                        double dt) {
+                                        const Eigen::Isometry3d& X_FT,
+                                        const planners::Trajectory& trajectory, double dt) {
   std::vector<Eigen::Vector3d> out;
   if (trajectory.empty()) return out;
   const int n = std::max(1, static_cast<int>(std::ceil(trajectory.duration() / dt)));
@@ -117,14 +137,20 @@ std::vector<Eigen::Vector3d> tool_trace(const ArmModel& model, const Eigen::Isom
   return out;
 }
 
-PlanJobs::PlanJobs(const ArmModel& model, const SceneDef& scene, const planners::ArmSpheres* spheres[kNumArms],
+PlanJobs::PlanJobs(const ArmModel& model, const SceneDef& scene,
+                   const planners::ArmSpheres* spheres[kNumArms],
                    std::function<WorldSnapshot()> snapshot, ExecuteFn execute, NotifyFn notify)
-    : model_(model), scene_(scene), snapshot_(std::move(snapshot)), execute_(std::move(execute)),
+    : model_(model),
+      scene_(scene),
+      snapshot_(std::move(snapshot)),
+      execute_(std::move(execute)),
       notify_(std::move(notify)) {
   for (int a = 0; a < kNumArms; ++a) spheres_[a] = spheres[a];
 }
 
-PlanJobs::~PlanJobs() { stop(); }
+PlanJobs::~PlanJobs() {
+  stop();
+}
 
 void PlanJobs::start() {
   std::lock_guard lock(mutex_);
@@ -192,8 +218,10 @@ void PlanJobs::set_execution(uint64_t id, const std::string& state, const std::s
 
 nlohmann::json PlanJobs::to_json(const Job& job) const {
   json goal;
-  if (const auto* q = std::get_if<JointVector>(&job.request.goal)) goal = {{"joints", joints_json(*q)}};
-  else goal = {{"pose", pose_json(std::get<Eigen::Isometry3d>(job.request.goal))}};
+  if (const auto* q = std::get_if<JointVector>(&job.request.goal))
+    goal = {{"joints", joints_json(*q)}};
+  else
+    goal = {{"pose", pose_json(std::get<Eigen::Isometry3d>(job.request.goal))}};
   json j = {{"id", job.id},
             {"status", job.status},
             {"arm", to_string(job.request.arm)},
@@ -267,7 +295,8 @@ void PlanJobs::run(Job& job) {
   else
     req.goal = planners::PoseGoal{std::get<Eigen::Isometry3d>(job.request.goal)};
   req.obstacles = game::obstacle_boxes(scene_, snap);
-  req.other_arms.push_back(arm_obstacle(scene_, snap, other(arm), *spheres_[arm_index(other(arm))]));
+  req.other_arms.push_back(
+      arm_obstacle(scene_, snap, other(arm), *spheres_[arm_index(other(arm))]));
   req.options.seed = job.request.seed;
   req.options.max_iterations = job.request.max_iterations;
   // the same timing as the game's free moves (TurnDef), which move_arm uses too
@@ -286,8 +315,8 @@ void PlanJobs::run(Job& job) {
     if (r.status == planners::PlanStatus::kNoPath) out["goal_joints"] = joints_json(r.goal_q);
   } else {
     char words[96];
-    std::snprintf(words, sizeof words, "planned: %zu waypoints, %.2f rad, %.2f s", r.path.size(), r.length,
-                  r.duration);
+    std::snprintf(words, sizeof words, "planned: %zu waypoints, %.2f rad, %.2f s", r.path.size(),
+                  r.length, r.duration);
     out["message"] = words;
     out["goal_joints"] = joints_json(r.goal_q);
     out["length"] = r.length;

@@ -32,8 +32,9 @@ namespace jenga::web {
 // the planner's view of a snapshot for `arm`: table, pedestal, every block,
 // the other arm frozen where it stands; spheres inflated by margin / 2
 struct ArmScene {
-  ArmScene(const SceneDef& scene, const WorldSnapshot& snap, ArmId arm, const planners::ArmSpheres& self,
-           const planners::ArmSpheres& other, double margin = planners::kDefaultMargin);
+  ArmScene(const SceneDef& scene, const WorldSnapshot& snap, ArmId arm,
+           const planners::ArmSpheres& self, const planners::ArmSpheres& other,
+           double margin = planners::kDefaultMargin);
   ArmScene(const ArmScene&) = delete;  // the checker refers to `world`
   ArmScene& operator=(const ArmScene&) = delete;
   planners::CollisionWorld world;
@@ -45,8 +46,8 @@ struct ArmScene {
 
 // the tool's path in the world along a trajectory, sampled every `dt` (s)
 std::vector<Eigen::Vector3d> tool_trace(const ArmModel& model, const Eigen::Isometry3d& X_WB,
-                                        const Eigen::Isometry3d& X_FT, const planners::Trajectory& trajectory,
-                                        double dt = 0.02);
+                                        const Eigen::Isometry3d& X_FT,
+                                        const planners::Trajectory& trajectory, double dt = 0.02);
 
 struct PlanJobRequest {
   ArmId arm = ArmId::kPusher;
@@ -57,7 +58,8 @@ struct PlanJobRequest {
 };
 
 // hands a plan's waypoints to the sim thread (GameRuntime::move_arm)
-using ExecuteFn = std::function<void(ArmId arm, std::vector<JointVector> waypoints, uint64_t plan_id)>;
+using ExecuteFn =
+    std::function<void(ArmId arm, std::vector<JointVector> waypoints, uint64_t plan_id)>;
 // announces a job's change ("plan" server-sent events)
 using NotifyFn = std::function<void(const nlohmann::json& event)>;
 
@@ -68,8 +70,9 @@ class PlanJobs {
   // the results of this many jobs are kept (the oldest go first)
   static constexpr size_t kKept = 64;
 
-  PlanJobs(const ArmModel& model, const SceneDef& scene, const planners::ArmSpheres* spheres[kNumArms],
-           std::function<WorldSnapshot()> snapshot, ExecuteFn execute, NotifyFn notify);
+  PlanJobs(const ArmModel& model, const SceneDef& scene,
+           const planners::ArmSpheres* spheres[kNumArms], std::function<WorldSnapshot()> snapshot,
+           ExecuteFn execute, NotifyFn notify);
   ~PlanJobs();
   PlanJobs(const PlanJobs&) = delete;
   PlanJobs& operator=(const PlanJobs&) = delete;

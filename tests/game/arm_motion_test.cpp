@@ -16,7 +16,8 @@ constexpr double kServoTolerance = 1e-3;  // rad
 constexpr uint64_t kMaxSteps = 5000;      // 10 s simulated, far more than one move takes
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("jenga_arm_motion_test_" + name + ".jsonl")).string();
+  return (std::filesystem::temp_directory_path() / ("jenga_arm_motion_test_" + name + ".jsonl"))
+      .string();
 }
 
 GameOptions small_game(const std::string& record = "") {
@@ -53,7 +54,8 @@ TEST(ArmMotion, TheArmFollowsTheWaypointsThroughItsServos) {
   double closest_to_mid = 1e9;
   for (uint64_t i = 0; i < kMaxSteps && g.moving(); ++i) {
     g.step();
-    closest_to_mid = std::min(closest_to_mid, (g.world().joint_state(ArmId::kPusher).q - mid).cwiseAbs().maxCoeff());
+    closest_to_mid = std::min(
+        closest_to_mid, (g.world().joint_state(ArmId::kPusher).q - mid).cwiseAbs().maxCoeff());
   }
   EXPECT_FALSE(g.moving());
   EXPECT_EQ(g.activity(ArmId::kPusher).phase, "idle");

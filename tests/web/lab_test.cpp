@@ -31,7 +31,8 @@ constexpr auto kPatience = std::chrono::seconds(60);
 class LabTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = std::filesystem::temp_directory_path() / ("jenga_lab_test_" + std::to_string(::getpid()));
+    dir_ =
+        std::filesystem::temp_directory_path() / ("jenga_lab_test_" + std::to_string(::getpid()));
     RuntimeOptions ro;
     ro.levels = 4;
     ro.sessions_dir = dir_.string();
@@ -46,7 +47,8 @@ class LabTest : public ::testing::Test {
     runtime_->start();
     thread_ = new std::thread([] { server_->listen(); });
     httplib::Client c("127.0.0.1", server_->port());
-    for (int i = 0; i < 200 && !c.Get("/api/state"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int i = 0; i < 200 && !c.Get("/api/state"); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   static void TearDownTestSuite() {
     server_->stop();
@@ -69,7 +71,8 @@ class LabTest : public ::testing::Test {
   static std::string code_of(const httplib::Result& r) {
     if (!r) return "no answer";
     const json j = json::parse(r->body, nullptr, false);
-    if (j.is_discarded() || !j.contains("error")) return "not a JSON error: " + r->body.substr(0, 80);
+    if (j.is_discarded() || !j.contains("error"))
+      return "not a JSON error: " + r->body.substr(0, 80);
     return j["error"]["code"];
   }
   static std::string message_of(const httplib::Result& r) {
@@ -110,7 +113,9 @@ class LabTest : public ::testing::Test {
     });
     return j;
   }
-  static json to_json(const JointVector& q) { return std::vector<double>(q.data(), q.data() + kNumJoints); }
+  static json to_json(const JointVector& q) {
+    return std::vector<double>(q.data(), q.data() + kNumJoints);
+  }
   // a pose of the wrist joints only: clear of the tower and the table
   static JointVector wrist_move(JointVector q, double d) {
     q[4] += 0.5 * d;
@@ -131,12 +136,18 @@ TEST_F(LabTest, JogValidatesItsInputNamingTheField) {
   EXPECT_EQ(code_of(post("/api/lab/jog", {{"joints", {0, 0, 0, 0, 0, 0}}})), "bad_request");
   r = post("/api/lab/jog", {{"arm", "pusher"}, {"joints", {0, 0, 0, 0, 0}}});
   EXPECT_EQ(r->status, 400);
-  EXPECT_NE(message_of(r).find("joints: expected 6 numbers, got 5"), std::string::npos) << message_of(r);
+  EXPECT_NE(message_of(r).find("joints: expected 6 numbers, got 5"), std::string::npos)
+      << message_of(r);
   r = post("/api/lab/jog", {{"arm", "pusher"}, {"joints", {0, 0, "x", 0, 0, 0}}});
   EXPECT_NE(message_of(r).find("joints[2]"), std::string::npos) << message_of(r);
   // NaN is no JSON; a number too large for a double is not finite
-  EXPECT_EQ(client().Post("/api/lab/jog", R"({"arm":"pusher","joints":[NaN,0,0,0,0,0]})", "application/json")->status, 400);
-  r = client().Post("/api/lab/jog", R"({"arm":"pusher","joints":[1e308,0,0,0,0,0]})", "application/json");
+  EXPECT_EQ(
+      client()
+          .Post("/api/lab/jog", R"({"arm":"pusher","joints":[NaN,0,0,0,0,0]})", "application/json")
+          ->status,
+      400);
+  r = client().Post("/api/lab/jog", R"({"arm":"pusher","joints":[1e308,0,0,0,0,0]})",
+                    "application/json");
   EXPECT_EQ(code_of(r), "out_of_limits");
   r = post("/api/lab/jog", {{"arm", "pusher"}, {"joint", 7}, {"value", 0.1}});
   EXPECT_EQ(code_of(r), "out_of_range");
@@ -214,7 +225,10 @@ TEST_F(LabTest, OverlaysAreValidatedAndChangeThePicture) {
   EXPECT_EQ(code_of(post("/api/lab/overlays", {{"colour", 1}})), "bad_request");
   // a bad request changes nothing
   EXPECT_EQ(get("/api/lab")["ghosts"].size(), 1u);
-  ASSERT_EQ(post("/api/lab/overlays", {{"ghosts", json::array()}, {"spheres", false}, {"screw_axes", false}})->status, 200);
+  ASSERT_EQ(post("/api/lab/overlays",
+                 {{"ghosts", json::array()}, {"spheres", false}, {"screw_axes", false}})
+                ->status,
+            200);
   EXPECT_EQ(get("/api/lab")["ghosts"].size(), 0u);
 }
 
@@ -222,7 +236,8 @@ TEST_F(LabTest, IkGivesEveryClosedFormSolutionAndNewton) {
   const json lab = get("/api/lab");
   const json pose = lab["arms"][0]["tool_pose_fk"];
   const JointVector q_now = joints(lab["arms"][0]["joints"]);
-  auto r = post("/api/ik", {{"arm", "pusher"}, {"pose", {{"position", pose["position"]}, {"rpy", pose["rpy"]}}}});
+  auto r = post("/api/ik", {{"arm", "pusher"},
+                            {"pose", {{"position", pose["position"]}, {"rpy", pose["rpy"]}}}});
   ASSERT_EQ(r->status, 200) << r->body;
   const json ik = json::parse(r->body);
   ASSERT_GE(ik["solutions"].size(), 1u);
@@ -251,34 +266,47 @@ TEST_F(LabTest, IkGivesEveryClosedFormSolutionAndNewton) {
   // the same pose as a 4x4 matrix in the base frame
   const Eigen::Isometry3d X_BT = arm.X_WB.inverse() * X_WT;
   json m = json::array();
-  for (int i = 0; i < 4; ++i) m.push_back({X_BT.matrix()(i, 0), X_BT.matrix()(i, 1), X_BT.matrix()(i, 2), X_BT.matrix()(i, 3)});
+  for (int i = 0; i < 4; ++i)
+    m.push_back(
+        {X_BT.matrix()(i, 0), X_BT.matrix()(i, 1), X_BT.matrix()(i, 2), X_BT.matrix()(i, 3)});
   r = post("/api/ik", {{"arm", "pusher"}, {"frame", "base"}, {"pose", {{"matrix", m}}}});
   ASSERT_EQ(r->status, 200) << r->body;
   EXPECT_EQ(json::parse(r->body)["solutions"].size(), ik["solutions"].size());
 }
 
 TEST_F(LabTest, AnUnreachablePoseSaysHowFarOutsideItIs) {
-  const auto r = post("/api/ik", {{"arm", "stacker"}, {"pose", {{"position", {0.0, 0.0, 2.0}}, {"rpy", {0, 0, 0}}}}});
+  const auto r = post("/api/ik", {{"arm", "stacker"},
+                                  {"pose", {{"position", {0.0, 0.0, 2.0}}, {"rpy", {0, 0, 0}}}}});
   EXPECT_EQ(r->status, 422);
   EXPECT_EQ(code_of(r), "unreachable");
   const json j = json::parse(r->body);
   EXPECT_GT(j["distance_outside"].get<double>(), 0.5);  // 2 m up, the UR3 reaches 0.5 m
-  EXPECT_NE(message_of(r).find("mm outside the stacker's workspace"), std::string::npos) << message_of(r);
+  EXPECT_NE(message_of(r).find("mm outside the stacker's workspace"), std::string::npos)
+      << message_of(r);
   EXPECT_EQ(j["newton"]["converged"], false);
 }
 
 TEST_F(LabTest, IkValidatesItsInput) {
   EXPECT_EQ(code_of(post("/api/ik", {{"arm", "pusher"}})), "bad_request");
-  EXPECT_EQ(code_of(post("/api/ik", {{"arm", "x"}, {"pose", {{"position", {0, 0, 0}}}}})), "unknown_arm");
+  EXPECT_EQ(code_of(post("/api/ik", {{"arm", "x"}, {"pose", {{"position", {0, 0, 0}}}}})),
+            "unknown_arm");
   auto r = post("/api/ik", {{"arm", "pusher"}, {"pose", {{"position", {0, 0}}}}});
   EXPECT_NE(message_of(r).find("pose.position"), std::string::npos) << message_of(r);
-  r = post("/api/ik", {{"arm", "pusher"}, {"pose", {{"matrix", {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}}}});
+  r = post("/api/ik",
+           {{"arm", "pusher"},
+            {"pose", {{"matrix", {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}}}});
   EXPECT_EQ(code_of(r), "bad_pose");
-  r = post("/api/ik", {{"arm", "pusher"}, {"pose", {{"matrix", {{1, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}}}});
+  r = post("/api/ik",
+           {{"arm", "pusher"},
+            {"pose", {{"matrix", {{1, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}}}});
   EXPECT_NE(message_of(r).find("pose.matrix[0]"), std::string::npos) << message_of(r);
-  EXPECT_EQ(code_of(post("/api/ik", {{"arm", "pusher"}, {"frame", "tool"}, {"pose", {{"position", {0.3, 0, 0.2}}}}})),
+  EXPECT_EQ(code_of(post(
+                "/api/ik",
+                {{"arm", "pusher"}, {"frame", "tool"}, {"pose", {{"position", {0.3, 0, 0.2}}}}})),
             "bad_request");
-  EXPECT_EQ(code_of(post("/api/ik", {{"arm", "pusher"}, {"pose", {{"position", {0.3, 0, 0.2}}}}, {"seed_joints", {1}}})),
+  EXPECT_EQ(code_of(post("/api/ik", {{"arm", "pusher"},
+                                     {"pose", {{"position", {0.3, 0, 0.2}}}},
+                                     {"seed_joints", {1}}})),
             "bad_request");
 }
 
@@ -286,7 +314,8 @@ TEST_F(LabTest, APlanIsQueuedPlannedAndExecuted) {
   const JointVector q0 = arm_q(1);
   const JointVector goal = wrist_move(q0, 0.8);
   // plan only: the arm stays
-  auto r = post("/api/plan", {{"arm", "stacker"}, {"goal", {{"joints", to_json(goal)}}}, {"execute", false}});
+  auto r = post("/api/plan",
+                {{"arm", "stacker"}, {"goal", {{"joints", to_json(goal)}}}, {"execute", false}});
   ASSERT_EQ(r->status, 202) << r->body;
   const uint64_t id = json::parse(r->body)["plan"];
   json job = wait_plan(id, false);
@@ -303,7 +332,9 @@ TEST_F(LabTest, APlanIsQueuedPlannedAndExecuted) {
   EXPECT_LT((arm_q(1) - q0).cwiseAbs().maxCoeff(), 0.01);
 
   // plan and execute
-  r = post("/api/plan", {{"arm", "stacker"}, {"goal", {{"joints", to_json(goal)}}}, {"execute", true}, {"seed", 7}});
+  r = post(
+      "/api/plan",
+      {{"arm", "stacker"}, {"goal", {{"joints", to_json(goal)}}}, {"execute", true}, {"seed", 7}});
   ASSERT_EQ(r->status, 202) << r->body;
   job = wait_plan(json::parse(r->body)["plan"], true);
   ASSERT_EQ(job["execution"], "started") << job.dump();
@@ -328,12 +359,14 @@ TEST_F(LabTest, APlanIntoCollisionFailsInWords) {
     }
   }
   ASSERT_TRUE(bad.has_value());
-  const auto r = post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", to_json(*bad)}}}, {"execute", true}});
+  const auto r = post(
+      "/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", to_json(*bad)}}}, {"execute", true}});
   ASSERT_EQ(r->status, 202);
   const json job = wait_plan(json::parse(r->body)["plan"], true);
   EXPECT_EQ(job["result"]["ok"], false);
   EXPECT_EQ(job["result"]["status"], "goal_in_collision");
-  EXPECT_NE(job["result"]["message"].get<std::string>().find("the goal is in collision"), std::string::npos);
+  EXPECT_NE(job["result"]["message"].get<std::string>().find("the goal is in collision"),
+            std::string::npos);
   EXPECT_EQ(job["execution"], "not started");
 }
 
@@ -349,10 +382,14 @@ TEST_F(LabTest, APlanOutOfBudgetSaysNoPathInWords) {
   for (int k = 0; k < 5000 && !detour; ++k) {
     JointVector q = q0;
     for (int i = 0; i < 3; ++i) q[i] += turn(rng);
-    if (default_arm_model().within_limits(q) && scene.checker.is_valid(q) && scene.segment_collision(q0, q)) detour = q;
+    if (default_arm_model().within_limits(q) && scene.checker.is_valid(q) &&
+        scene.segment_collision(q0, q))
+      detour = q;
   }
   ASSERT_TRUE(detour.has_value()) << "no free goal behind an obstacle found";
-  const auto r = post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", to_json(*detour)}}}, {"max_iterations", 1}});
+  const auto r =
+      post("/api/plan",
+           {{"arm", "pusher"}, {"goal", {{"joints", to_json(*detour)}}}, {"max_iterations", 1}});
   ASSERT_EQ(r->status, 202);
   const json job = wait_plan(json::parse(r->body)["plan"], false);
   EXPECT_EQ(job["result"]["ok"], false);
@@ -363,11 +400,18 @@ TEST_F(LabTest, APlanOutOfBudgetSaysNoPathInWords) {
 
 TEST_F(LabTest, PlanValidatesItsInput) {
   EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"}})), "bad_request");
-  EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", {1, 2}}}}})), "bad_request");
-  EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", {9, 9, 9, 9, 9, 9}}}}})), "out_of_limits");
-  EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", {0, 0, 0, 0, 0, 0}}}}, {"execute", "yes"}})),
+  EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", {1, 2}}}}})),
             "bad_request");
-  EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", {0, 0, 0, 0, 0, 0}}}}, {"max_iterations", 0}})),
+  EXPECT_EQ(
+      code_of(post("/api/plan", {{"arm", "pusher"}, {"goal", {{"joints", {9, 9, 9, 9, 9, 9}}}}})),
+      "out_of_limits");
+  EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"},
+                                       {"goal", {{"joints", {0, 0, 0, 0, 0, 0}}}},
+                                       {"execute", "yes"}})),
+            "bad_request");
+  EXPECT_EQ(code_of(post("/api/plan", {{"arm", "pusher"},
+                                       {"goal", {{"joints", {0, 0, 0, 0, 0, 0}}}},
+                                       {"max_iterations", 0}})),
             "out_of_range");
   EXPECT_EQ(code_of(client().Get("/api/plans/123456")), "unknown_plan");
   EXPECT_EQ(code_of(client().Get("/api/plans/abc")), "unknown_plan");
@@ -375,9 +419,14 @@ TEST_F(LabTest, PlanValidatesItsInput) {
 
 TEST_F(LabTest, EveryLabRouteIsDescribed) {
   const json doc = get("/api/openapi.json");
-  for (const auto& [path, method] : std::vector<std::pair<std::string, std::string>>{
-           {"/api/ik", "post"}, {"/api/plan", "post"}, {"/api/plans/{id}", "get"}, {"/api/lab/jog", "post"},
-           {"/api/lab/overlays", "post"}, {"/api/lab", "get"}, {"/api/lab/pick", "get"}}) {
+  for (const auto& [path, method] :
+       std::vector<std::pair<std::string, std::string>>{{"/api/ik", "post"},
+                                                        {"/api/plan", "post"},
+                                                        {"/api/plans/{id}", "get"},
+                                                        {"/api/lab/jog", "post"},
+                                                        {"/api/lab/overlays", "post"},
+                                                        {"/api/lab", "get"},
+                                                        {"/api/lab/pick", "get"}}) {
     ASSERT_TRUE(doc["paths"].contains(path)) << path;
     const json& op = doc["paths"][path][method];
     EXPECT_TRUE(op.contains("summary")) << path;
