@@ -171,3 +171,16 @@ test('an unreachable pose is refused in words', async () => {
   assert.match(msg, /mm outside the pusher's workspace/, msg);
   assert.equal(await page.locator('#lab-rows tbody tr').count(), 0);
 });
+
+test('in the lab a click on the picture picks a target point, not a block to play', async () => {
+  await page.selectOption('#lab-approach', 'down');
+  const box = await page.locator('#view').boundingBox();
+  // the middle of the picture: the default camera looks at the tower on its pedestal
+  await page.mouse.click(box.x + box.width / 2, box.y + box.height / 2);
+  await page.waitForFunction(() => /Target on (block \d+|the table)/.test(document.getElementById('lab-msg').textContent),
+    null, { timeout: 10000 });
+  const z = Number(await page.inputValue('#lab-tz'));
+  assert.ok(Number.isFinite(z) && z > 0, `target z ${z}`);
+  const s = await getJson('/api/state');
+  assert.equal(s.turn, null, 'the click started a turn');
+});

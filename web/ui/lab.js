@@ -36,7 +36,7 @@ const lab = {
   ik: null,           // the last IK answer
   previews: new Set(),
   plan: null,         // the plan being followed
-  picking: false,
+  drag: null,         // a drag on the picture orbits the camera
 };
 
 function panelHtml() {
@@ -87,9 +87,9 @@ function panelHtml() {
     </div>
     <div class="buttons">
       <button type="button" id="lab-use-current">Current pose</button>
-      <button type="button" id="lab-pick">Pick in picture</button>
       <button type="button" id="lab-solve" class="primary">Solve IK</button>
     </div>
+    <div class="small muted">or click a point on the table or a block in the picture</div>
     <div id="lab-msg" class="lab-msg" role="status" hidden></div>
   </section>
   <section class="card" id="lab-ik-card">
@@ -197,7 +197,7 @@ async function pickAt(ev) {
   const r = view.getBoundingClientRect();
   const w = view.naturalWidth || 960, h = view.naturalHeight || 540;
   const x = ((ev.clientX - r.left) / r.width) * w, y = ((ev.clientY - r.top) / r.height) * h;
-  stopPicking();
+  if (x < 0 || y < 0 || x >= w || y >= h) return;
   try {
     const hit = await api('GET', `/api/lab/pick?x=${x.toFixed(1)}&y=${y.toFixed(1)}`);
     if (!hit.on) return say('Nothing there: click on the table or a block.');
@@ -208,16 +208,50 @@ async function pickAt(ev) {
   } catch (e) { say(e.message); }
 }
 
-function startPicking() {
-  lab.picking = true;
-  $('lab-pick-layer').hidden = false;
-  $('lab-pick').classList.add('primary');
-  say('Click a point on the table or a block.', 'info');
+// in the lab the picture is the lab's: a click picks a target point (not a
+// block to play), a drag orbits and the wheel zooms as in the game
+let cameraPending = null, cameraBusy = false;
+async function moveCamera(body) {
+  cameraPending = body;
+  if (cameraBusy) return;
+  cameraBusy = true;
+  while (cameraPending) {
+    const b = cameraPending; cameraPending = null;
+    try { await api('POST', '/api/camera', b); } catch (e) { say(e.message); }
+  }
+  cameraBusy = false;
 }
-function stopPicking() {
-  lab.picking = false;
-  $('lab-pick-layer').hidden = true;
-  $('lab-pick').classList.remove('primary');
+function pictureLayer() {
+  const layer = document.createElement('div');
+  layer.id = 'lab-pick-layer';
+  layer.hidden = true;
+  layer.addEventListener('mousedown', async (ev) => {
+    if (ev.button !== 0) return;
+    lab.drag = { x: ev.clientX, y: ev.clientY, moved: false, camera: null };
+    const d = lab.drag;
+    try { d.camera = (await api('GET', '/api/state')).camera; } catch { /* no orbit then */ }
+  });
+  window.addEventListener('mousemove', (ev) => {
+    const d = lab.drag;
+    if (!d) return;
+    const dx = ev.clientX - d.x, dy = ev.clientY - d.y;
+    if (Math.hypot(dx, dy) > 4) d.moved = true;
+    if (d.moved && d.camera)
+      moveCamera({ azimuth: d.camera.azimuth - dx * 0.008, elevation: Math.max(-0.2, Math.min(1.45, d.camera.elevation + dy * 0.006)) });
+  });
+  window.addEventListener('mouseup', (ev) => {
+    const d = lab.drag;
+    lab.drag = null;
+    if (d && !d.moved && lab.active) pickAt(ev);
+  });
+  layer.addEventListener('wheel', async (ev) => {
+    ev.preventDefault();
+    try {
+      const c = (await api('GET', '/api/state')).camera;
+      moveCamera({ distance: Math.max(0.4, Math.min(3.0, c.distance * (ev.deltaY > 0 ? 1.1 : 1 / 1.1))) });
+    } catch { /* ignore */ }
+  }, { passive: false });
+  return layer;
 }
 
 async function solve() {
@@ -310,19 +344,15 @@ function setMode(mode) {
   $('mode-game').setAttribute('aria-pressed', String(!lab.active));
   $('mode-lab').setAttribute('aria-pressed', String(lab.active));
   $('lab-panel').hidden = !lab.active;
-  if (!lab.active) stopPicking();
+  $('lab-pick-layer').hidden = !lab.active;
   history.replaceState(null, '', lab.active ? '#lab' : '#');
 }
 
 function init() {
   const panel = $('lab-panel');
   panel.innerHTML = panelHtml();
-  // a layer over the picture that takes the click while picking a target
-  const layer = document.createElement('div');
-  layer.id = 'lab-pick-layer';
-  layer.hidden = true;
-  layer.addEventListener('click', pickAt);
-  $('stage').appendChild(layer);
+  // a layer over the picture: in the lab a click picks a target point
+  $('stage').appendChild(pictureLayer());
 
   $('mode-game').addEventListener('click', async () => {
     if (!lab.active) return;
@@ -362,7 +392,6 @@ function init() {
     const a = armInfo();
     if (a) setTarget(a.tool_pose.position, a.tool_pose.rpy);
   });
-  $('lab-pick').addEventListener('click', () => (lab.picking ? stopPicking() : startPicking()));
   $('lab-solve').addEventListener('click', solve);
   $('lab-rows').addEventListener('click', async (ev) => {
     const b = ev.target.closest('button');
