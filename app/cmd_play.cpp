@@ -16,6 +16,7 @@ struct PlayArgs {
   int levels = 18;
   uint64_t seed = 1;
   bool autoplay = false;
+  bool build = false;
   int turns = 5;
   std::string record;
   std::vector<uint32_t> blocks;
@@ -30,19 +31,34 @@ std::function<int()> setup_play(CLI::App& cmd) {
   cmd.add_flag("--autoplay", a->autoplay, "the robots choose every block");
   cmd.add_option("--turns", a->turns, "turns to play (the game may end sooner)")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd.add_option("--record", a->record, "write the session (JSON Lines) to this file");
-  cmd.add_option("--blocks", a->blocks, "the blocks to take, in order (instead of --autoplay)")->delimiter(',');
+  cmd.add_flag("--build", a->build,
+               "build mode: the stacker builds the tower from blocks scattered on the table, found by the camera");
+  cmd.add_option("--blocks", a->blocks,
+                 "the blocks to take, in order (instead of --autoplay); with --build: how many to scatter (24 or 54)")
+      ->delimiter(',');
   cmd.add_option("--max-turn-seconds", a->max_turn_seconds, "simulated seconds after which a turn is abandoned")
       ->capture_default_str();
   cmd.add_option("--tight-force", a->turn.tight_force, "N of stick force early in a push that marks a block tight")
       ->capture_default_str();
   return [a] {
-    if (!a->autoplay && a->blocks.empty()) throw BadInput("give --autoplay or --blocks ID,ID,...");
+    int build_blocks = 24;
+    if (a->build) {
+      if (a->blocks.size() > 1) throw BadInput("--blocks: with --build, give one count (24 or 54)");
+      if (!a->blocks.empty()) build_blocks = static_cast<int>(a->blocks[0]);
+      if (build_blocks != 24 && build_blocks != 54)
+        throw BadInput("--blocks: with --build, 24 or 54 blocks (got " + std::to_string(build_blocks) + ")");
+      a->blocks.clear();
+    } else if (!a->autoplay && a->blocks.empty()) {
+      throw BadInput("give --autoplay, --blocks ID,ID,... or --build");
+    }
     const ArmModel& model = default_arm_model();
     const SceneDef scene = default_scene_def();
     game::GameOptions o;
     o.levels = a->levels;
     o.seed = a->seed;
-    o.mode = a->autoplay ? game::Mode::kAutoplay : game::Mode::kOnePlayer;
+    o.mode = a->build ? game::Mode::kBuild : a->autoplay ? game::Mode::kAutoplay : game::Mode::kOnePlayer;
+    o.build.blocks = build_blocks;
+    o.autoplay_after_build = a->build && a->autoplay;
     o.record_path = a->record;
     o.turn = a->turn;
     std::unique_ptr<game::Game> g;
@@ -52,6 +68,20 @@ std::function<int()> setup_play(CLI::App& cmd) {
       throw BadInput(e.what());
     }
     const auto wall0 = std::chrono::steady_clock::now();
+    if (a->build) {
+      // the build first: a line when it ends (per-block sim times), then the turns
+      while (g->building()) g->step();
+      const game::BuildProgress p = *g->build_progress();
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      nlohmann::json line = {{"build", true}, {"ok", p.ok}, {"placed", p.placed}, {"total", p.total},
+                             {"looks", p.looks}, {"reason", p.reason}, {"sim_seconds", p.end_time - p.start_time},
+                             {"sim_seconds_per_block", p.placed ? (p.end_time - p.start_time) / p.placed : 0.0},
+                             {"block_seconds", p.block_seconds}, {"wall_seconds", wall},
+                             {"levels", g->rules().top_level() + 1}};
+      if (!p.failure.empty()) line["failure"] = p.failure;
+      std::cout << line.dump() << std::endl;
+      if (!p.ok || !a->autoplay) a->turns = 0;
+    }
     const uint64_t max_steps = static_cast<uint64_t>(a->max_turn_seconds / g->world().dt());
     int played = 0, standing = 0, tight = 0;
     for (int k = 0; k < a->turns && !g->over(); ++k) {
@@ -87,6 +117,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
                               {"standing", standing},
                               {"tight", tight},
                               {"fallen", g->over()},
+                              {"mode", game::to_string(o.mode)},
                               {"score", g->score(0)},
                               {"sim_seconds", g->world().time()},
                               {"wall_seconds", wall},
@@ -94,6 +125,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
                               {"state_hash", game::hash_to_hex(g->world().state_hash())}};
     if (!a->record.empty()) summary["session"] = a->record;
     std::cout << summary.dump() << std::endl;
+    if (a->build && !g->build_progress()->ok) return kExitFailure;
     return kExitOk;
   };
 }

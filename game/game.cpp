@@ -31,9 +31,22 @@ nlohmann::json tower_def_json(const TowerDef& t) {
 
 TowerDef tower_for(const SceneDef& scene, const GameOptions& o) {
   TowerDef t = scene.tower;
-  t.levels = o.levels;
+  t.levels = o.mode == Mode::kBuild ? 0 : o.levels;  // build mode: the blocks start on the table
   t.seed = o.seed;
   return t;
+}
+
+std::vector<BlockPose> loose_for(const SceneDef& scene, const GameOptions& o) {
+  if (o.mode != Mode::kBuild) return {};
+  return build_scatter(scene, scene.tower, o.build.blocks, o.seed);
+}
+
+// the blocks of the initial layout that stand in the tower
+std::vector<BlockPose> tower_blocks(const std::vector<BlockPose>& layout) {
+  std::vector<BlockPose> out;
+  for (const BlockPose& b : layout)
+    if (b.level >= 0) out.push_back(b);
+  return out;
 }
 
 }  // namespace
@@ -43,12 +56,13 @@ const char* to_string(Mode m) {
     case Mode::kOnePlayer: return "one-player";
     case Mode::kTwoPlayer: return "two-player";
     case Mode::kAutoplay: return "autoplay";
+    case Mode::kBuild: return "build";
   }
   return "unknown";
 }
 
 std::optional<Mode> mode_from_string(const std::string& s) {
-  for (Mode m : {Mode::kOnePlayer, Mode::kTwoPlayer, Mode::kAutoplay})
+  for (Mode m : {Mode::kOnePlayer, Mode::kTwoPlayer, Mode::kAutoplay, Mode::kBuild})
     if (s == to_string(m)) return m;
   return std::nullopt;
 }
@@ -71,13 +85,16 @@ nlohmann::json to_json(const TurnResult& r) {
 Game::Game(const ArmModel& model, const SceneDef& scene, const GameOptions& options)
     : model_(model),
       options_(options),
-      world_(model, scene, tower_for(scene, options)),
-      rules_(world_.tower(), world_.scene(), world_.initial_layout()),
+      world_(model, scene, tower_for(scene, options), loose_for(scene, options)),
+      rules_(world_.tower(), world_.scene(), tower_blocks(world_.initial_layout())),
       pusher_spheres_(planners::build_arm_spheres(model, scene.arms[0].tool)),
       stacker_spheres_(planners::build_arm_spheres(model, scene.arms[1].tool)),
       autoplay_rng_(options.seed ^ 0x5eed5eedULL) {
   if (options.hash_every <= 0) throw std::invalid_argument("hash_every: must be positive");
   ode_seed_ = world_.capture().rand_seed;
+  if (options.mode == Mode::kBuild)
+    build_ = std::make_unique<Build>(world_, pusher_spheres_, stacker_spheres_, options.turn, options.build,
+                                     build_tower_def(scene.tower, options.build), options.seed * 104729u + 1);
   if (!options.record_path.empty()) session_ = std::make_unique<SessionWriter>(options.record_path, session_header());
 }
 
@@ -92,6 +109,8 @@ SessionHeader Game::session_header() const {
   h.hash_every = options_.hash_every;
   h.tower = tower_def_json(world_.tower());
   h.scene = {{"levels", options_.levels}};
+  if (options_.mode == Mode::kBuild)
+    h.extra["build"] = {{"blocks", options_.build.blocks}, {"autoplay", options_.autoplay_after_build}};
   return h;
 }
 
@@ -111,6 +130,11 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
   if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
   for (ArmId arm : {ArmId::kPusher, ArmId::kStacker})
     if (moving(arm)) return CommandRefusal{"busy", std::string("the ") + jenga::to_string(arm) + " is moving (lab mode)"};
+  if (building())
+    return CommandRefusal{"busy", "the tower is being built (" + std::to_string(build_->progress().placed) + " of " +
+                                      std::to_string(build_->progress().total) + " blocks placed)"};
+  if (build_ && !build_->progress().ok)
+    return CommandRefusal{"build_failed", "the build failed, there is no tower to play: " + build_->progress().reason};
   const game::Refusal why = rules_.legality(block);
   if (why != game::Refusal::kNone) {
     const std::string code = why == game::Refusal::kUnknownBlock ? "unknown_block" : "illegal";
@@ -126,6 +150,7 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
 std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointVector>& waypoints,
                                              const std::string& source) {
   if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
+  if (building()) return CommandRefusal{"busy", "the tower is being built"};
   if (const auto why = check_move(model_, world_.joint_state(arm).q, waypoints)) return CommandRefusal{"bad_move", *why};
   nlohmann::json wps = nlohmann::json::array();
   for (const JointVector& q : waypoints) wps.push_back(std::vector<double>(q.data(), q.data() + kNumJoints));
@@ -171,8 +196,40 @@ void Game::end_turn() {
   if (session_) session_->turn(world_.step_count(), to_json(r));
 }
 
+bool Game::autoplays() const {
+  return options_.mode == Mode::kAutoplay || (options_.mode == Mode::kBuild && options_.autoplay_after_build);
+}
+
+std::optional<BuildProgress> Game::build_progress() const {
+  if (!build_) return std::nullopt;
+  return build_->progress();
+}
+
+void Game::end_build() {
+  const BuildProgress& p = build_->progress();
+  if (p.ok) {
+    // the game goes on on the tower as built: each block where physics has it
+    rules_ = TowerRules(build_tower_def(world_.scene().tower, options_.build), world_.scene(), build_->built_layout());
+  }
+  if (session_) {
+    nlohmann::json j = {{"build", true}, {"ok", p.ok}, {"placed", p.placed}, {"total", p.total},
+                        {"reason", p.reason}, {"sim_seconds", p.end_time - p.start_time}};
+    if (!p.failure.empty()) j["failure"] = p.failure;
+    session_->turn(world_.step_count(), j);
+  }
+}
+
 void Game::step() {
-  if (options_.mode == Mode::kAutoplay && !turn_ && !over_) {
+  if (building()) {
+    build_->before_step();
+    world_.step();
+    build_->after_step();
+    if (build_->done()) end_build();
+    if (session_ && world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
+      session_->hash(world_.step_count(), world_.state_hash());
+    return;
+  }
+  if (autoplays() && !turn_ && !over_ && !(build_ && !build_->progress().ok)) {
     // a failed turn leaves the block in play: don't choose it again at once
     if (!history_.empty() && history_.back().outcome == Outcome::kFailed) tight_.insert(history_.back().block);
     if (const auto choice = autoplay_choice()) select(*choice, "autoplay");
@@ -199,6 +256,7 @@ ArmActivity Game::activity(ArmId arm) const {
   if (turn_) return turn_->activity(arm);
   ArmActivity a;
   if (moving(arm)) a.phase = "moving";
+  if (building() && arm == ArmId::kStacker) a.phase = to_string(build_->phase());
   a.force = world_.tool_force(arm).norm();
   return a;
 }
@@ -223,7 +281,8 @@ nlohmann::json Game::state_json() const {
     }
     const game::Refusal why = over_ ? game::Refusal::kTowerFallen : rules_.legality(b.id.index);
     j["legal"] = why == game::Refusal::kNone && !turn_ && !tight_.count(b.id.index);
-    if (why != game::Refusal::kNone) j["why_not"] = describe(why, b.id.index);
+    if (building()) j["why_not"] = "block " + std::to_string(b.id.index) + ": the tower is being built";
+    else if (why != game::Refusal::kNone) j["why_not"] = describe(why, b.id.index);
     j["tight"] = tight_.count(b.id.index) > 0;
     blocks.push_back(j);
   }
@@ -268,6 +327,13 @@ nlohmann::json Game::state_json() const {
                       {"step", snap.step},
                       {"state_hash", hash_to_hex(snap.state_hash)}};
   j["loser"] = loser_ ? nlohmann::json(*loser_) : nlohmann::json(nullptr);
+  if (build_) {
+    const BuildProgress& p = build_->progress();
+    j["build"] = {{"placed", p.placed}, {"total", p.total}, {"detected", p.detected}, {"looks", p.looks},
+                  {"phase", p.phase}, {"done", p.done}, {"ok", p.ok}, {"reason", p.reason},
+                  {"sim_seconds", (p.done ? p.end_time : snap.time) - p.start_time}};
+    if (!p.failure.empty()) j["build"]["failure"] = p.failure;
+  }
   j["last_outcome"] = history_.empty() ? nlohmann::json(nullptr) : to_json(history_.back());
   // the latest turns, oldest first, so a page opened mid-game can draw its log
   constexpr size_t kHistoryInState = 50;

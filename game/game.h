@@ -17,12 +17,15 @@
 #include "engine/physics/world.h"
 #include "game/arm_motion.h"
 #include "game/session.h"
+#include "game/skills/build.h"
 #include "game/tower_rules.h"
 #include "game/turn.h"
 
 namespace jenga::game {
 
-enum class Mode { kOnePlayer, kTwoPlayer, kAutoplay };
+// kBuild: the seed's build mode (game/skills/build.h): the stacker first builds
+// the tower from blocks scattered on the table, then the game is played on it
+enum class Mode { kOnePlayer, kTwoPlayer, kAutoplay, kBuild };
 const char* to_string(Mode m);
 std::optional<Mode> mode_from_string(const std::string& s);
 
@@ -33,6 +36,8 @@ struct GameOptions {
   int hash_every = 500;    // steps between recorded state hashes
   std::string record_path; // where the session goes; empty: not recorded
   TurnDef turn;
+  BuildDef build;              // build mode only
+  bool autoplay_after_build = false;  // build mode: the robots play the built tower
 };
 
 // a refused command: a machine-readable code and words for the player
@@ -69,6 +74,10 @@ class Game {
   // a lab motion of this arm (of either arm) is under way
   bool moving(ArmId arm) const { return motions_[arm_index(arm)].has_value(); }
   bool moving() const { return moving(ArmId::kPusher) || moving(ArmId::kStacker); }
+  // build mode: the build is under way (no turn may start yet)
+  bool building() const { return build_ != nullptr && !build_->done(); }
+  // build mode: how the build went (nullopt in the other modes)
+  std::optional<BuildProgress> build_progress() const;
   bool over() const { return over_; }
   int score(int player) const { return score_[player]; }
   int current_player() const { return player_; }
@@ -95,6 +104,8 @@ class Game {
 
  private:
   void end_turn();
+  void end_build();
+  bool autoplays() const;
   void record_command(const nlohmann::json& command);
 
   const ArmModel& model_;
@@ -105,6 +116,7 @@ class Game {
   planners::ArmSpheres stacker_spheres_;
   std::unique_ptr<Turn> turn_;
   std::array<std::optional<ArmMotion>, kNumArms> motions_;  // lab motions (move_arm)
+  std::unique_ptr<Build> build_;
   std::vector<TurnResult> history_;
   std::set<uint32_t> tight_;
   std::mt19937_64 autoplay_rng_;

@@ -12,6 +12,15 @@ GameOptions options_from_header(const SessionHeader& h) {
   if (!h.tower.contains("levels") || !h.tower["levels"].is_number_integer())
     throw SessionError(SessionError::Kind::kCorrupt, "header: tower.levels: expected an integer");
   o.levels = h.tower["levels"].get<int>();
+  if (o.mode == Mode::kBuild) {
+    const nlohmann::json b = h.extra.is_object() ? h.extra.value("build", nlohmann::json()) : nlohmann::json();
+    if (!b.is_object() || !b.contains("blocks") || !b["blocks"].is_number_integer())
+      throw SessionError(SessionError::Kind::kCorrupt, "header: extra.build.blocks: expected an integer");
+    o.build.blocks = b["blocks"].get<int>();
+    if (o.build.blocks != 24 && o.build.blocks != 54)
+      throw SessionError(SessionError::Kind::kCorrupt, "header: extra.build.blocks: must be 24 or 54");
+    o.autoplay_after_build = b.value("autoplay", false);
+  }
   return o;
 }
 

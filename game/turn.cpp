@@ -14,45 +14,13 @@ namespace jenga::game {
 namespace {
 
 constexpr double kCupRadius = 0.0105;     // m, the suction cup's lip (assets/ur3.json)
-constexpr double kMotionSettle = 0.15;    // s after a trajectory's end before the next phase
 constexpr double kReleaseWait = 0.2;      // s with the suction off before retreating
 constexpr int kStickRolls = 8;  // the stick is round: any roll about its axis will do
 constexpr int kCupRolls = 8;    // so is the cup, before it holds a block
 // the stick force is low-passed over this time before it is judged: the
 // first touch is an impact spike that says nothing about how tight a block is
 constexpr double kForceTau = 0.1;  // s
-// straight lines are checked like free moves, with a finer margin: they pass
-// a few mm from the blocks beside the one in play
-constexpr double kLineMargin = 0.001;
-
 const Eigen::Vector3d kUp_W(0, 0, 1);
-
-// a tool frame with z along `z_W` and x as near `x_hint_W` as possible, turned by `roll` about z
-Eigen::Isometry3d tool_frame(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_W,
-                             const Eigen::Vector3d& x_hint_W, double roll) {
-  const Eigen::Vector3d z = z_W.normalized();
-  Eigen::Vector3d x = (x_hint_W - x_hint_W.dot(z) * z).normalized();
-  Eigen::Vector3d y = z.cross(x);
-  const Eigen::Vector3d xr = std::cos(roll) * x + std::sin(roll) * y;
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear().col(0) = xr;
-  X.linear().col(1) = z.cross(xr);
-  X.linear().col(2) = z;
-  X.translation() = p_W;
-  return X;
-}
-
-Eigen::Isometry3d translated(Eigen::Isometry3d X, const Eigen::Vector3d& d_W) {
-  X.translation() += d_W;
-  return X;
-}
-
-// the angle between two tool orientations
-double pose_turn(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
-}
-
-ArmId other(ArmId a) { return a == ArmId::kPusher ? ArmId::kStacker : ArmId::kPusher; }
 
 }  // namespace
 
@@ -95,7 +63,7 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
       pusher_spheres_(pusher_spheres),
       stacker_spheres_(stacker_spheres),
       def_(def),
-      seed_(seed) {
+      planner_(world, pusher_spheres, stacker_spheres, def, seed) {
   result_.block = block;
   result_.start_time = world.time();
   const auto from = rules.slot_of(block);
@@ -133,7 +101,7 @@ ArmActivity Turn::activity(ArmId arm) const {
     a.phase = "settling";
   } else if ((arm == ArmId::kPusher) == pusher_phase && phase_ != Phase::kDone && phase_ != Phase::kIdle) {
     a.phase = to_string(phase_);
-  } else if (motion_[arm_index(arm)].active) {
+  } else if (planner_.motion(arm).active) {
     a.phase = "moving";
   }
   a.force = tool_force(arm);
@@ -142,27 +110,7 @@ ArmActivity Turn::activity(ArmId arm) const {
 
 double Turn::tool_force(ArmId arm) const { return world_.tool_force(arm).norm(); }
 
-void Turn::start_motion(ArmId arm, planners::Trajectory trajectory) {
-  Motion& m = motion_[arm_index(arm)];
-  m.trajectory = std::move(trajectory);
-  m.t0 = world_.time();
-  m.active = true;
-}
-
-bool Turn::motion_done(ArmId arm) const {
-  const Motion& m = motion_[arm_index(arm)];
-  return !m.active || world_.time() - m.t0 >= m.trajectory.duration() + kMotionSettle;
-}
-
-void Turn::before_step() {
-  // every active motion feeds its arm's servo for the coming step
-  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
-    Motion& m = motion_[arm_index(arm)];
-    if (!m.active) continue;
-    const planners::TrajectorySample s = m.trajectory.sample(world_.time() + world_.dt() - m.t0);
-    world_.command_arm(arm, s.q, s.qd);
-  }
-}
+void Turn::before_step() { planner_.before_step(); }
 
 void Turn::fail(const std::string& failure, const std::string& reason) {
   result_.failure = failure;
@@ -180,158 +128,28 @@ void Turn::finish(Outcome outcome, const std::string& reason) {
     else rules_.place(result_.block, result_.from);
   }
   if (world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
-  // the arms hold where they are
-  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
-    motion_[arm_index(arm)].active = false;
-    const JointState js = world_.joint_state(arm);
-    world_.command_arm(arm, js.q_ref, JointVector::Zero());
-  }
+  planner_.hold_all();  // the arms hold where they are
   phase_ = Phase::kDone;
 }
 
-Turn::LineChecker::LineChecker(const World& world, ArmId arm, const planners::ArmSpheres& other_spheres,
-                               const std::set<uint32_t>& skip, const std::vector<Capsule>& attached)
-    : spheres(planners::build_arm_spheres(world.model(), world.scene().arms[arm_index(arm)].tool, attached)),
-      scene(obstacle_boxes(world.scene(), world.snapshot(), skip),
-            {other_arm_obstacle(world, other(arm), other_spheres)}),
-      checker(spheres, world.base_pose(arm), scene, 0.5 * kLineMargin),
-      motion(checker, kLineMargin) {}
-
-planners::ObstacleArm Turn::other_arm_obstacle(const World& world, ArmId arm,
-                                               const planners::ArmSpheres& spheres) {
-  planners::ObstacleArm o;
-  o.spheres = &spheres;
-  o.X_WB = world.base_pose(arm);
-  o.q = world.joint_state(arm).q;
-  o.name = to_string(arm);
-  return o;
-}
-
-planners::PlanRequest Turn::free_move_request(ArmId arm, const std::vector<Capsule>& attached,
-                                              const std::set<uint32_t>& skip) const {
-  planners::PlanRequest req;
-  req.arm.model = &world_.model();
-  req.arm.X_WB = world_.base_pose(arm);
-  req.arm.tool = world_.scene().arms[arm_index(arm)].tool;
-  req.arm.attached = attached;
-  const JointVector q0 = world_.joint_state(arm).q;
-  req.start.assign(q0.data(), q0.data() + kNumJoints);
-  req.obstacles = obstacle_boxes(world_.scene(), world_.snapshot(), skip);
-  req.other_arms.push_back(other_arm_obstacle(world_, other(arm), spheres_of(other(arm))));
-  req.options.max_iterations = def_.plan_iterations;
-  req.options.timing.velocity_scale = def_.velocity_scale;
-  req.options.timing.acceleration_scale = def_.acceleration_scale;
-  return req;
-}
-
-const planners::ArmSpheres& Turn::spheres_of(ArmId arm) const {
-  return arm == ArmId::kPusher ? pusher_spheres_ : stacker_spheres_;
-}
-
-bool Turn::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT,
-                          const std::vector<Eigen::Vector3d>& follow_up, const std::set<uint32_t>& skip) const {
-  const ArmModel& model = world_.model();
-  const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
-  const LineChecker lc(world_, arm, spheres_of(other(arm)), skip, {});
-  for (const Eigen::Vector3d& d : follow_up) {
-    X_WT.translation() += d;
-    const planners::CartesianResult r =
-        planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc.checker, &lc.motion);
-    if (!r.ok()) return false;
-    q = r.path.back();
-  }
-  return true;
-}
-
-std::vector<Eigen::Isometry3d> Turn::rolled(const Eigen::Isometry3d& X_WT, int rolls) {
-  std::vector<Eigen::Isometry3d> out;
-  for (int k = 0; k < rolls; ++k) {
-    Eigen::Isometry3d goal = X_WT;
-    goal.linear() = X_WT.linear() *
-                    Eigen::AngleAxisd(2.0 * std::numbers::pi * k / rolls, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    out.push_back(goal);
-  }
-  return out;
+bool Turn::check(const std::optional<SkillError>& error) {
+  if (error) fail(error->code, error->message);
+  return !error;
 }
 
 bool Turn::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
                      const std::vector<Eigen::Vector3d>& follow_up, const std::vector<Capsule>& attached,
                      const std::set<uint32_t>& skip) {
-  // the lines that follow touch the block in play on purpose
-  const std::set<uint32_t> line_skip = {result_.block};
-  const ArmModel& model = world_.model();
-  planners::PlanRequest req = free_move_request(arm, attached, skip);
-  const JointVector q0 = world_.joint_state(arm).q;
-
-  const AnalyticIk ik(model);
-  const Eigen::Isometry3d X_FT = model.tool(req.arm.tool).X_FT;
-  std::string last_message = "no IK solution reaches it";
-  std::string code = "no_ik";
-  for (const Eigen::Isometry3d& goal : goals) {
-    AnalyticIkResult sols = ik.solve(req.arm.X_WB.inverse() * goal, X_FT);
-    if (sols.status != IkStatus::kOk) continue;
-    for (IkSolution& s : sols.solutions) s.q = unwrap_near(model, s.q, q0);
-    std::stable_sort(sols.solutions.begin(), sols.solutions.end(), [&](const IkSolution& a, const IkSolution& b) {
-      return (a.q - q0).squaredNorm() < (b.q - q0).squaredNorm();
-    });
-    for (const IkSolution& s : sols.solutions) {
-      if (s.singular) continue;
-      if (!lines_feasible(arm, s.q, goal, follow_up, line_skip)) {
-        code = "no_line";
-        last_message = "no IK solution from which the following straight moves stay clear of singularities";
-        continue;
-      }
-      req.goal = planners::JointGoal{std::vector<double>(s.q.data(), s.q.data() + kNumJoints)};
-      req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
-      const planners::PlanResult r = planners::plan(req);
-      if (r.ok()) {
-        last_goal_ = goal;
-        start_motion(arm, r.trajectory);
-        return true;
-      }
-      if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision) {
-        fail(planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message);
-        return false;
-      }
-      code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
-      last_message = r.message;
-    }
-  }
-  fail(code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message);
-  return false;
+  return check(planner_.plan_free(arm, goals, what, follow_up, attached, skip, {result_.block}, &last_goal_));
 }
 
 bool Turn::plan_home(ArmId arm, const std::vector<Capsule>& attached) {
-  planners::PlanRequest req = free_move_request(arm, attached, {});
-  const JointVector home = world_.scene().arms[arm_index(arm)].q_home;
-  req.goal = planners::JointGoal{std::vector<double>(home.data(), home.data() + kNumJoints)};
-  req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
-  const planners::PlanResult r = planners::plan(req);
-  if (!r.ok()) {
-    fail("no_path", std::string(to_string(arm)) + " cannot return home: " + r.message);
-    return false;
-  }
-  start_motion(arm, r.trajectory);
-  return true;
+  return check(planner_.plan_home(arm, attached));
 }
 
 bool Turn::plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
                      const std::set<uint32_t>& skip, const std::vector<Capsule>& attached) {
-  const ArmModel& model = world_.model();
-  const LineChecker lc(world_, arm, spheres_of(other(arm)), skip, attached);
-  const ToolDef& tool = model.tool(world_.scene().arms[arm_index(arm)].tool);
-  planners::CartesianOptions opt;
-  opt.speed = speed;
-  opt.accel = 4.0 * speed;
-  const planners::CartesianResult r = planners::plan_cartesian(
-      model, world_.base_pose(arm), tool.X_FT, world_.joint_state(arm).q, X_WT, &lc.checker, &lc.motion, opt);
-  if (!r.ok()) {
-    fail(std::string("line_") + planners::to_string(r.status),
-         std::string(to_string(arm)) + " cannot " + what + " in a straight line: " + r.message);
-    return false;
-  }
-  start_motion(arm, r.trajectory);
-  return true;
+  return check(planner_.plan_line(arm, X_WT, speed, what, skip, attached));
 }
 
 double Turn::pull_distance() const {
@@ -410,11 +228,11 @@ void Turn::enter(Phase p) {
       start_stacker_approach();
       if (phase_ == Phase::kDone) break;
       const planners::TimedArm stacker{&stacker_spheres_, world_.base_pose(ArmId::kStacker),
-                                       &motion_[arm_index(ArmId::kStacker)].trajectory, world_.time()};
+                                       &planner_.motion(ArmId::kStacker).trajectory, world_.time()};
       const planners::TimedArm pusher{&pusher_spheres_, world_.base_pose(ArmId::kPusher),
-                                      &motion_[arm_index(ArmId::kPusher)].trajectory, world_.time()};
+                                      &planner_.motion(ArmId::kPusher).trajectory, world_.time()};
       if (planners::first_conflict(stacker, pusher)) {
-        motion_[arm_index(ArmId::kStacker)].active = false;  // wait for the pusher instead
+        planner_.motion(ArmId::kStacker).active = false;  // wait for the pusher instead
       } else {
         stacker_prestarted_ = true;
       }

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "engine/physics/world.h"
+#include "game/skills/skill_planner.h"
 #include "game/tower_rules.h"
 #include "game/turn_def.h"
 #include "planners/arm_checker.h"
@@ -91,72 +92,35 @@ class Turn {
   ArmActivity activity(ArmId arm) const;
 
  private:
-  struct Motion {
-    planners::Trajectory trajectory;
-    double t0 = 0.0;
-    bool active = false;
-  };
-
   void enter(Phase p);
   void fail(const std::string& failure, const std::string& reason);
   void finish(Outcome outcome, const std::string& reason);
-  bool motion_done(ArmId arm) const;
-  void start_motion(ArmId arm, planners::Trajectory trajectory);
+  bool motion_done(ArmId arm) const { return planner_.motion_done(arm); }
 
-  // planning helpers; each returns false after calling fail()
-  // a free move to the first of `goals` that plans (kept in last_goal_).
-  // Every closed-form IK solution of every roll is a candidate goal, nearest
-  // the current configuration first; a candidate must also carry the straight
-  // lines that follow the move (`follow_up`: tool displacements in the world,
-  // in order), so the arm never arrives in a configuration from which the
-  // push, descent or pull would cross a singularity.
+  // the shared planning helpers (game/skills/skill_planner.h); each returns
+  // false after calling fail(). A free move keeps the goal it reached in
+  // last_goal_; its follow-up lines touch the block in play on purpose.
   bool plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
                  const std::vector<Eigen::Vector3d>& follow_up = {},
                  const std::vector<Capsule>& attached = {}, const std::set<uint32_t>& skip = {});
-  // X_WT turned about its own z by `rolls` equally spaced angles
-  static std::vector<Eigen::Isometry3d> rolled(const Eigen::Isometry3d& X_WT, int rolls);
-  bool lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT,
-                      const std::vector<Eigen::Vector3d>& follow_up, const std::set<uint32_t>& skip) const;
   bool plan_home(ArmId arm, const std::vector<Capsule>& attached = {});
-  // a straight tool line, checked against every obstacle but the blocks in
-  // `skip` (the block the tool touches on purpose), with `attached` capsules
   bool plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
                  const std::set<uint32_t>& skip, const std::vector<Capsule>& attached = {});
+  bool check(const std::optional<SkillError>& error);
   double tool_force(ArmId arm) const;
   double pull_distance() const;
   void start_stacker_approach();
-
-  // a collision model for a straight line: this arm (with `attached`), every
-  // block but `skip`, the other arm where it stands
-  struct LineChecker {
-    LineChecker(const World& world, ArmId arm, const planners::ArmSpheres& other_spheres,
-                const std::set<uint32_t>& skip, const std::vector<Capsule>& attached);
-    planners::ArmSpheres spheres;
-    planners::CollisionWorld scene;
-    planners::ArmChecker checker;
-    planners::SphereMotionValidator motion;
-  };
-  const planners::ArmSpheres& spheres_of(ArmId arm) const;
-  // the other arm where it stands, as the planner's obstacle
-  static planners::ObstacleArm other_arm_obstacle(const World& world, ArmId arm,
-                                                  const planners::ArmSpheres& spheres);
-  // a free-move request for `arm` from where it is: obstacles from the live
-  // blocks (but `skip`), the other arm, the turn's budget and timing
-  planners::PlanRequest free_move_request(ArmId arm, const std::vector<Capsule>& attached,
-                                          const std::set<uint32_t>& skip) const;
 
   World& world_;
   TowerRules& rules_;
   const planners::ArmSpheres& pusher_spheres_;
   const planners::ArmSpheres& stacker_spheres_;
   TurnDef def_;
-  uint64_t seed_;
-  int plans_ = 0;  // counts plans so each gets its own seed
+  SkillPlanner planner_;
   Phase phase_ = Phase::kIdle;
   double phase_start_ = 0.0;
   uint64_t steps_ = 0;
   TurnResult result_;
-  Motion motion_[kNumArms];
 
   // the push
   Eigen::Vector3d push_dir_W_ = Eigen::Vector3d::Zero();  // unit, along the block's long axis

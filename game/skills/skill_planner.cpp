@@ -1,0 +1,238 @@
+#include "game/skills/skill_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "game/planning_scene.h"
+#include "planners/cartesian.h"
+#include "robots/ik.h"
+
+namespace jenga::game {
+
+namespace {
+
+constexpr double kMotionSettle = 0.15;  // s after a trajectory's end before the next phase
+// straight lines are checked like free moves, with a finer margin: they pass
+// a few mm from the blocks beside the one in play
+constexpr double kLineMargin = 0.001;
+
+}  // namespace
+
+Eigen::Isometry3d tool_frame(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_W, const Eigen::Vector3d& x_hint_W,
+                             double roll) {
+  const Eigen::Vector3d z = z_W.normalized();
+  Eigen::Vector3d x = (x_hint_W - x_hint_W.dot(z) * z).normalized();
+  Eigen::Vector3d y = z.cross(x);
+  const Eigen::Vector3d xr = std::cos(roll) * x + std::sin(roll) * y;
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear().col(0) = xr;
+  X.linear().col(1) = z.cross(xr);
+  X.linear().col(2) = z;
+  X.translation() = p_W;
+  return X;
+}
+
+Eigen::Isometry3d translated(Eigen::Isometry3d X, const Eigen::Vector3d& d_W) {
+  X.translation() += d_W;
+  return X;
+}
+
+std::vector<Eigen::Isometry3d> rolled(const Eigen::Isometry3d& X_WT, int rolls) {
+  std::vector<Eigen::Isometry3d> out;
+  for (int k = 0; k < rolls; ++k) {
+    Eigen::Isometry3d goal = X_WT;
+    goal.linear() = X_WT.linear() *
+                    Eigen::AngleAxisd(2.0 * std::numbers::pi * k / rolls, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    out.push_back(goal);
+  }
+  return out;
+}
+
+double pose_turn(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+}
+
+ArmId other(ArmId a) { return a == ArmId::kPusher ? ArmId::kStacker : ArmId::kPusher; }
+
+SkillPlanner::SkillPlanner(World& world, const planners::ArmSpheres& pusher_spheres,
+                           const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint64_t seed)
+    : world_(world), pusher_spheres_(pusher_spheres), stacker_spheres_(stacker_spheres), def_(def), seed_(seed) {}
+
+void SkillPlanner::before_step() {
+  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
+    Motion& m = motion_[arm_index(arm)];
+    if (!m.active) continue;
+    const planners::TrajectorySample s = m.trajectory.sample(world_.time() + world_.dt() - m.t0);
+    world_.command_arm(arm, s.q, s.qd);
+  }
+}
+
+void SkillPlanner::start_motion(ArmId arm, planners::Trajectory trajectory) {
+  Motion& m = motion_[arm_index(arm)];
+  m.trajectory = std::move(trajectory);
+  m.t0 = world_.time();
+  m.active = true;
+}
+
+bool SkillPlanner::motion_done(ArmId arm) const {
+  const Motion& m = motion_[arm_index(arm)];
+  return !m.active || world_.time() - m.t0 >= m.trajectory.duration() + kMotionSettle;
+}
+
+void SkillPlanner::hold_all() {
+  for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
+    motion_[arm_index(arm)].active = false;
+    const JointState js = world_.joint_state(arm);
+    world_.command_arm(arm, js.q_ref, JointVector::Zero());
+  }
+}
+
+const planners::ArmSpheres& SkillPlanner::spheres_of(ArmId arm) const {
+  return arm == ArmId::kPusher ? pusher_spheres_ : stacker_spheres_;
+}
+
+std::vector<planners::ObstacleBox> SkillPlanner::obstacles(const std::set<uint32_t>& skip) const {
+  WorldSnapshot snap;
+  if (block_view_) snap.blocks = *block_view_;
+  else snap.blocks = world_.blocks();
+  return obstacle_boxes(world_.scene(), snap, skip);
+}
+
+planners::ObstacleArm SkillPlanner::other_arm_obstacle(ArmId arm) const {
+  planners::ObstacleArm o;
+  o.spheres = &spheres_of(arm);
+  o.X_WB = world_.base_pose(arm);
+  o.q = world_.joint_state(arm).q;
+  o.name = to_string(arm);
+  return o;
+}
+
+SkillPlanner::LineChecker::LineChecker(const SkillPlanner& p, ArmId arm, const std::set<uint32_t>& skip,
+                                       const std::vector<Capsule>& attached)
+    : spheres(planners::build_arm_spheres(p.world_.model(), p.world_.scene().arms[arm_index(arm)].tool, attached)),
+      scene(p.obstacles(skip), {p.other_arm_obstacle(other(arm))}),
+      checker(spheres, p.world_.base_pose(arm), scene, 0.5 * kLineMargin),
+      motion(checker, kLineMargin) {}
+
+planners::PlanRequest SkillPlanner::free_move_request(ArmId arm, const std::vector<Capsule>& attached,
+                                                      const std::set<uint32_t>& skip) const {
+  planners::PlanRequest req;
+  req.arm.model = &world_.model();
+  req.arm.X_WB = world_.base_pose(arm);
+  req.arm.tool = world_.scene().arms[arm_index(arm)].tool;
+  req.arm.attached = attached;
+  const JointVector q0 = world_.joint_state(arm).q;
+  req.start.assign(q0.data(), q0.data() + kNumJoints);
+  req.obstacles = obstacles(skip);
+  req.other_arms.push_back(other_arm_obstacle(other(arm)));
+  req.options.max_iterations = def_.plan_iterations;
+  req.options.timing.velocity_scale = def_.velocity_scale;
+  req.options.timing.acceleration_scale = def_.acceleration_scale;
+  return req;
+}
+
+bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT,
+                                  const std::vector<Eigen::Vector3d>& follow_up,
+                                  const std::set<uint32_t>& skip) const {
+  const ArmModel& model = world_.model();
+  const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
+  const LineChecker lc(*this, arm, skip, {});
+  for (const Eigen::Vector3d& d : follow_up) {
+    X_WT.translation() += d;
+    const planners::CartesianResult r =
+        planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc.checker, &lc.motion);
+    if (!r.ok()) return false;
+    q = r.path.back();
+  }
+  return true;
+}
+
+std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals,
+                                                  const std::string& what,
+                                                  const std::vector<Eigen::Vector3d>& follow_up,
+                                                  const std::vector<Capsule>& attached,
+                                                  const std::set<uint32_t>& skip,
+                                                  const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached) {
+  const ArmModel& model = world_.model();
+  planners::PlanRequest req = free_move_request(arm, attached, skip);
+  const JointVector q0 = world_.joint_state(arm).q;
+
+  const AnalyticIk ik(model);
+  const Eigen::Isometry3d X_FT = model.tool(req.arm.tool).X_FT;
+  std::string last_message = "no IK solution reaches it";
+  std::string code = "no_ik";
+  for (const Eigen::Isometry3d& goal : goals) {
+    AnalyticIkResult sols = ik.solve(req.arm.X_WB.inverse() * goal, X_FT);
+    if (sols.status != IkStatus::kOk) continue;
+    for (IkSolution& s : sols.solutions) s.q = unwrap_near(model, s.q, q0);
+    std::stable_sort(sols.solutions.begin(), sols.solutions.end(), [&](const IkSolution& a, const IkSolution& b) {
+      return (a.q - q0).squaredNorm() < (b.q - q0).squaredNorm();
+    });
+    for (const IkSolution& s : sols.solutions) {
+      if (s.singular) continue;
+      if (!lines_feasible(arm, s.q, goal, follow_up, line_skip)) {
+        code = "no_line";
+        last_message = "no IK solution from which the following straight moves stay clear of singularities";
+        continue;
+      }
+      req.goal = planners::JointGoal{std::vector<double>(s.q.data(), s.q.data() + kNumJoints)};
+      req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
+      const planners::PlanResult r = planners::plan(req);
+      if (r.ok()) {
+        if (reached) *reached = goal;
+        start_motion(arm, r.trajectory);
+        return std::nullopt;
+      }
+      if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision)
+        return SkillError{planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message};
+      code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
+      last_message = r.message;
+    }
+  }
+  return SkillError{code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message};
+}
+
+bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
+                             const std::set<uint32_t>& line_skip) const {
+  const ArmModel& model = world_.model();
+  const AnalyticIk ik(model);
+  const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
+  const AnalyticIkResult sols = ik.solve(world_.base_pose(arm).inverse() * goal, X_FT);
+  if (sols.status != IkStatus::kOk) return false;
+  const JointVector q0 = world_.joint_state(arm).q;
+  for (const IkSolution& s : sols.solutions)
+    if (!s.singular && lines_feasible(arm, unwrap_near(model, s.q, q0), goal, follow_up, line_skip)) return true;
+  return false;
+}
+
+std::optional<SkillError> SkillPlanner::plan_home(ArmId arm, const std::vector<Capsule>& attached) {
+  planners::PlanRequest req = free_move_request(arm, attached, {});
+  const JointVector home = world_.scene().arms[arm_index(arm)].q_home;
+  req.goal = planners::JointGoal{std::vector<double>(home.data(), home.data() + kNumJoints)};
+  req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
+  const planners::PlanResult r = planners::plan(req);
+  if (!r.ok()) return SkillError{"no_path", std::string(to_string(arm)) + " cannot return home: " + r.message};
+  start_motion(arm, r.trajectory);
+  return std::nullopt;
+}
+
+std::optional<SkillError> SkillPlanner::plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed,
+                                                  const std::string& what, const std::set<uint32_t>& skip,
+                                                  const std::vector<Capsule>& attached) {
+  const ArmModel& model = world_.model();
+  const LineChecker lc(*this, arm, skip, attached);
+  const ToolDef& tool = model.tool(world_.scene().arms[arm_index(arm)].tool);
+  planners::CartesianOptions opt;
+  opt.speed = speed;
+  opt.accel = 4.0 * speed;
+  const planners::CartesianResult r = planners::plan_cartesian(
+      model, world_.base_pose(arm), tool.X_FT, world_.joint_state(arm).q, X_WT, &lc.checker, &lc.motion, opt);
+  if (!r.ok())
+    return SkillError{std::string("line_") + planners::to_string(r.status),
+                      std::string(to_string(arm)) + " cannot " + what + " in a straight line: " + r.message};
+  start_motion(arm, r.trajectory);
+  return std::nullopt;
+}
+
+}  // namespace jenga::game

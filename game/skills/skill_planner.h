@@ -1,0 +1,118 @@
+// What every skill of the arms shares (the push, the pick and place of a
+// turn, and the build's pick from the table): free moves planned with the
+// closed-form IK and RRT-Connect, straight tool lines, the way home, and the
+// trajectories that feed the joint servos step by step. Planning is
+// deterministic: every plan draws its seed from the skill's seed and a plan
+// counter, and budgets count iterations.
+#pragma once
+
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "engine/physics/world.h"
+#include "game/turn_def.h"
+#include "planners/arm_checker.h"
+#include "planners/arm_spheres.h"
+#include "planners/motion_validator.h"
+#include "planners/planner.h"
+#include "planners/trajectory.h"
+
+namespace jenga::game {
+
+// why a plan failed: a machine-readable code ("no_ik", "no_path", ...) and words
+struct SkillError {
+  std::string code;
+  std::string message;
+};
+
+// a tool frame with z along `z_W` and x as near `x_hint_W` as possible, turned by `roll` about z
+Eigen::Isometry3d tool_frame(const Eigen::Vector3d& p_W, const Eigen::Vector3d& z_W, const Eigen::Vector3d& x_hint_W,
+                             double roll);
+Eigen::Isometry3d translated(Eigen::Isometry3d X, const Eigen::Vector3d& d_W);
+// X_WT turned about its own z by `rolls` equally spaced angles
+std::vector<Eigen::Isometry3d> rolled(const Eigen::Isometry3d& X_WT, int rolls);
+// the angle between two tool orientations
+double pose_turn(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
+ArmId other(ArmId a);
+
+class SkillPlanner {
+ public:
+  struct Motion {
+    planners::Trajectory trajectory;
+    double t0 = 0.0;
+    bool active = false;
+  };
+
+  SkillPlanner(World& world, const planners::ArmSpheres& pusher_spheres, const planners::ArmSpheres& stacker_spheres,
+               const TurnDef& def, uint64_t seed);
+
+  // feeds every active motion to its arm's servo for the coming step
+  void before_step();
+  void start_motion(ArmId arm, planners::Trajectory trajectory);
+  // the motion has ended (and the arm had kMotionSettle to come to rest)
+  bool motion_done(ArmId arm) const;
+  Motion& motion(ArmId arm) { return motion_[arm_index(arm)]; }
+  const Motion& motion(ArmId arm) const { return motion_[arm_index(arm)]; }
+  // every motion stops; the arms hold their last reference
+  void hold_all();
+
+  // the blocks the planner sees as obstacles: by default where physics has
+  // them; a skill that must not use ground truth gives its own view
+  // (e.g. blocks found by the camera)
+  void set_block_view(std::optional<std::vector<BlockState>> view) { block_view_ = std::move(view); }
+
+  // a free move to the first of `goals` that plans (returned in *reached).
+  // Every closed-form IK solution of every goal is a candidate, nearest the
+  // current configuration first; a candidate must also carry the straight
+  // lines that follow the move (`follow_up`: tool displacements in the world,
+  // in order, checked against every block but `line_skip`), so the arm never
+  // arrives in a configuration from which the next lines would cross a
+  // singularity.
+  std::optional<SkillError> plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
+                                      const std::vector<Eigen::Vector3d>& follow_up,
+                                      const std::vector<Capsule>& attached, const std::set<uint32_t>& skip,
+                                      const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached = nullptr);
+  // does `goal` have a non-singular IK solution from which the `follow_up`
+  // lines are feasible? (no free move is planned)
+  bool reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
+                 const std::set<uint32_t>& line_skip) const;
+  std::optional<SkillError> plan_home(ArmId arm, const std::vector<Capsule>& attached = {});
+  // a straight tool line, checked against every obstacle but the blocks in
+  // `skip` (the block the tool touches on purpose), with `attached` capsules
+  std::optional<SkillError> plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
+                                      const std::set<uint32_t>& skip, const std::vector<Capsule>& attached = {});
+
+  const planners::ArmSpheres& spheres_of(ArmId arm) const;
+  World& world() { return world_; }
+
+ private:
+  // a collision model for a straight line: this arm (with `attached`), every
+  // block but `skip`, the other arm where it stands
+  struct LineChecker {
+    LineChecker(const SkillPlanner& p, ArmId arm, const std::set<uint32_t>& skip,
+                const std::vector<Capsule>& attached);
+    planners::ArmSpheres spheres;
+    planners::CollisionWorld scene;
+    planners::ArmChecker checker;
+    planners::SphereMotionValidator motion;
+  };
+  bool lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT, const std::vector<Eigen::Vector3d>& follow_up,
+                      const std::set<uint32_t>& skip) const;
+  std::vector<planners::ObstacleBox> obstacles(const std::set<uint32_t>& skip) const;
+  planners::ObstacleArm other_arm_obstacle(ArmId arm) const;
+  planners::PlanRequest free_move_request(ArmId arm, const std::vector<Capsule>& attached,
+                                          const std::set<uint32_t>& skip) const;
+
+  World& world_;
+  const planners::ArmSpheres& pusher_spheres_;
+  const planners::ArmSpheres& stacker_spheres_;
+  TurnDef def_;
+  uint64_t seed_;
+  int plans_ = 0;  // counts plans so each gets its own seed
+  Motion motion_[kNumArms];
+  std::optional<std::vector<BlockState>> block_view_;
+};
+
+}  // namespace jenga::game

@@ -1,0 +1,97 @@
+#include "game/skills/build.h"
+
+#include <gtest/gtest.h>
+
+#include "engine/vision/scatter.h"
+#include "game/game.h"
+#include "robots/model_io.h"
+
+namespace jenga::game {
+namespace {
+
+// a build of 24 blocks takes about 9 s simulated a block; one still running
+// after this is stuck
+constexpr double kBuildLimit = 400.0;  // s
+// a built block rests within this of its slot's nominal centre: the camera
+// finds a block within about 1 mm and 1 degree, and the cup lets go 2 mm
+// above the slot
+constexpr double kBuiltTol = 0.004;  // m
+
+GameOptions build_options(uint64_t seed) {
+  GameOptions o;
+  o.mode = Mode::kBuild;
+  o.seed = seed;
+  o.build.blocks = 24;
+  return o;
+}
+
+void run_build(Game& g) {
+  const auto limit = static_cast<uint64_t>(kBuildLimit / g.world().dt());
+  for (uint64_t i = 0; i < limit && g.building(); ++i) g.step();
+}
+
+TEST(Build, ModeNameRoundTrips) {
+  ASSERT_TRUE(mode_from_string("build").has_value());
+  EXPECT_EQ(*mode_from_string("build"), Mode::kBuild);
+  EXPECT_STREQ(to_string(Mode::kBuild), "build");
+}
+
+TEST(Build, ScatterIsSeededInsideTheRegionsAndOnTheTable) {
+  const SceneDef scene = default_scene_def();
+  const auto a = build_scatter(scene, scene.tower, 24, 5);
+  const auto b = build_scatter(scene, scene.tower, 24, 5);
+  const auto c = build_scatter(scene, scene.tower, 24, 6);
+  ASSERT_EQ(a.size(), 24u);
+  EXPECT_TRUE(a[7].X_WB.isApprox(b[7].X_WB, 0.0));
+  EXPECT_FALSE(a[7].X_WB.isApprox(c[7].X_WB, 1e-6));
+  for (const BlockPose& p : a) {
+    EXPECT_EQ(p.level, -1);
+    EXPECT_NEAR(p.X_WB.translation().z(), scene.table_top_z + 0.5 * p.size.z(), 1e-12);
+    bool inside = false;
+    for (const auto& r : build_scatter_regions()) inside = inside || r.contains(p.X_WB.translation().head<2>());
+    EXPECT_TRUE(inside) << p.X_WB.translation().transpose();
+    // clear of the tower site
+    EXPECT_GT((p.X_WB.translation().head<2>() - scene.pedestal_center).norm(), BuildDef{}.tower_zone);
+  }
+  EXPECT_THROW(build_scatter(scene, scene.tower, 25, 1), std::invalid_argument);
+}
+
+TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
+  Game g(default_arm_model(), default_scene_def(), build_options(4));
+  ASSERT_TRUE(g.building());
+  EXPECT_EQ(g.world().num_blocks(), 24u);
+  EXPECT_EQ(g.rules().block_count(), 0);
+  // the camera saw every block at its first look (from pixels)
+  ASSERT_TRUE(g.build_progress().has_value());
+  EXPECT_EQ(g.build_progress()->detected, 24);
+  const auto busy = g.select(0);
+  ASSERT_TRUE(busy.has_value());
+  EXPECT_EQ(busy->code, "busy");
+  EXPECT_EQ(g.state_json()["build"]["total"], 24);
+
+  run_build(g);
+  ASSERT_FALSE(g.building()) << "the build did not finish";
+  const BuildProgress p = *g.build_progress();
+  ASSERT_TRUE(p.ok) << p.failure << ": " << p.reason;
+  EXPECT_EQ(p.placed, 24);
+  EXPECT_EQ(p.block_seconds.size(), 24u);
+  // the rules now stand on the tower as built
+  EXPECT_EQ(g.rules().block_count(), 24);
+  EXPECT_EQ(g.rules().top_level(), 7);
+  EXPECT_EQ(g.rules().highest_complete_level(), 7);
+  for (uint32_t id = 0; id < 24; ++id) {
+    const auto place = g.rules().slot_of(id);
+    ASSERT_TRUE(place.has_value()) << "block " << id;
+    const Eigen::Vector3d at = g.world().block(BlockId{id}).X_WB.translation();
+    EXPECT_LT((at - g.rules().slot_pose(*place).translation()).norm(), kBuiltTol) << "block " << id;
+  }
+  std::map<uint32_t, Eigen::Isometry3d> poses;
+  for (const BlockState& b : g.world().blocks()) poses[b.id.index] = b.X_WB;
+  EXPECT_FALSE(g.rules().check_fall(poses).fallen);
+  EXPECT_TRUE(g.state_json()["build"]["ok"].get<bool>());
+  // and a block below the top may now be played
+  EXPECT_FALSE(g.rules().legal_blocks().empty());
+}
+
+}  // namespace
+}  // namespace jenga::game
