@@ -149,6 +149,10 @@ TEST_F(LabTest, JogValidatesItsInputNamingTheField) {
   r = client().Post("/api/lab/jog", R"({"arm":"pusher","joints":[1e308,0,0,0,0,0]})",
                     "application/json");
   EXPECT_EQ(code_of(r), "out_of_limits");
+  // a number JSON allows but a double cannot hold
+  r = client().Post("/api/lab/jog", R"({"arm":"pusher","joints":[1e999,0,0,0,0,0]})",
+                    "application/json");
+  EXPECT_EQ(r->status, 400) << r->body;
   r = post("/api/lab/jog", {{"arm", "pusher"}, {"joint", 7}, {"value", 0.1}});
   EXPECT_EQ(code_of(r), "out_of_range");
   r = post("/api/lab/jog", {{"arm", "pusher"}, {"joint", 2}, {"value", 100.0}});
