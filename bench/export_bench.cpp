@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
       }
     });
   });
-  std::printf("%-46s %8.1f ms a frame\n\n", "  render share",
+  std::printf("%-46s %8.1f ms a frame\n\n", "  replay + render, per frame",
               1e3 * render.wall / static_cast<double>(n));
 
   // 3. encode only, the same frames cycled to the same count

@@ -18,7 +18,9 @@ async function api(method, path, body) {
 }
 
 function el(tag, props = {}, children = []) {
-  const e = Object.assign(document.createElement(tag), props);
+  const { dataset, ...rest } = props;
+  const e = Object.assign(document.createElement(tag), rest);
+  Object.assign(e.dataset, dataset || {});  // dataset itself is read-only
   for (const c of children) e.append(c);
   return e;
 }
@@ -55,6 +57,7 @@ async function follow(job, slot) {
   const gauge = el('div', { className: 'gauge', title: 'export progress' }, [bar]);
   const words = el('span', { className: 'muted small export-words', textContent: 'queued' });
   slot.replaceChildren(gauge, words);
+  slot.scrollIntoView({ block: 'nearest' });
   for (;;) {
     let s;
     try {
@@ -72,6 +75,7 @@ async function follow(job, slot) {
         textContent: `Download video (${kb(s.bytes)})`,
       });
       slot.replaceChildren(link);
+      slot.scrollIntoView({ block: 'nearest' });
       return;
     }
     if (s.state === 'failed' || s.state === 'cancelled') {
@@ -132,8 +136,9 @@ function install() {
   const { card, list } = buildCard();
   panel.append(card);
   const style = el('style', {
-    textContent: `.sessions { list-style: none; margin: 6px 0; padding: 0; max-height: 220px; overflow-y: auto; }
+    textContent: `.sessions { list-style: none; margin: 6px 0; padding: 0; max-height: 320px; overflow-y: auto; }
 .session { padding: 6px 0; border-top: 1px solid var(--line); }
+.session .row .small { white-space: nowrap; }
 .session-name { overflow: hidden; text-overflow: ellipsis; white-space: nowrap; font-size: 12px; }
 .export-button { width: 100%; margin-top: 4px; }
 .export-bar { height: 100%; width: 0; background: var(--accent); transition: width 0.3s; }

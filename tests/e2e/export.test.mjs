@@ -1,0 +1,75 @@
+// End to end (issue 8): the Sessions card's "Export video" in headless
+// Chromium runs an export job on the real server and offers an MP4 that
+// downloads from the link the page shows.
+//   node --test tests/e2e/export.test.mjs   (JENGA_BIN=path/to/jenga)
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { spawn, execFileSync } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { chromium } from 'playwright-core';
+
+const BIN = process.env.JENGA_BIN || 'build/jenga';
+const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+// the export of a ~4 s session at 640x360 (a liveness bound, not a target)
+const EXPORT_TIMEOUT_MS = 180000;
+
+let server, base, browser, sessions;
+
+before(async () => {
+  sessions = mkdtempSync(join(tmpdir(), 'jenga-e2e-export-'));
+  // a finished session to export: one turn (block 28 is tight: ~4 s)
+  execFileSync(BIN, ['play', '--levels', '18', '--seed', '1', '--blocks', '28', '--turns', '1',
+    '--record', join(sessions, 'recorded.jsonl')], { stdio: 'ignore' });
+  server = spawn(BIN, ['serve', '--port', '0', '--levels', '8', '--seed', '3', '--sessions', sessions],
+    { stdio: ['ignore', 'pipe', 'inherit'] });
+  base = await new Promise((resolve, reject) => {
+    let out = '';
+    server.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/serving on (http:\/\/[0-9.]+:\d+)/);
+      if (m) resolve(m[1]);
+    });
+    server.on('exit', (code) => reject(new Error(`jenga serve exited with ${code}`)));
+  });
+  browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS });
+});
+
+after(async () => {
+  await browser?.close();
+  server?.kill('SIGTERM');
+  rmSync(sessions, { recursive: true, force: true });
+});
+
+test('Export video on a recorded session shows progress and offers the MP4', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 900 } });
+  await page.goto(base + '/');
+  const item = page.locator('#sessions li.session[data-id="recorded.jsonl"]');
+  await item.waitFor({ timeout: 20000 });
+  // the live game's own recording cannot be exported yet
+  const live = (await (await fetch(base + '/api/state')).json()).session;
+  assert.equal(await page.locator(`#sessions li.session[data-id="${live}"] button.export-button`).isDisabled(), true);
+
+  await page.selectOption('#export-size', '640x360');
+  await item.locator('button.export-button').click();
+  await item.locator('.gauge, a.export-download').first().waitFor({ timeout: 20000 });
+  const link = item.locator('a.export-download');
+  await link.waitFor({ timeout: EXPORT_TIMEOUT_MS });
+  const href = await link.getAttribute('href');
+  assert.match(href, /^\/api\/exports\/[^/]+\/file$/);
+
+  const res = await fetch(base + href);
+  assert.equal(res.status, 200);
+  assert.equal(res.headers.get('content-type'), 'video/mp4');
+  const bytes = new Uint8Array(await res.arrayBuffer());
+  assert.ok(bytes.length > 1000, `only ${bytes.length} bytes`);
+  assert.equal(new TextDecoder().decode(bytes.slice(4, 8)), 'ftyp', 'not an MP4');
+  // the job says what the page showed
+  const job = await (await fetch(base + href.replace(/\/file$/, ''))).json();
+  assert.equal(job.state, 'done');
+  assert.equal(job.width, 640);
+  assert.equal(job.bytes, bytes.length);
+  await page.close();
+});
