@@ -117,6 +117,11 @@ test('clicking a legal block plays a turn: phases go by, the score changes', asy
   const entry = await page.locator('#log li').first().textContent();
   assert.match(entry, /Block 10 .*standing/, entry);
   await page.waitForFunction(() => document.getElementById('score').textContent.trim() === '1', null, { timeout: 5000 });
+  // a reload draws the same turn log (from the state's history)
+  await page.reload();
+  await page.waitForFunction(() => document.querySelectorAll('#log li').length > 0, null, { timeout: 10000 });
+  const again = await page.locator('#log li').first().textContent();
+  assert.match(again, /Block 10 .*standing/, again);
   const shot = await page.screenshot({ path: join(sessions, 'after-turn.png') });
   assert.ok(shot.length > 10000);
   await page.close();
