@@ -63,6 +63,7 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     so.host = a->host;
     so.port = a->port;
     so.ui_dir = a->ui;
+    so.jenga_executable = web::self_executable();  // export jobs run `jenga export` in a child
     web::Server server(*runtime, so);
     if (server.bind() < 0) {
       std::cerr << "jenga serve: cannot listen on " << a->host << ":" << a->port << " (in use?)\n";

@@ -65,13 +65,13 @@ nlohmann::json to_json(const JobStatus& s) {
   return j;
 }
 
-namespace {
-
 std::string self_executable() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
   return ec ? std::string() : p.string();
 }
+
+namespace {
 
 std::string number(double v) {
   char buf[40];
@@ -87,7 +87,6 @@ std::string stem(const std::string& id) {
 }  // namespace
 
 ExportJobs::ExportJobs(const ExportJobsOptions& options) : options_(options) {
-  if (options_.executable.empty()) options_.executable = self_executable();
   worker_ = std::thread([this] { run(); });
 }
 
@@ -119,6 +118,9 @@ void ExportJobs::shutdown() {
 std::variant<std::string, JobRefusal> ExportJobs::submit(const std::string& session_id,
                                                          const ExportRequest& request,
                                                          const std::string& live_session) {
+  if (options_.executable.empty())
+    return JobRefusal{503, "exports_unavailable",
+                      "this server runs no export jobs (no jenga executable)"};
   const auto path = session_path(options_.sessions_dir, session_id);
   if (!path) return JobRefusal{404, "unknown_session", "no session '" + session_id + "'"};
   if (!live_session.empty() && session_id == live_session)

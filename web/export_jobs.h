@@ -33,12 +33,17 @@
 
 namespace jenga::web {
 
+// this process's executable (/proc/self/exe), for `jenga serve`
+std::string self_executable();
+
 struct ExportJobsOptions {
   std::string sessions_dir = "sessions";
-  std::string executable;  // the jenga binary; empty: this process's own (/proc/self/exe)
-  int max_pending = 4;     // queued or running jobs at most; more are refused
-  int max_kept = 64;       // finished jobs remembered for status and download
-  int nice = 10;           // the child's CPU priority below the server's
+  // the jenga binary that runs `jenga export`; empty: exports are refused
+  // (503), so a test binary embedding a Server never spawns itself
+  std::string executable;
+  int max_pending = 4;  // queued or running jobs at most; more are refused
+  int max_kept = 64;    // finished jobs remembered for status and download
+  int nice = 10;        // the child's CPU priority below the server's
 };
 
 // what a client asks for (POST /api/sessions/{id}/export)

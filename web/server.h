@@ -32,7 +32,7 @@ struct ServerOptions {
   int rest_threads = 8;            // workers beyond the streams, for REST
   size_t max_payload = 64 * 1024;  // bytes of a request body
   int listen_backlog = 128;        // pending connections the kernel queues (httplib's is 5)
-  std::string jenga_executable;    // runs the export jobs; empty: this process's own
+  std::string jenga_executable;    // runs the export jobs (jenga serve: itself); empty: exports answer 503
 };
 
 class Server {

@@ -140,6 +140,14 @@ TEST_F(ExportJobsTest, AMismatchFailsTheJobWithTheReplaysWordsAndNoFile) {
   EXPECT_TRUE(exports_files().empty());
 }
 
+TEST_F(ExportJobsTest, WithoutAnExecutableExportsAreUnavailable) {
+  opts_.executable.clear();
+  ExportJobs jobs(opts_);
+  const auto a = jobs.submit("s.jsonl", small());
+  ASSERT_TRUE(std::holds_alternative<JobRefusal>(a));
+  EXPECT_EQ(std::get<JobRefusal>(a).status, 503);
+}
+
 TEST_F(ExportJobsTest, PendingJobsAreCapped) {
   opts_.max_pending = 1;
   ExportJobs jobs(opts_);
