@@ -264,6 +264,8 @@ SceneDef parse_scene_def(const std::string& text, const std::string& source) {
     const JsonReader r = root.at("suction");
     r.read_positive("hold_force", s.suction.hold_force);
     r.read_positive("engage_distance", s.suction.engage_distance);
+    r.read_non_negative("grip_stiffness", s.suction.grip_stiffness);
+    r.read_non_negative("grip_damping", s.suction.grip_damping);
   }
   return s;
 }

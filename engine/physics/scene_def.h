@@ -90,6 +90,12 @@ struct SuctionDef {
   // m: the tool frame (cup lip) must be this close to a block face; the cup
   // sphere reaches 2.5 mm beyond it, so a cup resting on a face is in range
   double engage_distance = 0.004;
+  // the cup's bellows give: the grip is a spring-damper on the cup-block
+  // pose (a fixed joint made soft through its ERP and CFM), so a block
+  // slid out between loaded levels follows its contacts instead of being
+  // forced along the arm's path and dragging its neighbours. 0 = rigid.
+  double grip_stiffness = 300.0;  // N/m (and N m/rad on the rotation rows): 0.5 mm sag under a block
+  double grip_damping = 3.0;      // N s/m: damping ratio 0.7 with a 16 g block
 };
 
 struct ArmDef {

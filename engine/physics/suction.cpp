@@ -53,6 +53,13 @@ void make_grip(World::Impl& w, Arm& arm, int block) {
   dJointAttach(arm.grip, cup, blk);
   // the fixed joint stores the bodies' relative pose of this moment
   dJointSetFixed(arm.grip);
+  // compliance (SuctionDef): a spring k and damper c through the joint's
+  // ERP = h k / (h k + c) and CFM = 1 / (h k + c) (ODE manual, "How To Use ERP and CFM")
+  const double k = w.scene.suction.grip_stiffness, c = w.scene.suction.grip_damping, h = w.scene.physics.dt;
+  if (k > 0.0) {
+    dJointSetFixedParam(arm.grip, dParamERP, h * k / (h * k + c));
+    dJointSetFixedParam(arm.grip, dParamCFM, 1.0 / (h * k + c));
+  }
   dJointSetFeedback(arm.grip, &arm.grip_fb);
   arm.held = block;
   dBodyEnable(blk);

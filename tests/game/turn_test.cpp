@@ -61,3 +61,39 @@ TEST(Turn, SelectionsAreRefusedWhileBusyOrIllegal) {
 
 }  // namespace
 }  // namespace jenga::game
+
+namespace jenga::game {
+namespace {
+
+// the largest displacement of any block but `played` over one turn on `block`
+double turn_disturbance(const SceneDef& scene, uint32_t block, TurnResult* result) {
+  Game game(default_arm_model(), scene, eight_levels());
+  std::map<uint32_t, Eigen::Vector3d> before;
+  for (const BlockState& b : game.world().blocks()) before[b.id.index] = b.X_WB.translation();
+  EXPECT_FALSE(game.select(block).has_value());
+  game.run_turn(static_cast<uint64_t>(kTurnLimit / game.world().dt()));
+  *result = game.history().back();
+  double worst = 0.0;
+  for (const BlockState& b : game.world().blocks())
+    if (b.id.index != block) worst = std::max(worst, (b.X_WB.translation() - before[b.id.index]).norm());
+  return worst;
+}
+
+TEST(Turn, ACompliantGripDisturbsTheNeighboursLessThanARigidOne) {
+  SceneDef rigid = default_scene_def();
+  rigid.suction.grip_stiffness = 0.0;
+  const SceneDef compliant = default_scene_def();
+  ASSERT_GT(compliant.suction.grip_stiffness, 0.0);
+  const uint32_t block = 2 * 3 + 0;  // level 2, an edge block: it carries the load
+  TurnResult r_rigid, r_compliant;
+  const double d_rigid = turn_disturbance(rigid, block, &r_rigid);
+  const double d_compliant = turn_disturbance(compliant, block, &r_compliant);
+  std::cout << "largest neighbour displacement over the turn: rigid grip " << d_rigid * 1000 << " mm ("
+            << to_string(r_rigid.outcome) << "), compliant " << d_compliant * 1000 << " mm ("
+            << to_string(r_compliant.outcome) << ")\n";
+  EXPECT_EQ(r_compliant.outcome, Outcome::kStanding) << r_compliant.reason;
+  EXPECT_LE(d_compliant, d_rigid);
+}
+
+}  // namespace
+}  // namespace jenga::game

@@ -126,6 +126,11 @@ TEST(SceneDef, BadSceneFilesNameTheField) {
   std::string wide = with("");
   wide.replace(wide.find("[0.14, 0.14, 0.06]"), 18, "[2.0, 0.14, 0.06]");
   expect_error_naming([&] { parse_scene_def(wide, "x.json"); }, "pedestal.center");
+  // the grip's compliance: 0 is a rigid grip, a negative spring is refused
+  const SceneDef rigid = parse_scene_def(with(R"(, "suction": {"grip_stiffness": 0, "grip_damping": 0})"), "x.json");
+  EXPECT_EQ(rigid.suction.grip_stiffness, 0.0);
+  expect_error_naming([&] { parse_scene_def(with(R"(, "suction": {"grip_stiffness": -5})"), "x.json"); },
+                      "suction.grip_stiffness");
 }
 
 }  // namespace
