@@ -232,6 +232,7 @@ struct CycleResult {
   long rss_before = 0, rss_after = 0;
   int streams_after = 0;
   int failed = 0;
+  int refused = 0;  // of the failed: answered 503 (too many streams)
 };
 
 // viewers that connect, read their first frame and leave, one after another
@@ -251,6 +252,7 @@ CycleResult cycles(const Args& args, const std::string& sessions) {
   httplib::Client c("127.0.0.1", server.port());
   while (!c.Get("/api/state")) std::this_thread::sleep_for(std::chrono::milliseconds(10));
 
+  int refused = 0;
   auto one_viewer = [&] {
     const int fd = connect_loopback(server.port());
     if (fd < 0) return false;
@@ -267,6 +269,7 @@ CycleResult cycles(const Args& args, const std::string& sessions) {
       got.append(buf, static_cast<size_t>(n));
     }
     ::close(fd);
+    if (got.find(" 503 ") != std::string::npos) ++refused;
     return got.find("image/jpeg") != std::string::npos;
   };
   auto settle = [&] {
@@ -280,10 +283,14 @@ CycleResult cycles(const Args& args, const std::string& sessions) {
   for (int i = 0; i < 10; ++i) out.failed += one_viewer() ? 0 : 1;
   settle();
   std::tie(out.threads_before, out.rss_before) = threads_and_rss();
-  for (int i = 0; i < args.cycles; ++i) out.failed += one_viewer() ? 0 : 1;
-  settle();
+  // one viewer at a time: each connects once the one before is gone
+  for (int i = 0; i < args.cycles; ++i) {
+    out.failed += one_viewer() ? 0 : 1;
+    settle();
+  }
   std::tie(out.threads_after, out.rss_after) = threads_and_rss();
   out.streams_after = server.active_streams();
+  out.refused = refused;
   server.stop();
   listener.join();
   runtime.stop();
@@ -350,10 +357,10 @@ int main(int argc, char** argv) {
   const double min_fps = b.viewer_fps.empty() ? 0 : *std::min_element(b.viewer_fps.begin(), b.viewer_fps.end());
   const double p99 = std::max(percentile(a.latencies_ms, 0.99), percentile(b.latencies_ms, 0.99));
   const CycleResult c = cycles(args, sessions);
-  std::printf("\n%d viewer connect/disconnect cycles (%d failed): threads %d -> %d, RSS %ld -> %ld kB "
-              "(%+ld kB), streams open after: %d\n",
-              args.cycles, c.failed, c.threads_before, c.threads_after, c.rss_before, c.rss_after,
-              c.rss_after - c.rss_before, c.streams_after);
+  std::printf("\n%d viewer connect/disconnect cycles (%d without a frame, %d of them 503): threads %d -> %d, "
+              "RSS %ld -> %ld kB (%+ld kB), streams open after: %d\n",
+              args.cycles, c.failed, c.refused, c.threads_before, c.threads_after, c.rss_before,
+              c.rss_after, c.rss_after - c.rss_before, c.streams_after);
   std::printf("\ntargets: RTF B vs A %+.1f %% (within 5 %%: %s); every viewer >= 25 fps: %s (min %.1f); "
               "REST p99 <= 50 ms: %s (%.2f ms); no thread growth: %s\n",
               100 * rtf_change, std::abs(rtf_change) <= 0.05 ? "yes" : "NO", min_fps >= 25 ? "yes" : "NO",
