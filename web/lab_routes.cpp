@@ -268,13 +268,15 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
         const Eigen::Isometry3d X_FT = model.tool(def.tool).X_FT;
         const Eigen::Isometry3d X_BT = def.X_WB.inverse() * *X_WT;
 
-        const auto t0 = Clock::now();
+        // the time shown is the closed form's own (all solutions, each
+        // verified by FK); the Jacobian SVD per solution for the table comes after
         const AnalyticIk ik(model);
-        AnalyticIkOptions opt;
-        opt.compute_sigma_min = true;
-        AnalyticIkResult sols = ik.solve(X_BT, X_FT, opt);
+        const auto t0 = Clock::now();
+        AnalyticIkResult sols = ik.solve(X_BT, X_FT);
         const double closed_us =
             std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+        for (IkSolution& sol : sols.solutions)
+          sol.sigma_min = min_singular_value(jacobian_space(model, sol.q));
 
         std::mt19937_64 rng(1);
         const auto t1 = Clock::now();
