@@ -103,12 +103,21 @@ Build::Build(World& world, const planners::ArmSpheres& pusher_spheres, const pla
   progress_.total = def.blocks;
   progress_.start_time = world.time();
   block_start_ = world.time();
-  enter(BuildPhase::kDetect);
+  progress_.phase = to_string(phase_);
 }
 
 Build::~Build() = default;
 
-void Build::before_step() { planner_.before_step(); }
+void Build::before_step() {
+  // the first look happens on the stepping thread (the renderer's GL context
+  // belongs to the thread that made it), not where the game was constructed
+  if (!started_) {
+    started_ = true;
+    enter(BuildPhase::kDetect);
+    if (done()) return;
+  }
+  planner_.before_step();
+}
 
 void Build::fail(const std::string& failure, const std::string& reason) {
   progress_.failure = failure;

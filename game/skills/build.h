@@ -135,6 +135,7 @@ class Build {
   Eigen::Isometry3d last_goal_ = Eigen::Isometry3d::Identity();
   LevelSlot target_slot_;
   bool aborting_ = false;  // rising after a failed grip, nothing placed
+  bool started_ = false;   // the first look is taken in the first step
 };
 
 }  // namespace jenga::game

@@ -61,8 +61,11 @@ TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
   ASSERT_TRUE(g.building());
   EXPECT_EQ(g.world().num_blocks(), 24u);
   EXPECT_EQ(g.rules().block_count(), 0);
-  // the camera saw every block at its first look (from pixels)
+  // the camera saw every block at its first look (from pixels), in the first step
   ASSERT_TRUE(g.build_progress().has_value());
+  EXPECT_EQ(g.build_progress()->looks, 0);
+  g.step();
+  EXPECT_EQ(g.build_progress()->looks, 1);
   EXPECT_EQ(g.build_progress()->detected, 24);
   const auto busy = g.select(0);
   ASSERT_TRUE(busy.has_value());
