@@ -181,7 +181,8 @@ RunResult run(const Args& args, int viewers, const std::string& sessions) {
       httplib::Client rc("127.0.0.1", server.port());
       rc.set_keep_alive(true);
       const auto period = std::chrono::duration<double>(kRestClients / args.rest_rate);
-      auto next = Clock::now() + std::chrono::duration_cast<Clock::duration>(period * k / kRestClients);
+      auto next =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(period * k / kRestClients);
       for (int i = 0; !stop; ++i) {
         std::this_thread::sleep_until(next);
         next += std::chrono::duration_cast<Clock::duration>(period);
@@ -308,8 +309,8 @@ void print_run(const char* name, const RunResult& r) {
     double sum = 0;
     for (double f : r.viewer_fps) sum += f;
     std::printf("%-22s viewers %zu (%d refused): fps min %.1f, mean %.1f, max %.1f\n", "",
-                r.viewer_fps.size(), r.refused_viewers, *lo, sum / static_cast<double>(r.viewer_fps.size()),
-                *hi);
+                r.viewer_fps.size(), r.refused_viewers, *lo,
+                sum / static_cast<double>(r.viewer_fps.size()), *hi);
   }
 }
 
@@ -344,27 +345,33 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string sessions =
-      (std::filesystem::temp_directory_path() / ("jenga_web_load_" + std::to_string(::getpid()))).string();
+      (std::filesystem::temp_directory_path() / ("jenga_web_load_" + std::to_string(::getpid())))
+          .string();
 
   std::printf("web_load_bench on %s\n", bench::machine_description().c_str());
   std::printf("autoplay, %d levels, seed %llu; %.0f s per run; REST %.0f/s (state and pick)\n\n",
-              args.levels, static_cast<unsigned long long>(args.seed), args.duration, args.rest_rate);
+              args.levels, static_cast<unsigned long long>(args.seed), args.duration,
+              args.rest_rate);
   const RunResult a = run(args, 0, sessions);
   print_run("A: no viewers", a);
   const RunResult b = run(args, args.viewers, sessions);
   print_run(("B: " + std::to_string(args.viewers) + " viewers").c_str(), b);
   const double rtf_change = a.rtf > 0 ? (b.rtf - a.rtf) / a.rtf : 0;
-  const double min_fps = b.viewer_fps.empty() ? 0 : *std::min_element(b.viewer_fps.begin(), b.viewer_fps.end());
+  const double min_fps =
+      b.viewer_fps.empty() ? 0 : *std::min_element(b.viewer_fps.begin(), b.viewer_fps.end());
   const double p99 = std::max(percentile(a.latencies_ms, 0.99), percentile(b.latencies_ms, 0.99));
   const CycleResult c = cycles(args, sessions);
-  std::printf("\n%d viewer connect/disconnect cycles (%d without a frame, %d of them 503): threads %d -> %d, "
-              "RSS %ld -> %ld kB (%+ld kB), streams open after: %d\n",
-              args.cycles, c.failed, c.refused, c.threads_before, c.threads_after, c.rss_before,
-              c.rss_after, c.rss_after - c.rss_before, c.streams_after);
-  std::printf("\ntargets: RTF B vs A %+.1f %% (within 5 %%: %s); every viewer >= 25 fps: %s (min %.1f); "
-              "REST p99 <= 50 ms: %s (%.2f ms); no thread growth: %s\n",
-              100 * rtf_change, std::abs(rtf_change) <= 0.05 ? "yes" : "NO", min_fps >= 25 ? "yes" : "NO",
-              min_fps, p99 <= 50 ? "yes" : "NO", p99, c.threads_after == c.threads_before ? "yes" : "NO");
+  std::printf(
+      "\n%d viewer connect/disconnect cycles (%d without a frame, %d of them 503): threads %d -> "
+      "%d, "
+      "RSS %ld -> %ld kB (%+ld kB), streams open after: %d\n",
+      args.cycles, c.failed, c.refused, c.threads_before, c.threads_after, c.rss_before,
+      c.rss_after, c.rss_after - c.rss_before, c.streams_after);
+  std::printf(
+      "\ntargets: RTF B vs A %+.1f %% (within 5 %%: %s); every viewer >= 25 fps: %s (min %.1f); "
+      "REST p99 <= 50 ms: %s (%.2f ms); no thread growth: %s\n",
+      100 * rtf_change, std::abs(rtf_change) <= 0.05 ? "yes" : "NO", min_fps >= 25 ? "yes" : "NO",
+      min_fps, p99 <= 50 ? "yes" : "NO", p99, c.threads_after == c.threads_before ? "yes" : "NO");
   std::error_code ec;
   std::filesystem::remove_all(sessions, ec);
   return 0;

@@ -53,7 +53,8 @@ void ip_and_port(const sockaddr_storage& a, std::string& ip, int& port) {
 // (httplib reads request lines a byte at a time)
 class SocketStream final : public httplib::Stream {
  public:
-  SocketStream(int fd, int read_ms, int write_ms) : fd_(fd), read_ms_(read_ms), write_ms_(write_ms) {}
+  SocketStream(int fd, int read_ms, int write_ms)
+      : fd_(fd), read_ms_(read_ms), write_ms_(write_ms) {}
 
   bool is_readable() const override { return pos_ < len_ || wait_for(fd_, POLLIN, read_ms_); }
   bool is_writable() const override { return wait_for(fd_, POLLOUT, write_ms_); }

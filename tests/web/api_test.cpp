@@ -36,13 +36,15 @@ TEST(ParseObject, RefusesDeepNestingAndHugeNumbers) {
   std::string error;
   std::string ok = std::string(kMaxJsonDepth - 1, '[') + std::string(kMaxJsonDepth - 1, ']');
   EXPECT_TRUE(parse_object("{\"a\":" + ok + "}", error)) << error;
-  const std::string deep = std::string(kMaxJsonDepth + 1, '[') + std::string(kMaxJsonDepth + 1, ']');
+  const std::string deep =
+      std::string(kMaxJsonDepth + 1, '[') + std::string(kMaxJsonDepth + 1, ']');
   EXPECT_FALSE(parse_object("{\"a\":" + deep + "}", error));
   EXPECT_NE(error.find("nests deeper"), std::string::npos) << error;
   // a number JSON allows but a double cannot hold is an input error, not an exception
   EXPECT_FALSE(parse_object(R"({"a": 1e999})", error));
   EXPECT_NE(error.find("out of range"), std::string::npos) << error;
-  EXPECT_TRUE(parse_object(R"({"a": 123456789012345678901234567890})", error));  // a double holds it
+  EXPECT_TRUE(
+      parse_object(R"({"a": 123456789012345678901234567890})", error));  // a double holds it
 }
 
 TEST(ParseBody, AnswersBadJson) {
@@ -78,8 +80,8 @@ TEST(ReadPixel, ShapeAndBounds) {
   const auto p = read_pixel(json{{"pixel", {10.5, 20}}}, "pixel", 320, 240, res);
   ASSERT_TRUE(p);
   EXPECT_DOUBLE_EQ(p->x(), 10.5);
-  for (const json& v : {json("1,2"), json::array({1}), json::array({1, 2, 3}), json::array({"a", 1}),
-                        json::object()}) {
+  for (const json& v : {json("1,2"), json::array({1}), json::array({1, 2, 3}),
+                        json::array({"a", 1}), json::object()}) {
     httplib::Response r;
     EXPECT_FALSE(read_pixel(json{{"pixel", v}}, "pixel", 320, 240, r)) << v;
     EXPECT_EQ(r.status, 400) << v;
@@ -101,7 +103,8 @@ TEST(ReadInt, TypesAndRange) {
     EXPECT_FALSE(read_int(json{{"levels", v}}, "levels", 1, 23, r)) << v;
     EXPECT_EQ(r.status, 400) << v;
   }
-  for (const json& v : {json(0), json(24), json(-9223372036854775807LL), json(18446744073709551615ull)}) {
+  for (const json& v :
+       {json(0), json(24), json(-9223372036854775807LL), json(18446744073709551615ull)}) {
     httplib::Response r;
     EXPECT_FALSE(read_int(json{{"levels", v}}, "levels", 1, 23, r)) << v;
     EXPECT_EQ(r.status, 422) << v;
@@ -139,14 +142,15 @@ TEST(ReadView, EachFieldIsChecked) {
   OrbitView v;
   const OrbitView before = v;
   httplib::Response res;
-  EXPECT_TRUE(read_view(json{{"azimuth", 0.5}, {"distance", 1.5}, {"target", {0, 0, 0.1}}}, v, res));
+  EXPECT_TRUE(
+      read_view(json{{"azimuth", 0.5}, {"distance", 1.5}, {"target", {0, 0, 0.1}}}, v, res));
   EXPECT_DOUBLE_EQ(v.azimuth, 0.5);
   EXPECT_DOUBLE_EQ(v.distance, 1.5);
   const std::vector<std::pair<json, int>> bad = {
-      {{{"azimuth", "left"}}, 400},         {{{"elevation", 2.0}}, 422},
-      {{{"distance", 0.0}}, 422},           {{{"distance", 1e308}}, 422},
-      {{{"target", {1, 2}}}, 400},          {{{"target", {0, 0, 3}}}, 422},
-      {{{"target", {0, "z", 0}}}, 400},     {{{"azimuth", nullptr}}, 400}};
+      {{{"azimuth", "left"}}, 400},     {{{"elevation", 2.0}}, 422},
+      {{{"distance", 0.0}}, 422},       {{{"distance", 1e308}}, 422},
+      {{{"target", {1, 2}}}, 400},      {{{"target", {0, 0, 3}}}, 422},
+      {{{"target", {0, "z", 0}}}, 400}, {{{"azimuth", nullptr}}, 400}};
   for (const auto& [body, status] : bad) {
     OrbitView w = before;
     httplib::Response r;

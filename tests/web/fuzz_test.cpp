@@ -53,14 +53,21 @@ class Generator {
 
   Hostile next() {
     using Make = Hostile (Generator::*)();
-    static const Make makes[] = {&Generator::bad_json,  &Generator::deep,      &Generator::bad_utf8,
-                                 &Generator::numbers,   &Generator::types,     &Generator::traversal,
-                                 &Generator::get_body,  &Generator::framing,   &Generator::oversized,
-                                 &Generator::garbage,   &Generator::queries};
+    static const Make makes[] = {&Generator::bad_json, &Generator::deep,    &Generator::bad_utf8,
+                                 &Generator::numbers,  &Generator::types,   &Generator::traversal,
+                                 &Generator::get_body, &Generator::framing, &Generator::oversized,
+                                 &Generator::garbage,  &Generator::queries};
     Hostile h = (this->*makes[pick(std::size(makes))])();
-    static const std::set<std::string> pipelined = {
-        "get_body_smuggle", "get_body_chunked", "get_body_json", "cl_te",      "te_cl",
-        "two_lengths",      "bad_length",       "bad_coding",    "two_codings", "chunked_then_more"};
+    static const std::set<std::string> pipelined = {"get_body_smuggle",
+                                                    "get_body_chunked",
+                                                    "get_body_json",
+                                                    "cl_te",
+                                                    "te_cl",
+                                                    "two_lengths",
+                                                    "bad_length",
+                                                    "bad_coding",
+                                                    "two_codings",
+                                                    "chunked_then_more"};
     h.keep_open = pipelined.count(h.kind) > 0;
     return h;
   }
@@ -98,14 +105,36 @@ class Generator {
   }
 
   Hostile bad_json() {
-    static const std::vector<std::string> bodies = {
-        "", "{", "}", "{\"block\":", "{\"block\" 1}", "{'block':1}", "{block:1}", "{\"block\":1,}",
-        "[1,2]", "\"block\"", "null", "true", "42", "{\"block\":1}{\"block\":2}", "{\"a\":[1,2}",
-        "{\"block\":0x10}", "{\"block\":01}", "{\"block\":+1}", "{\"block\":.5}", "\xef\xbb\xbf{}x",
-        "{\"block\":\"\\u12\"}", "{\"block\":\"\\ud800\"}", "{\"a\":\"unterminated}", "/* c */ {}",
-        "{\"block\":1}\x00", "{\"pixel\":[1,2]]}", "{\"block\":tru}", "{\"\":}"};
+    static const std::vector<std::string> bodies = {"",
+                                                    "{",
+                                                    "}",
+                                                    "{\"block\":",
+                                                    "{\"block\" 1}",
+                                                    "{'block':1}",
+                                                    "{block:1}",
+                                                    "{\"block\":1,}",
+                                                    "[1,2]",
+                                                    "\"block\"",
+                                                    "null",
+                                                    "true",
+                                                    "42",
+                                                    "{\"block\":1}{\"block\":2}",
+                                                    "{\"a\":[1,2}",
+                                                    "{\"block\":0x10}",
+                                                    "{\"block\":01}",
+                                                    "{\"block\":+1}",
+                                                    "{\"block\":.5}",
+                                                    "\xef\xbb\xbf{}x",
+                                                    "{\"block\":\"\\u12\"}",
+                                                    "{\"block\":\"\\ud800\"}",
+                                                    "{\"a\":\"unterminated}",
+                                                    "/* c */ {}",
+                                                    "{\"block\":1}\x00",
+                                                    "{\"pixel\":[1,2]]}",
+                                                    "{\"block\":tru}",
+                                                    "{\"\":}"};
     std::string body = one_of(bodies);
-    if (pick(4) == 0) body = random_bytes(1 + pick(200));  // noise
+    if (pick(4) == 0) body = random_bytes(1 + pick(200));                 // noise
     if (pick(5) == 0 && body.size() > 2) body.resize(pick(body.size()));  // cut short
     // "{}" parses: keep it malformed (cut short, an object is still an object)
     if (body.empty()) body = "{";
@@ -128,9 +157,10 @@ class Generator {
   }
 
   Hostile bad_utf8() {
-    static const std::vector<std::string> bad = {"\xff", "\xfe\xff", "\xc0\xaf", "\xe0\x80\xaf",
-                                                 "\xed\xa0\x80", "\xf8\x88\x80\x80\x80", "\x80",
-                                                 "\xc3", "\xf4\x90\x80\x80"};
+    static const std::vector<std::string> bad = {
+        "\xff",         "\xfe\xff",     "\xc0\xaf",
+        "\xe0\x80\xaf", "\xed\xa0\x80", "\xf8\x88\x80\x80\x80",
+        "\x80",         "\xc3",         "\xf4\x90\x80\x80"};
     static const std::vector<std::string> fields = {"block", "mode", "pixel", "azimuth"};
     const std::string s = "\"a" + one_of(bad) + "b\"";
     if (pick(3) == 0) return {"bad_utf8", post(post_target(), "{" + s + ":1}")};  // in a key
@@ -138,13 +168,30 @@ class Generator {
   }
 
   Hostile numbers() {
-    static const std::vector<std::string> values = {
-        "1e999", "-1e999", "1e308", "-1e308", "123456789012345678901234567890",
-        "-123456789012345678901234567890", "18446744073709551616", "9223372036854775808",
-        "-9223372036854775809", "NaN", "nan", "Infinity", "-Infinity", "inf", "1e-400",
-        "4294967296", "1000001", "-1", "2.5", "1.0", "0.0000001", "-0"};
-    static const std::vector<std::string> fields = {"block", "levels", "seed", "azimuth",
-                                                    "elevation", "distance"};
+    static const std::vector<std::string> values = {"1e999",
+                                                    "-1e999",
+                                                    "1e308",
+                                                    "-1e308",
+                                                    "123456789012345678901234567890",
+                                                    "-123456789012345678901234567890",
+                                                    "18446744073709551616",
+                                                    "9223372036854775808",
+                                                    "-9223372036854775809",
+                                                    "NaN",
+                                                    "nan",
+                                                    "Infinity",
+                                                    "-Infinity",
+                                                    "inf",
+                                                    "1e-400",
+                                                    "4294967296",
+                                                    "1000001",
+                                                    "-1",
+                                                    "2.5",
+                                                    "1.0",
+                                                    "0.0000001",
+                                                    "-0"};
+    static const std::vector<std::string> fields = {"block",   "levels",    "seed",
+                                                    "azimuth", "elevation", "distance"};
     const std::string field = one_of(fields);
     std::string value = one_of(values);
     // numbers the game accepts are no fuzz: keep the value out of every range
@@ -161,8 +208,8 @@ class Generator {
     if (pick(4) == 0)
       return {"numbers", field_post("pixel", "[" + value + "," + one_of(values) + "]")};
     if (pick(5) == 0) {  // a coordinate beyond 2 m or not finite
-      static const std::vector<std::string> far = {"1e999", "1e308", "-1e308", "NaN", "Infinity",
-                                                   "2.0000001", "-2.5", "4294967296"};
+      static const std::vector<std::string> far = {"1e999",    "1e308",     "-1e308", "NaN",
+                                                   "Infinity", "2.0000001", "-2.5",   "4294967296"};
       return {"numbers", field_post("target", "[0,0," + one_of(far) + "]")};
     }
     return {"numbers", field_post(field, value)};
@@ -171,11 +218,13 @@ class Generator {
   Hostile types() {
     static const std::vector<std::pair<std::string, std::vector<std::string>>> wrong = {
         {"block", {"\"7\"", "[7]", "{}", "true", "null", "7.5", "\"\"", "[]"}},
-        {"pixel", {"\"1,2\"", "[1]", "[1,2,3]", "[\"a\",\"b\"]", "{}", "[[1],[2]]", "null", "[true,1]"}},
+        {"pixel",
+         {"\"1,2\"", "[1]", "[1,2,3]", "[\"a\",\"b\"]", "{}", "[[1],[2]]", "null", "[true,1]"}},
         {"levels", {"\"x\"", "[4]", "true", "null", "{}", "0", "-3", "1000"}},
         {"seed", {"\"1\"", "[1]", "false", "{}", "-5", "null"}},
-        {"mode", {"7", "\"chess\"", "\"\"", "\"AUTOPLAY\"", "[\"autoplay\"]", "null", "{}",
-                  "\"one-player \""}},
+        {"mode",
+         {"7", "\"chess\"", "\"\"", "\"AUTOPLAY\"", "[\"autoplay\"]", "null", "{}",
+          "\"one-player \""}},
         {"azimuth", {"\"left\"", "[0]", "true", "{}", "null"}},
         {"distance", {"0", "-1", "100", "\"far\"", "null"}},
         {"target", {"[1,2]", "[1e9,0,0]", "\"x\"", "[0,0,\"z\"]", "{}", "[0,0,0,0]", "null"}}};
@@ -186,26 +235,51 @@ class Generator {
   }
 
   Hostile traversal() {
-    static const std::vector<std::string> paths = {
-        "/../CMakeLists.txt", "/../../../../etc/passwd", "/%2e%2e/CMakeLists.txt",
-        "/%2e%2e/%2e%2e/etc/passwd", "/%2E%2E%2F%2E%2E%2FCMakeLists.txt", "//etc/passwd",
-        "//CMakeLists.txt", "/..\\..\\CMakeLists.txt", "/%5c..%5cCMakeLists.txt",
-        "/\\..\\web\\ui\\app.js", "/ui/../../CMakeLists.txt", "/app.js/../../CMakeLists.txt",
-        "/index.html/..", "/web/ui/app.js", "/.git/config", "/%00", "/index.html%00.js",
-        "/app.js%00", "/api/sessions/..%2f..%2fCMakeLists.txt", "/api/sessions/%2e%2e",
-        "/api/sessions/../../etc/passwd", "/api/sessions/.jsonl", "/api/sessions/..jsonl",
-        "/api/sessions/a%2f..%2f..%2fetc%2fpasswd.jsonl", "/api/sessions/%2e%2e%2f.jsonl",
-        "/api/..%2fCMakeLists.txt", "/..%252fCMakeLists.txt", "/%c0%ae%c0%ae/CMakeLists.txt",
-        "/ui/", "/web/", "/api/state/../../CMakeLists.txt", "/.%2e/CMakeLists.txt",
-        "/static/../../../CMakeLists.txt", "/app.js/", "/style.css/.", "/./../CMakeLists.txt",
-        "/api/sessions//etc/passwd", "/api/sessions/C:\\windows\\win.ini",
-        "http://127.0.0.1/../CMakeLists.txt"};
+    static const std::vector<std::string> paths = {"/../CMakeLists.txt",
+                                                   "/../../../../etc/passwd",
+                                                   "/%2e%2e/CMakeLists.txt",
+                                                   "/%2e%2e/%2e%2e/etc/passwd",
+                                                   "/%2E%2E%2F%2E%2E%2FCMakeLists.txt",
+                                                   "//etc/passwd",
+                                                   "//CMakeLists.txt",
+                                                   "/..\\..\\CMakeLists.txt",
+                                                   "/%5c..%5cCMakeLists.txt",
+                                                   "/\\..\\web\\ui\\app.js",
+                                                   "/ui/../../CMakeLists.txt",
+                                                   "/app.js/../../CMakeLists.txt",
+                                                   "/index.html/..",
+                                                   "/web/ui/app.js",
+                                                   "/.git/config",
+                                                   "/%00",
+                                                   "/index.html%00.js",
+                                                   "/app.js%00",
+                                                   "/api/sessions/..%2f..%2fCMakeLists.txt",
+                                                   "/api/sessions/%2e%2e",
+                                                   "/api/sessions/../../etc/passwd",
+                                                   "/api/sessions/.jsonl",
+                                                   "/api/sessions/..jsonl",
+                                                   "/api/sessions/a%2f..%2f..%2fetc%2fpasswd.jsonl",
+                                                   "/api/sessions/%2e%2e%2f.jsonl",
+                                                   "/api/..%2fCMakeLists.txt",
+                                                   "/..%252fCMakeLists.txt",
+                                                   "/%c0%ae%c0%ae/CMakeLists.txt",
+                                                   "/ui/",
+                                                   "/web/",
+                                                   "/api/state/../../CMakeLists.txt",
+                                                   "/.%2e/CMakeLists.txt",
+                                                   "/static/../../../CMakeLists.txt",
+                                                   "/app.js/",
+                                                   "/style.css/.",
+                                                   "/./../CMakeLists.txt",
+                                                   "/api/sessions//etc/passwd",
+                                                   "/api/sessions/C:\\windows\\win.ini",
+                                                   "http://127.0.0.1/../CMakeLists.txt"};
     return {"traversal", get(one_of(paths))};
   }
 
   Hostile get_body() {
-    static const std::vector<std::string> targets = {"/api/state", "/api/sessions", "/",
-                                                     "/api/openapi.json", "/app.js", "/api/pick?x=1&y=1"};
+    static const std::vector<std::string> targets = {
+        "/api/state", "/api/sessions", "/", "/api/openapi.json", "/app.js", "/api/pick?x=1&y=1"};
     const std::string& t = one_of(targets);
     const std::string smuggled = pick(2) ? kSmuggledGame : kSmuggledSelect;
     switch (pick(4)) {
@@ -216,14 +290,14 @@ class Generator {
       case 1: {  // chunked body on GET carrying a request
         char len[16];
         std::snprintf(len, sizeof len, "%zx", smuggled.size());
-        return {"get_body_chunked",
-                get(t, "Transfer-Encoding: chunked\r\n") + len + "\r\n" + smuggled + "\r\n0\r\n\r\n"};
+        return {"get_body_chunked", get(t, "Transfer-Encoding: chunked\r\n") + len + "\r\n" +
+                                        smuggled + "\r\n0\r\n\r\n"};
       }
       case 2: {  // a JSON body on GET
         const std::string body = R"({"block":0})";
-        return {"get_body_json",
-                get(t, "Content-Type: application/json\r\nContent-Length: " +
-                           std::to_string(body.size()) + "\r\n") + body};
+        return {"get_body_json", get(t, "Content-Type: application/json\r\nContent-Length: " +
+                                            std::to_string(body.size()) + "\r\n") +
+                                     body};
       }
       default: {  // a length that does not match what follows
         return {"get_body_short",
@@ -235,7 +309,8 @@ class Generator {
   Hostile framing() {
     const std::string smuggled = pick(2) ? kSmuggledGame : kSmuggledSelect;
     const std::string body = R"({"block":"x"})";
-    const std::string head = "POST /api/select HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n";
+    const std::string head =
+        "POST /api/select HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n";
     const std::string cl = "Content-Length: " + std::to_string(body.size()) + "\r\n";
     switch (pick(9)) {
       case 0:  // CL.TE: both framings, a request hidden behind the chunked end
@@ -246,22 +321,29 @@ class Generator {
       case 2:  // two different lengths
         return {"two_lengths", head + cl + "Content-Length: 2\r\n\r\n" + body + smuggled};
       case 3: {  // lengths that are not numbers
-        static const std::vector<std::string> bad = {"-1", "abc", "1e3", "0x10", "12 34", "+13",
-                                                     "99999999999999999999999", "13,13", ""};
-        return {"bad_length", head + "Content-Length: " + one_of(bad) + "\r\n\r\n" + body + smuggled};
+        static const std::vector<std::string> bad = {
+            "-1", "abc", "1e3", "0x10", "12 34", "+13", "99999999999999999999999", "13,13", ""};
+        return {"bad_length",
+                head + "Content-Length: " + one_of(bad) + "\r\n\r\n" + body + smuggled};
       }
       case 4: {  // codings other than plain chunked
-        static const std::vector<std::string> te = {"gzip, chunked", "chunked, identity", "xchunked",
-                                                    "identity", "chunked\t", "ChunKed, chunked"};
-        return {"bad_coding", head + "Transfer-Encoding: " + one_of(te) + "\r\n\r\n0\r\n\r\n" + smuggled};
+        static const std::vector<std::string> te = {"gzip, chunked", "chunked, identity",
+                                                    "xchunked",      "identity",
+                                                    "chunked\t",     "ChunKed, chunked"};
+        return {"bad_coding",
+                head + "Transfer-Encoding: " + one_of(te) + "\r\n\r\n0\r\n\r\n" + smuggled};
       }
       case 5:  // two Transfer-Encoding headers
-        return {"two_codings", head + "Transfer-Encoding: chunked\r\nTransfer-Encoding: identity\r\n\r\n" +
-                                   "0\r\n\r\n" + smuggled};
+        return {"two_codings",
+                head + "Transfer-Encoding: chunked\r\nTransfer-Encoding: identity\r\n\r\n" +
+                    "0\r\n\r\n" + smuggled};
       case 6: {  // broken chunk sizes
-        static const std::vector<std::string> chunks = {"zz\r\nabc\r\n0\r\n\r\n", "ffffffffffffffff\r\nabc",
-                                                        "-5\r\nabc\r\n0\r\n\r\n", "3\r\nabcdef\r\n0\r\n\r\n",
-                                                        "5", "\r\n\r\n"};
+        static const std::vector<std::string> chunks = {"zz\r\nabc\r\n0\r\n\r\n",
+                                                        "ffffffffffffffff\r\nabc",
+                                                        "-5\r\nabc\r\n0\r\n\r\n",
+                                                        "3\r\nabcdef\r\n0\r\n\r\n",
+                                                        "5",
+                                                        "\r\n\r\n"};
         return {"bad_chunks", head + "Transfer-Encoding: chunked\r\n\r\n" + one_of(chunks)};
       }
       case 7:  // a body shorter than its length, then the connection half closes
@@ -275,34 +357,52 @@ class Generator {
   Hostile oversized() {
     switch (pick(5)) {
       case 0:  // a body past the payload limit, honestly framed
-        return {"big_body", post(post_target(), "{\"a\":\"" + std::string(kMaxPayload + pick(50000), 'x') + "\"}")};
+        return {
+            "big_body",
+            post(post_target(), "{\"a\":\"" + std::string(kMaxPayload + pick(50000), 'x') + "\"}")};
       case 1: {  // the same, chunked
-        std::string b = "POST /api/select HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n";
+        std::string b =
+            "POST /api/select HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n";
         for (int i = 0; i < 12; ++i) b += "400\r\n" + std::string(0x400, ' ') + "\r\n";
         return {"big_chunked", b + "0\r\n\r\n"};
       }
       case 2:  // one huge header
-        return {"big_header", get("/nope", "X-Big: " + std::string(9000 + pick(60000), 'h') + "\r\n")};
+        return {"big_header",
+                get("/nope", "X-Big: " + std::string(9000 + pick(60000), 'h') + "\r\n")};
       case 3: {  // very many headers
         std::string h;
-        for (size_t i = 0, n = 100 + pick(2000); i < n; ++i) h += "X-H" + std::to_string(i) + ": v\r\n";
+        for (size_t i = 0, n = 100 + pick(2000); i < n; ++i)
+          h += "X-H" + std::to_string(i) + ": v\r\n";
         return {"many_headers", get("/api/select", h)};
       }
       default:  // a very long target
-        return {"long_target", get("/api/sessions/" + std::string(3000 + pick(30000), 'a') + ".jsonl")};
+        return {"long_target",
+                get("/api/sessions/" + std::string(3000 + pick(30000), 'a') + ".jsonl")};
     }
   }
 
   Hostile garbage() {
     static const std::vector<std::string> lines = {
-        "GARBAGE\r\n\r\n", "GET\r\n\r\n", "GET /nope\r\n\r\n", "GET /nope HTTP/9.9\r\n\r\n",
-        "FOO /api/state HTTP/1.1\r\n\r\n", "get /nope http/1.1\r\n\r\n", "GET  /nope  HTTP/1.1\r\n\r\n",
-        "GET /nope HTTP/1.1\r\nno colon here\r\n\r\n", "GET /no\x00pe HTTP/1.1\r\n\r\n",
-        "\r\n\r\n", "CONNECT 127.0.0.1:22 HTTP/1.1\r\n\r\n", "PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n",
-        "GET /nope HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n", "DELETE /api/state HTTP/1.1\r\n\r\n",
-        "PUT /api/game HTTP/1.1\r\nContent-Length: 2\r\n\r\n{}", "GET /nope HTTP/1.1\r\n: empty\r\n\r\n",
-        "GET /nope HTTP/1.1\r\n\tfolded: x\r\n\r\n", "TRACE / HTTP/1.1\r\n\r\n",
-        "GET /api/select HTTP/1.0\r\n\r\n", "\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03"};
+        "GARBAGE\r\n\r\n",
+        "GET\r\n\r\n",
+        "GET /nope\r\n\r\n",
+        "GET /nope HTTP/9.9\r\n\r\n",
+        "FOO /api/state HTTP/1.1\r\n\r\n",
+        "get /nope http/1.1\r\n\r\n",
+        "GET  /nope  HTTP/1.1\r\n\r\n",
+        "GET /nope HTTP/1.1\r\nno colon here\r\n\r\n",
+        "GET /no\x00pe HTTP/1.1\r\n\r\n",
+        "\r\n\r\n",
+        "CONNECT 127.0.0.1:22 HTTP/1.1\r\n\r\n",
+        "PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n",
+        "GET /nope HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n",
+        "DELETE /api/state HTTP/1.1\r\n\r\n",
+        "PUT /api/game HTTP/1.1\r\nContent-Length: 2\r\n\r\n{}",
+        "GET /nope HTTP/1.1\r\n: empty\r\n\r\n",
+        "GET /nope HTTP/1.1\r\n\tfolded: x\r\n\r\n",
+        "TRACE / HTTP/1.1\r\n\r\n",
+        "GET /api/select HTTP/1.0\r\n\r\n",
+        "\x16\x03\x01\x02\x00\x01\x00\x01\xfc\x03\x03"};
     if (pick(3) == 0) {
       std::string noise = random_bytes(1 + pick(3000));
       if (pick(2)) noise += "\r\n\r\n";
@@ -312,9 +412,9 @@ class Generator {
   }
 
   Hostile queries() {
-    static const std::vector<std::string> bad = {"abc", "NaN", "nan", "inf", "-inf", "1e999", "-5",
-                                                 "", "1,2", "%00", "1e", "--1", "9999999", "%ff%fe",
-                                                 "1%20", "0x"};
+    static const std::vector<std::string> bad = {
+        "abc", "NaN", "nan", "inf", "-inf",    "1e999",  "-5",   "",
+        "1,2", "%00", "1e",  "--1", "9999999", "%ff%fe", "1%20", "0x"};
     static const std::vector<std::string> frames = {"/frame.jpg", "/frame.png"};
     switch (pick(4)) {
       case 0:
@@ -322,7 +422,8 @@ class Generator {
       case 1:
         return {"query", get("/api/pick?y=" + one_of(bad))};  // x missing
       case 2: {
-        static const std::vector<std::string> p = {"width", "height", "azimuth", "elevation", "distance"};
+        static const std::vector<std::string> p = {"width", "height", "azimuth", "elevation",
+                                                   "distance"};
         return {"query", get(one_of(frames) + "?" + one_of(p) + "=" + one_of(bad))};
       }
       default: {
@@ -390,7 +491,8 @@ TEST(FuzzTest, HostileRequestsGetJsonErrorsAndChangeNothing) {
     for (char& c : head) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     EXPECT_NE(head.find("content-type: application/json"), std::string::npos) << a.head;
     const json body = json::parse(a.body, nullptr, false);
-    ASSERT_TRUE(body.is_object() && body.contains("error")) << a.head << "\n" << a.body.substr(0, 300);
+    ASSERT_TRUE(body.is_object() && body.contains("error")) << a.head << "\n"
+                                                            << a.body.substr(0, 300);
     EXPECT_TRUE(body["error"]["code"].is_string());
     EXPECT_TRUE(body["error"]["message"].is_string());
     if (i % 200 == 199) {

@@ -15,7 +15,8 @@ namespace {
 using nlohmann::json;
 using testing::TestServer;
 
-const std::set<std::string> kMethods = {"get", "put", "post", "delete", "options", "head", "patch", "trace"};
+const std::set<std::string> kMethods = {"get",     "put",  "post",  "delete",
+                                        "options", "head", "patch", "trace"};
 
 class OpenApiTest : public ::testing::Test {
  protected:
@@ -43,7 +44,8 @@ void collect_refs(const json& j, std::vector<std::string>& out) {
 std::vector<std::string> template_params(const std::string& path) {
   std::vector<std::string> names;
   static const std::regex param(R"(\{([^}/]+)\})");
-  for (auto it = std::sregex_iterator(path.begin(), path.end(), param); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(path.begin(), path.end(), param);
+       it != std::sregex_iterator(); ++it)
     names.push_back((*it)[1]);
   return names;
 }
@@ -87,14 +89,16 @@ TEST_F(OpenApiTest, DocumentIsShapedAsOpenApi3) {
       ASSERT_TRUE(responses.is_object());
       EXPECT_FALSE(responses.empty());
       for (auto resp = responses.begin(); resp != responses.end(); ++resp) {
-        EXPECT_TRUE(resp.key() == "default" || std::regex_match(resp.key(), std::regex("[1-5][0-9][0-9]")))
+        EXPECT_TRUE(resp.key() == "default" ||
+                    std::regex_match(resp.key(), std::regex("[1-5][0-9][0-9]")))
             << resp.key();
         EXPECT_TRUE((*resp)["description"].is_string()) << resp.key();
         if (resp->contains("content")) {
           EXPECT_TRUE((*resp)["content"].is_object());
         }
       }
-      // parameters: named, placed, typed; every template segment declared as a required path parameter
+      // parameters: named, placed, typed; every template segment declared as a required path
+      // parameter
       std::set<std::string> declared_path;
       if (op->contains("parameters")) {
         ASSERT_TRUE((*op)["parameters"].is_array());
@@ -180,7 +184,9 @@ TEST_F(OpenApiTest, EveryDescribedRouteAnswersWithADocumentedStatus) {
     }
     // a stream answers its head and is then left (the handler keeps writing)
     const bool stream = is_streaming(op["responses"]);
-    req.response_handler = [stream](const httplib::Response& r) { return !(stream && r.status == 200); };
+    req.response_handler = [stream](const httplib::Response& r) {
+      return !(stream && r.status == 200);
+    };
     std::string received;  // a content receiver takes the body away from res.body
     req.content_receiver = [&received](const char* data, size_t n, uint64_t, uint64_t) {
       received.append(data, n);
@@ -205,7 +211,8 @@ TEST_F(OpenApiTest, EveryDescribedRouteAnswersWithADocumentedStatus) {
       if (res.status == 404) {
         EXPECT_NE(body["error"]["code"], "not_found") << "route not served: " << path;
       }
-      const json documented = op["responses"].value(status, op["responses"].value("default", json::object()));
+      const json documented =
+          op["responses"].value(status, op["responses"].value("default", json::object()));
       if (documented.contains("content") && documented["content"].contains("application/json")) {
         EXPECT_EQ(res.get_header_value("Content-Type"), "application/json");
         EXPECT_TRUE(body["error"]["code"].is_string());
@@ -232,7 +239,8 @@ TEST_F(OpenApiTest, NothingIsServedOutsideTheTable) {
       if (listed.count(m)) continue;
       SCOPED_TRACE(m + " " + path);
       httplib::Request req;
-      for (char ch : m) req.method += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      for (char ch : m)
+        req.method += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
       req.path = path;
       if (m != "get") {
         req.body = "{}";
@@ -244,12 +252,14 @@ TEST_F(OpenApiTest, NothingIsServedOutsideTheTable) {
       EXPECT_TRUE(res.status == 404 || res.status == 405) << res.status;
       const json body = json::parse(res.body, nullptr, false);
       ASSERT_TRUE(body.is_object() && body.contains("error")) << res.body.substr(0, 200);
-      EXPECT_TRUE(body["error"]["code"] == "not_found" || body["error"]["code"] == "method_not_allowed");
+      EXPECT_TRUE(body["error"]["code"] == "not_found" ||
+                  body["error"]["code"] == "method_not_allowed");
       ++asked;
     }
   }
   EXPECT_GT(asked, 0);
-  for (const char* path : {"/api", "/api/", "/api/state/", "/api/state/x", "/api/sessions/x/y", "/api/nope"}) {
+  for (const char* path :
+       {"/api", "/api/", "/api/state/", "/api/state/x", "/api/sessions/x/y", "/api/nope"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 404) << path;

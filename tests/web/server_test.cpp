@@ -24,7 +24,8 @@ using nlohmann::json;
 class ServerTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = std::filesystem::temp_directory_path() / ("jenga_server_test_" + std::to_string(::getpid()));
+    dir_ = std::filesystem::temp_directory_path() /
+           ("jenga_server_test_" + std::to_string(::getpid()));
     RuntimeOptions ro;
     ro.levels = 4;
     ro.sessions_dir = dir_.string();
@@ -41,7 +42,8 @@ class ServerTest : public ::testing::Test {
     thread_ = new std::thread([] { server_->listen(); });
     // ready when it answers
     httplib::Client c("127.0.0.1", server_->port());
-    for (int i = 0; i < 200 && !c.Get("/api/state"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    for (int i = 0; i < 200 && !c.Get("/api/state"); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   static void TearDownTestSuite() {
     const auto t0 = std::chrono::steady_clock::now();
@@ -66,7 +68,8 @@ class ServerTest : public ::testing::Test {
   static std::string code_of(const httplib::Result& r) {
     if (!r) return "no answer";
     const json j = json::parse(r->body, nullptr, false);
-    if (j.is_discarded() || !j.contains("error")) return "not a JSON error: " + r->body.substr(0, 80);
+    if (j.is_discarded() || !j.contains("error"))
+      return "not a JSON error: " + r->body.substr(0, 80);
     EXPECT_TRUE(j["error"]["message"].is_string());
     return j["error"]["code"];
   }
@@ -95,12 +98,17 @@ TEST_F(ServerTest, SelectValidatesItsInput) {
   auto c = client();
   EXPECT_EQ(code_of(c.Post("/api/select", "{not json", "application/json")), "bad_json");
   EXPECT_EQ(code_of(c.Post("/api/select", "[1,2]", "application/json")), "bad_json");
-  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":"seven"})", "application/json")), "bad_request");
-  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":999})", "application/json")), "unknown_block");
+  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":"seven"})", "application/json")),
+            "bad_request");
+  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":999})", "application/json")),
+            "unknown_block");
   EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":-1})", "application/json")), "unknown_block");
-  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":1e308})", "application/json")), "bad_request");
-  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":10})", "application/json")), "illegal");  // top level
-  EXPECT_EQ(code_of(c.Post("/api/select", R"({"pixel":[5000, 3]})", "application/json")), "off_image");
+  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":1e308})", "application/json")),
+            "bad_request");
+  EXPECT_EQ(code_of(c.Post("/api/select", R"({"block":10})", "application/json")),
+            "illegal");  // top level
+  EXPECT_EQ(code_of(c.Post("/api/select", R"({"pixel":[5000, 3]})", "application/json")),
+            "off_image");
   EXPECT_EQ(code_of(c.Post("/api/select", R"({"pixel":[1]})", "application/json")), "bad_request");
   EXPECT_EQ(code_of(c.Post("/api/select", R"({})", "application/json")), "bad_request");
   auto r = c.Post("/api/select", R"({"block":10})", "application/json");
@@ -112,7 +120,8 @@ TEST_F(ServerTest, HostileBodies) {
   std::string deep(200, '[');
   deep += std::string(200, ']');
   EXPECT_EQ(code_of(c.Post("/api/select", "{\"a\":" + deep + "}", "application/json")), "bad_json");
-  EXPECT_EQ(code_of(c.Post("/api/select", "{\"block\":\"\xff\xfe\"}", "application/json")), "bad_json");
+  EXPECT_EQ(code_of(c.Post("/api/select", "{\"block\":\"\xff\xfe\"}", "application/json")),
+            "bad_json");
   const auto big = c.Post("/api/select", std::string(20000, ' '), "application/json");
   ASSERT_TRUE(big);
   EXPECT_EQ(big->status, 413);
@@ -139,8 +148,8 @@ TEST_F(ServerTest, StaticFilesOnlyFromTheUi) {
   EXPECT_EQ(index->status, 200);
   EXPECT_NE(index->body.find("<html"), std::string::npos);
   EXPECT_EQ(c.Get("/app.js")->status, 200);
-  for (const char* path : {"/../CMakeLists.txt", "/%2e%2e/%2e%2e/etc/passwd", "/web/ui/", "/ui/", "/index.html/..",
-                           "/nonexistent.js", "/api/nope"}) {
+  for (const char* path : {"/../CMakeLists.txt", "/%2e%2e/%2e%2e/etc/passwd", "/web/ui/", "/ui/",
+                           "/index.html/..", "/nonexistent.js", "/api/nope"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 404) << path;
@@ -157,8 +166,10 @@ TEST_F(ServerTest, PickAndCamera) {
   ASSERT_EQ(corner->status, 200);
   EXPECT_TRUE(json::parse(corner->body)["block"].is_null());  // the sky
   // the projected centre of block 0 is block 0 or one in front of it
-  EXPECT_EQ(code_of(c.Post("/api/camera", R"({"distance": -1})", "application/json")), "out_of_range");
-  EXPECT_EQ(code_of(c.Post("/api/camera", R"({"azimuth": "left"})", "application/json")), "bad_request");
+  EXPECT_EQ(code_of(c.Post("/api/camera", R"({"distance": -1})", "application/json")),
+            "out_of_range");
+  EXPECT_EQ(code_of(c.Post("/api/camera", R"({"azimuth": "left"})", "application/json")),
+            "bad_request");
   auto ok = c.Post("/api/camera", R"({"distance": 1.1})", "application/json");
   ASSERT_EQ(ok->status, 200);
   EXPECT_DOUBLE_EQ(json::parse(ok->body)["distance"].get<double>(), 1.1);
@@ -250,7 +261,8 @@ TEST_F(ServerTest, NewGameValidates) {
   auto c = client();
   EXPECT_EQ(code_of(c.Post("/api/game", R"({"mode":"chess"})", "application/json")), "bad_mode");
   EXPECT_EQ(code_of(c.Post("/api/game", R"({"levels":0})", "application/json")), "out_of_range");
-  EXPECT_EQ(code_of(c.Post("/api/game", R"({"levels":"many"})", "application/json")), "bad_request");
+  EXPECT_EQ(code_of(c.Post("/api/game", R"({"levels":"many"})", "application/json")),
+            "bad_request");
 }
 
 TEST_F(ServerTest, MoreWrongTypesAndNumbers) {
@@ -294,9 +306,8 @@ TEST_F(ServerTest, ModeErrorListsEveryMode) {
   const std::string msg = json::parse(r->body)["error"]["message"];
   // the modes the API describes are the modes the error names
   const json doc = server_->router().openapi();
-  const json modes =
-      doc["paths"]["/api/game"]["post"]["requestBody"]["content"]["application/json"]["schema"]
-         ["properties"]["mode"]["enum"];
+  const json modes = doc["paths"]["/api/game"]["post"]["requestBody"]["content"]["application/json"]
+                        ["schema"]["properties"]["mode"]["enum"];
   ASSERT_GE(modes.size(), 3u);
   for (const auto& m : modes) EXPECT_NE(msg.find(m.get<std::string>()), std::string::npos) << msg;
 }
@@ -324,10 +335,13 @@ TEST_F(ServerTest, OversizedAndBadlyFramedBodies) {
   const auto raw = [](const std::string& bytes) {
     return testing::raw_exchange(server_->port(), bytes);
   };
-  auto a = raw("POST /api/camera HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nContent-Length: 3\r\n\r\n{}");
+  auto a = raw(
+      "POST /api/camera HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nContent-Length: 3\r\n\r\n{}");
   EXPECT_EQ(a.status, 400);
   EXPECT_NE(a.body.find("bad_framing"), std::string::npos) << a.body;
-  a = raw("POST /api/camera HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n");
+  a =
+      raw("POST /api/camera HTTP/1.1\r\nHost: x\r\nContent-Length: 2\r\nTransfer-Encoding: "
+          "chunked\r\n\r\n0\r\n\r\n");
   EXPECT_NE(a.body.find("bad_framing"), std::string::npos) << a.body;
   a = raw("POST /api/camera HTTP/1.1\r\nHost: x\r\n\r\n{}");
   EXPECT_EQ(a.status, 411);
@@ -391,9 +405,8 @@ TEST_F(PausedServerTest, EventsAreServerSentAndCapped) {
   // the other stream slot, then the cap
   httplib::Client second = server_->client();
   std::atomic<bool> stop{false};
-  std::thread holder([&] {
-    second.Get("/api/events", [&](const char*, size_t) { return !stop.load(); });
-  });
+  std::thread holder(
+      [&] { second.Get("/api/events", [&](const char*, size_t) { return !stop.load(); }); });
   for (int i = 0; i < 500 && server_->server->active_streams() < 2; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   auto capped = c.Get("/api/events");
@@ -449,7 +462,8 @@ TEST(ServerLoadTest, ConcurrentReadsWhileATurnRuns) {
   uint32_t block = 0;
   for (const auto& b : s0["tower"])
     if (b["legal"]) block = b["id"];
-  ASSERT_EQ(c.Post("/api/select", json({{"block", block}}).dump(), "application/json")->status, 202);
+  ASSERT_EQ(c.Post("/api/select", json({{"block", block}}).dump(), "application/json")->status,
+            202);
   // the turn has begun once the sim thread took the command
   for (int i = 0; i < 1000 && json::parse(c.Get("/api/state")->body)["turn"].is_null(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -463,7 +477,9 @@ TEST(ServerLoadTest, ConcurrentReadsWhileATurnRuns) {
       double last_time = -1;
       for (int i = 0; i < kRequests; ++i) {
         if (i % 3 == 2) {
-          auto r = tc.Get(("/api/pick?x=" + std::to_string(100 + 10 * t) + "&y=" + std::to_string(60 + i)).c_str());
+          auto r = tc.Get(
+              ("/api/pick?x=" + std::to_string(100 + 10 * t) + "&y=" + std::to_string(60 + i))
+                  .c_str());
           (r && r->status == 200 && json::parse(r->body).contains("block")) ? ++ok : ++bad;
         } else if (i % 10 == 9) {
           // a select during the turn is refused as busy (or, if it ended, judged)
