@@ -234,6 +234,9 @@ void ExportJobs::run_job(Job& job) {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
   posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
+  // nothing else of the server's reaches the child: not its listening socket,
+  // not its clients' connections (httplib does not mark them close-on-exec)
+  posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
   pid_t pid = 0;
   int err = 0;
   {

@@ -2,6 +2,8 @@
 #include "web/export_jobs.h"
 
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -138,6 +140,27 @@ TEST_F(ExportJobsTest, AMismatchFailsTheJobWithTheReplaysWordsAndNoFile) {
   EXPECT_EQ(s.state, JobState::kFailed);
   EXPECT_NE(s.error.find("hash differs at step 300"), std::string::npos) << s.error;
   EXPECT_TRUE(exports_files().empty());
+}
+
+// the child gets stdout and stderr only: a descriptor of the server's without
+// close-on-exec (as httplib's sockets are) does not stay open in it
+TEST_F(ExportJobsTest, TheChildInheritsNoOtherDescriptor) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);  // not O_CLOEXEC
+  ExportJobs jobs(opts_);
+  ExportRequest big;
+  big.fps = 60;
+  const std::string id = std::get<std::string>(jobs.submit("s.jsonl", big));
+  for (int i = 0; i < kMaxPolls && jobs.status(id)->frames_done < 1; ++i)
+    std::this_thread::sleep_for(kPoll);
+  ASSERT_EQ(jobs.status(id)->state, JobState::kRunning);  // the child is alive now
+  ::close(fds[1]);
+  // with no writer left anywhere, the read end is at its end at once
+  pollfd p{fds[0], POLLIN, 0};
+  ASSERT_EQ(::poll(&p, 1, 0), 1);
+  EXPECT_TRUE(p.revents & POLLHUP);
+  ::close(fds[0]);
+  jobs.shutdown();
 }
 
 TEST_F(ExportJobsTest, WithoutAnExecutableExportsAreUnavailable) {
