@@ -2,6 +2,7 @@
 
 #include <httplib.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -243,8 +244,9 @@ void Server::routes() {
           const auto hit = rt.pick(px->x(), px->y());
           if (!hit)
             return set_error(res, 422, "no_block",
-                             "no block under pixel (" + std::to_string(px->x()) + ", " +
-                                 std::to_string(px->y()) + ")");
+                             "no block under pixel (" + std::to_string(std::lround(px->x())) +
+                                 ", " + std::to_string(std::lround(px->y())) +
+                                 "): click on a block of the tower");
           block = hit->id;
         } else {
           return set_error(res, 400, "bad_request",
