@@ -76,7 +76,13 @@ std::vector<BlockPose> build_scatter(const SceneDef& scene, const TowerDef& towe
   so.block_size = Eigen::Vector3d(tower.length, tower.width, tower.height);
   so.table_top_z = scene.table_top_z;
   so.max_attempts = 4000000;
-  const std::vector<BlockInput> placed = scatter_blocks(so);
+  std::vector<BlockInput> placed;
+  try {
+    placed = scatter_blocks(so);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument("build.blocks: " + std::to_string(blocks) +
+                                " blocks do not fit, apart, on the table within the stacker's reach (" + e.what() + ")");
+  }
   std::vector<BlockPose> out;
   for (size_t i = 0; i < placed.size(); ++i) {
     BlockPose b;

@@ -54,6 +54,8 @@ TEST(Build, ScatterIsSeededInsideTheRegionsAndOnTheTable) {
     EXPECT_GT((p.X_WB.translation().head<2>() - scene.pedestal_center).norm(), BuildDef{}.tower_zone);
   }
   EXPECT_THROW(build_scatter(scene, scene.tower, 25, 1), std::invalid_argument);
+  // 54 blocks, 6 mm apart, do not fit in the stacker's reach: a clear refusal, not a crash
+  EXPECT_THROW(build_scatter(scene, scene.tower, 54, 1), std::invalid_argument);
 }
 
 TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
