@@ -171,6 +171,11 @@ std::optional<uint32_t> Game::autoplay_choice() {
   // middle blocks first: in a tower built true the edge blocks carry the load
   std::stable_partition(candidates.begin(), candidates.end(),
                         [&](uint32_t id) { return rules_.slot_of(id)->slot == 1; });
+  // and not from the level right under the highest complete one: the levels
+  // above it are light, and a push there drags them off the tower
+  const int under_top = rules_.highest_complete_level() - 1;
+  std::stable_partition(candidates.begin(), candidates.end(),
+                        [&](uint32_t id) { return rules_.slot_of(id)->level < under_top; });
   return candidates.front();
 }
 
