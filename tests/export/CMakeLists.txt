@@ -7,7 +7,12 @@ add_dependencies(cmd_export_test jenga)
 jenga_add_test(export_jobs_test export_jobs_test.cpp jenga_web jenga_robots_io)
 target_compile_definitions(export_jobs_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
 add_dependencies(export_jobs_test jenga)
-find_library(HTTPLIB_LIBRARY_EXPORT_TEST NAMES cpp-httplib REQUIRED)
-jenga_add_test(export_routes_test export_routes_test.cpp jenga_web jenga_robots_io ${HTTPLIB_LIBRARY_EXPORT_TEST})
+# this test includes httplib.h: it must say the switches Debian's library was
+# built with (they change httplib's class layouts), from pkg-config
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB_EXPORT_TEST REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(OpenSSL REQUIRED)
+jenga_add_test(export_routes_test export_routes_test.cpp jenga_web jenga_robots_io
+               PkgConfig::HTTPLIB_EXPORT_TEST OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(export_routes_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
 add_dependencies(export_routes_test jenga)
