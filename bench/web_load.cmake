@@ -2,11 +2,7 @@
 # viewers plus a steady REST rate while autoplay runs, beside the same run
 # with no viewers; then viewer connect/disconnect cycles for thread and memory
 # growth. On demand: build/bench/web_load_bench [--duration S] (default 60 s)
-find_library(HTTPLIB_LIBRARY_BENCH NAMES cpp-httplib REQUIRED)
 add_executable(web_load_bench ${CMAKE_CURRENT_LIST_DIR}/web_load_bench.cpp ${CMAKE_CURRENT_LIST_DIR}/machine.cpp)
 target_include_directories(web_load_bench PRIVATE ${PROJECT_SOURCE_DIR})
-# Debian's library is built with OpenSSL support, which changes the layout of
-# httplib::Client: say so here too (see tests/web/CMakeLists.txt)
-find_package(OpenSSL REQUIRED)
-target_compile_definitions(web_load_bench PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT)
-target_link_libraries(web_load_bench PRIVATE jenga_web jenga_robots_io ${HTTPLIB_LIBRARY_BENCH} OpenSSL::SSL OpenSSL::Crypto)
+# httplib and its compile switches come with jenga_web (jenga_httplib)
+target_link_libraries(web_load_bench PRIVATE jenga_web jenga_robots_io)

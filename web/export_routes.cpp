@@ -63,7 +63,8 @@ void register_export_routes(Router& r, ExportJobs& jobs, GameRuntime& rt) {
          {"409", error_response("the session is still being recorded")},
          {"422",
           error_response("the session file is corrupt, truncated or of another format version")},
-         {"429", error_response("too many exports waiting")}}}},
+         {"429", error_response("too many exports waiting")},
+         {"503", error_response("this server runs no export jobs (started without a jenga executable)")}}}},
       [&jobs, &rt](const httplib::Request& req, httplib::Response& res) {
         json body = json::object();
         if (!req.body.empty() && !parse_body(req, res, body)) return;
