@@ -26,11 +26,6 @@ constexpr double kDuplicateTol = 1e-9;   // rad, branches closer than this are o
 constexpr double kWristEpsilon = 1e-12;  // |sin q5| below this: q6 is free (exact singularity)
 constexpr double kShoulderScale = 0.1;   // m, turns the shoulder reach into a factor near 1
 
-Eigen::Matrix3d rot_z(double c, double s) {
-  Eigen::Matrix3d R;
-  R << c, -s, 0, s, c, 0, 0, 0, 1;
-  return R;
-}
 double angle_of(const Eigen::Vector2d& v) {
   return std::atan2(v.y(), v.x());
 }
@@ -210,10 +205,17 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
     const double sgn1 = b1 ? -1.0 : 1.0;
     const double q1 = psi + sgn1 * acos1;
     const double c1 = cpsi * ca1 - spsi * sgn1 * sa1, s1 = spsi * ca1 + cpsi * sgn1 * sa1;
-    const Eigen::Matrix3d A = rot_z(c1, -s1) * W;  // Rz(q1)^T W = Rx(phi) Rz(a5) Rx(a6)
-    const double c5 = std::clamp(A(0, 0), -1.0, 1.0);
+    // A = Rz(q1)^T W = Rx(phi) Rz(a5) Rx(a6): only its first row and one
+    // product A v are needed, so A itself is never formed
+    const Eigen::RowVector3d A0 = c1 * W.row(0) + s1 * W.row(1);
+    auto A_times = [&](const Eigen::Vector3d& v) {
+      const Eigen::Vector3d Wv = W * v;
+      return Eigen::Vector3d(c1 * Wv.x() + s1 * Wv.y(), -s1 * Wv.x() + c1 * Wv.y(), Wv.z());
+    };
+    const double c5 = std::clamp(A0(0), -1.0, 1.0);
     const double acos5 = std::acos(c5), sin5 = std::sqrt(1.0 - c5 * c5);
-    const Eigen::Vector3d Pp = rot_z(c1, -s1) * P;  // wrist point with joint 1 undone
+    // the wrist point with joint 1 undone, in the arm plane (its y and z)
+    const Eigen::Vector2d E(-s1 * P.x() + c1 * P.y(), P.z());
     const int n5 = branch_is_duplicate(acos5) ? 1 : 2;
     // the q5 = +alpha5 branch fixes q6 and phi = q2 + q3 + q4; the -alpha5
     // branch has q6 + pi and phi + pi, since Rz(a) Rx(b) = Rx(pi) Rz(-a) Rx(b + pi):
@@ -225,7 +227,7 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
       s6 = std::sin(sign6_ * options.wrist_singular_q6);
     } else {
       // row x of A is (c5, -s5 c6, s5 s6)
-      const Eigen::Vector2d cs(-A(0, 1) / sin5, A(0, 2) / sin5);
+      const Eigen::Vector2d cs(-A0(1) / sin5, A0(2) / sin5);
       const double n = cs.norm();
       c6 = cs.x() / n;
       s6 = cs.y() / n;
@@ -234,7 +236,7 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
     // Rx(phi) = A Rx(-a6) Rz(-a5): only its second column is needed
     const Eigen::Vector3d rz_col1(sin5, c5, 0.0);  // Rz(-a5) e_y
     const Eigen::Vector3d bm_col1 =
-        A * Eigen::Vector3d(rz_col1.x(), c6 * rz_col1.y(), -s6 * rz_col1.y());
+        A_times(Eigen::Vector3d(rz_col1.x(), c6 * rz_col1.y(), -s6 * rz_col1.y()));
     const double cphi_pos = bm_col1.y(), sphi_pos = bm_col1.z();
     const double phi_pos = std::atan2(sphi_pos, cphi_pos);
     for (int b5 = 0; b5 < n5; ++b5) {
@@ -245,7 +247,6 @@ void AnalyticIk::solve_into(const Eigen::Isometry3d& X_BT, const Eigen::Isometry
       const double phi = b5 ? wrap_small(phi_pos + std::numbers::pi) : phi_pos;
 
       // planar 3R: E = J2 + R(q2) L1 + R(q2+q3) L2 + R(phi) L3
-      const Eigen::Vector2d E(Pp.y(), Pp.z());
       const Eigen::Vector2d W2 =
           E - J2_ -
           Eigen::Vector2d(cphi * L3_.x() - sphi * L3_.y(), sphi * L3_.x() + cphi * L3_.y());
