@@ -1,7 +1,6 @@
 // API tests of the server: a real runtime (physics, renderer) on a small
 // tower, the server bound to any free port, an httplib client.
 #include "web/server.h"
-#include "tests/web/test_server.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -15,6 +14,7 @@
 #include <thread>
 
 #include "robots/model_io.h"
+#include "tests/web/test_server.h"
 
 namespace jenga::web {
 namespace {
@@ -509,6 +509,51 @@ TEST(ServerLoadTest, ConcurrentReadsWhileATurnRuns) {
   int selects = 0;  // per thread: the loop's select slots
   for (int i = 0; i < kRequests; ++i) selects += (i % 3 != 2 && i % 10 == 9) ? 1 : 0;
   EXPECT_EQ(busy.load(), kThreads * selects);
+}
+
+// a game played until the tower falls (a 2-level tower falls within a few
+// turns: its light top level is dragged by the push), then every selection is
+// refused with 409 tower_fallen and the game is unchanged
+TEST(ServerFallTest, SelectionAfterAFallIsRefusedAsTowerFallen) {
+  RuntimeOptions ro = testing::small_runtime();
+  ro.levels = 2;
+  ro.real_time = false;  // as fast as the machine steps
+  testing::TestServer server("server_test_fall", ro, ServerOptions{});
+  auto c = server.client();
+  auto state = [&] { return json::parse(c.Get("/api/state")->body); };
+  json s = state();
+  for (int turn = 0; turn < 6 && !s["over"].get<bool>(); ++turn) {
+    uint32_t block = 0;
+    bool found = false;
+    for (const auto& b : s["tower"])
+      if (!found && b["legal"]) {
+        block = b["id"];
+        found = true;
+      }
+    ASSERT_TRUE(found) << "no legal block on a standing tower";
+    ASSERT_EQ(c.Post("/api/select", json({{"block", block}}).dump(), "application/json")->status,
+              202);
+    // the turn ends when the state counts it (bounded: 2 minutes of wall time)
+    const auto turns = s["turns"].get<int>();
+    for (int i = 0; i < 6000 && s["turns"].get<int>() == turns; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      s = state();
+    }
+    ASSERT_EQ(s["turns"].get<int>(), turns + 1) << "the turn did not end";
+  }
+  ASSERT_TRUE(s["over"].get<bool>()) << "the 2-level tower still stands after 6 turns";
+  const std::string hash = s["state_hash"];
+  for (const auto& b : s["tower"]) EXPECT_FALSE(b["legal"].get<bool>());
+  const auto r =
+      c.Post("/api/select", json({{"block", s["tower"][0]["id"]}}).dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409);
+  EXPECT_EQ(json::parse(r->body)["error"]["code"], "tower_fallen");
+  // nothing started: no turn, the same number of turns
+  const json after = state();
+  EXPECT_TRUE(after["turn"].is_null());
+  EXPECT_EQ(after["turns"], s["turns"]);
+  EXPECT_TRUE(after["over"].get<bool>());
 }
 
 }  // namespace
