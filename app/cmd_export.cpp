@@ -31,25 +31,6 @@ struct ExportArgs {
   bool no_encoder_thread = false;
 };
 
-std::vector<double> numbers(const std::string& s, char sep, size_t count, const char* what) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep)) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw BadInput(std::string(what) + ": '" + item + "' is not a number");
-    }
-    if (!std::isfinite(v.back())) throw BadInput(std::string(what) + ": values must be finite");
-  }
-  if (v.size() != count)
-    throw BadInput(std::string(what) + ": expected " + std::to_string(count) + " values");
-  return v;
-}
-
 std::string clock_text(double s) {
   const int t = static_cast<int>(std::lround(std::max(0.0, s)));
   char buf[32];
@@ -106,7 +87,7 @@ std::function<int()> setup_export(CLI::App& cmd) {
     if (!a->out.empty() && !a->frames.empty())
       throw BadInput("give OUT.mp4 or --frames DIR, not both");
     web::ExportOptions o;
-    const auto wh = numbers(a->size, 'x', 2, "--size");
+    const auto wh = parse_numbers(a->size, 'x', 2, "--size");
     if (wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1]) || wh[0] < 1 || wh[1] < 1 ||
         wh[0] > 1e5 || wh[1] > 1e5)
       throw BadInput("--size: '" + a->size + "' is not a size in whole pixels");
@@ -115,13 +96,13 @@ std::function<int()> setup_export(CLI::App& cmd) {
     o.fps = a->fps;
     o.crf = a->crf;
     if (!a->camera.empty()) {
-      const auto c = numbers(a->camera, ',', 3, "--camera");
+      const auto c = parse_numbers(a->camera, ',', 3, "--camera");
       o.view.azimuth = c[0] * M_PI / 180.0;
       o.view.elevation = c[1] * M_PI / 180.0;
       o.view.distance = c[2];
     }
     if (!a->target.empty()) {
-      const auto t = numbers(a->target, ',', 3, "--target");
+      const auto t = parse_numbers(a->target, ',', 3, "--target");
       o.view.target_W = Eigen::Vector3d(t[0], t[1], t[2]);
     }
     if (a->from) o.from_s = *a->from;

@@ -26,24 +26,6 @@ struct RenderArgs {
   bool no_shadows = false;
 };
 
-std::vector<double> numbers(const std::string& s, char sep, size_t count, const char* what) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, sep)) {
-    try {
-      size_t used = 0;
-      v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      throw BadInput(std::string(what) + ": '" + item + "' is not a number");
-    }
-    if (!std::isfinite(v.back())) throw BadInput(std::string(what) + ": values must be finite");
-  }
-  if (v.size() != count) throw BadInput(std::string(what) + ": expected " + std::to_string(count) + " values");
-  return v;
-}
-
 // what lab mode draws, on the pusher: a translucent IK preview, the planned
 // tool path towards the tower, collision spheres along its links and the
 // screw axis of joint 1
@@ -78,28 +60,34 @@ void add_demo_overlays(SceneInput& in) {
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::function<int()> setup_render(CLI::App& cmd) {
   auto args = std::make_shared<RenderArgs>();
-  cmd.add_option("--levels", args->levels, "tower levels")->check(CLI::Range(0, 40))->capture_default_str();
-  cmd.add_option("--seed", args->seed, "seed of the grain variation (added to block ids)")->capture_default_str();
+  cmd.add_option("--levels", args->levels, "tower levels")
+      ->check(CLI::Range(0, 40))
+      ->capture_default_str();
+  cmd.add_option("--seed", args->seed, "seed of the grain variation (added to block ids)")
+      ->capture_default_str();
   cmd.add_option("--camera", args->camera, "orbit camera AZ,EL,DIST (degrees, degrees, metres)");
   cmd.add_option("--size", args->size, "image size WxH")->capture_default_str();
   cmd.add_option("--out", args->out, "output file, .png or .jpg")->required();
   cmd.add_option("--highlight", args->highlight, "block ids to highlight");
-  cmd.add_flag("--stream", args->stream, "the stream's fast settings (post-process AA, 2 PCF taps) instead of a still's");
+  cmd.add_flag("--stream", args->stream,
+               "the stream's fast settings (post-process AA, 2 PCF taps) instead of a still's");
   cmd.add_flag("--no-shadows", args->no_shadows, "no shadow map");
-  cmd.add_flag("--overlays", args->overlays,
-               "show the overlays the UI uses: a ghost arm, a tool path, collision spheres, a screw axis");
+  cmd.add_flag(
+      "--overlays", args->overlays,
+      "show the overlays the UI uses: a ghost arm, a tool path, collision spheres, a screw axis");
   return [args] {
-    const auto wh = numbers(args->size, 'x', 2, "--size");
+    const auto wh = parse_numbers(args->size, 'x', 2, "--size");
     if (wh[0] < 16 || wh[1] < 16 || wh[0] > kMaxImageSide || wh[1] > kMaxImageSide)
       throw BadInput("--size: each side must be 16.." + std::to_string(kMaxImageSide));
     OrbitView view;
     if (!args->camera.empty()) {
-      const auto c = numbers(args->camera, ',', 3, "--camera");
+      const auto c = parse_numbers(args->camera, ',', 3, "--camera");
       view.azimuth = c[0] * M_PI / 180.0;
       view.elevation = c[1] * M_PI / 180.0;
       view.distance = c[2];
@@ -109,7 +97,8 @@ std::function<int()> setup_render(CLI::App& cmd) {
         throw BadInput(std::string("--camera: ") + e.what());
       }
     }
-    if (!ends_with(args->out, ".png") && !ends_with(args->out, ".jpg") && !ends_with(args->out, ".jpeg"))
+    if (!ends_with(args->out, ".png") && !ends_with(args->out, ".jpg") &&
+        !ends_with(args->out, ".jpeg"))
       throw BadInput("--out: must end in .png or .jpg");
     const Camera camera = orbit_camera(view, static_cast<int>(wh[0]), static_cast<int>(wh[1]));
     DefaultSceneOptions opts;
@@ -128,13 +117,14 @@ std::function<int()> setup_render(CLI::App& cmd) {
       write_png(args->out, img);
     else
       write_file(args->out, encode_jpeg(img));
-    std::cout << "{\"out\": \"" << args->out << "\", \"width\": " << img.width << ", \"height\": " << img.height
-              << "}\n";
+    std::cout << "{\"out\": \"" << args->out << "\", \"width\": " << img.width
+              << ", \"height\": " << img.height << "}\n";
     return kExitOk;
   };
 }
 
-const bool kRender = register_command({"render", "a picture of the default scene (PNG or JPEG)", 40, setup_render});
+const bool kRender =
+    register_command({"render", "a picture of the default scene (PNG or JPEG)", 40, setup_render});
 
 }  // namespace
 

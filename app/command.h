@@ -3,7 +3,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -11,9 +13,9 @@ namespace jenga::app {
 
 // exit codes shared by all subcommands
 constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;     // the command ran and the answer is "no" (e.g. replay mismatch)
-constexpr int kExitBadInput = 2;    // bad arguments or input files
-constexpr int kExitUnreachable = 3; // ik: the pose is out of reach
+constexpr int kExitFailure = 1;   // the command ran and the answer is "no" (e.g. replay mismatch)
+constexpr int kExitBadInput = 2;  // bad arguments or input files
+constexpr int kExitUnreachable = 3;  // ik: the pose is out of reach
 
 // adds the subcommand's options to `cmd` and returns what runs it
 using CommandSetup = std::function<std::function<int()>(CLI::App& cmd)>;
@@ -32,5 +34,27 @@ const std::vector<CommandSpec>& registered_commands();
 struct BadInput : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// `count` finite numbers separated by `sep` (e.g. "1280x720", "0.3,0.4,1.2");
+// BadInput naming `what` (the option) otherwise
+inline std::vector<double> parse_numbers(const std::string& s, char sep, size_t count,
+                                         const char* what) {
+  std::vector<double> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep)) {
+    try {
+      size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw BadInput(std::string(what) + ": '" + item + "' is not a number");
+    }
+    if (!std::isfinite(v.back())) throw BadInput(std::string(what) + ": values must be finite");
+  }
+  if (v.size() != count)
+    throw BadInput(std::string(what) + ": expected " + std::to_string(count) + " values");
+  return v;
+}
 
 }  // namespace jenga::app

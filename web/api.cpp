@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <regex>
 
 namespace jenga::web {
@@ -21,10 +23,12 @@ void set_json(httplib::Response& res, int status, const json& body) {
   res.set_content(body.dump(), "application/json");
 }
 
-void set_error(httplib::Response& res, int status, const std::string& code, const std::string& message) {
+void set_error(httplib::Response& res, int status, const std::string& code,
+               const std::string& message) {
   // error_handler_t::replace: a message with invalid UTF-8 (echoed input) still serialises
   res.status = status;
-  res.set_content(json({{"error", {{"code", code}, {"message", message}}}}).dump(-1, ' ', false, json::error_handler_t::replace),
+  res.set_content(json({{"error", {{"code", code}, {"message", message}}}})
+                      .dump(-1, ' ', false, json::error_handler_t::replace),
                   "application/json");
 }
 
@@ -70,7 +74,8 @@ bool parse_body(const httplib::Request& req, httplib::Response& res, json& out) 
 std::optional<uint32_t> read_block_id(const json& body, const char* field, httplib::Response& res) {
   const json& v = body[field];
   if (!v.is_number_integer() && !v.is_number_unsigned()) {
-    set_error(res, 400, "bad_request", std::string(field) + ": expected a block id (a non-negative integer)");
+    set_error(res, 400, "bad_request",
+              std::string(field) + ": expected a block id (a non-negative integer)");
     return std::nullopt;
   }
   if (v.is_number_integer() && v.get<long long>() < 0) {
@@ -85,8 +90,8 @@ std::optional<uint32_t> read_block_id(const json& body, const char* field, httpl
   return static_cast<uint32_t>(id);
 }
 
-std::optional<Eigen::Vector2d> read_pixel(const json& body, const char* field, int width, int height,
-                                          httplib::Response& res) {
+std::optional<Eigen::Vector2d> read_pixel(const json& body, const char* field, int width,
+                                          int height, httplib::Response& res) {
   const json& v = body[field];
   if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
     set_error(res, 400, "bad_request", std::string(field) + ": expected [x, y] in pixels");
@@ -95,7 +100,8 @@ std::optional<Eigen::Vector2d> read_pixel(const json& body, const char* field, i
   const double x = v[0].get<double>(), y = v[1].get<double>();
   if (!std::isfinite(x) || !std::isfinite(y) || x < 0 || y < 0 || x >= width || y >= height) {
     set_error(res, 422, "off_image",
-              std::string(field) + ": outside the " + std::to_string(width) + "x" + std::to_string(height) + " view");
+              std::string(field) + ": outside the " + std::to_string(width) + "x" +
+                  std::to_string(height) + " view");
     return std::nullopt;
   }
   return Eigen::Vector2d(x, y);
@@ -109,20 +115,22 @@ std::optional<long long> read_int(const json& body, const char* field, long long
     return std::nullopt;
   }
   if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi)) {
-    set_error(res, 422, "out_of_range", std::string(field) + ": must be at most " + std::to_string(hi));
+    set_error(res, 422, "out_of_range",
+              std::string(field) + ": must be at most " + std::to_string(hi));
     return std::nullopt;
   }
   const long long x = v.get<long long>();
   if (x < lo || x > hi) {
-    set_error(res, 422, "out_of_range",
-              std::string(field) + ": must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+    set_error(
+        res, 422, "out_of_range",
+        std::string(field) + ": must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     return std::nullopt;
   }
   return x;
 }
 
-std::optional<double> read_query_number(const httplib::Request& req, const char* name, double lo, double hi,
-                                        httplib::Response& res) {
+std::optional<double> read_query_number(const httplib::Request& req, const char* name, double lo,
+                                        double hi, httplib::Response& res) {
   if (!req.has_param(name)) {
     set_error(res, 400, "bad_request", std::string("missing query parameter ") + name);
     return std::nullopt;
@@ -140,7 +148,8 @@ std::optional<double> read_query_number(const httplib::Request& req, const char*
     return std::nullopt;
   }
   if (v < lo || v > hi) {
-    set_error(res, 422, "out_of_range", std::string(name) + ": must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+    set_error(res, 422, "out_of_range",
+              std::string(name) + ": must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     return std::nullopt;
   }
   return v;
@@ -154,7 +163,8 @@ json view_json(const OrbitView& v) {
 }
 
 namespace {
-bool read_number(const json& body, const char* field, double lo, double hi, double& out, httplib::Response& res) {
+bool read_number(const json& body, const char* field, double lo, double hi, double& out,
+                 httplib::Response& res) {
   if (!body.contains(field)) return true;
   const json& v = body[field];
   if (!v.is_number()) {
@@ -163,7 +173,9 @@ bool read_number(const json& body, const char* field, double lo, double hi, doub
   }
   const double x = v.get<double>();
   if (!std::isfinite(x) || x < lo || x > hi) {
-    set_error(res, 422, "out_of_range", std::string(field) + ": must be in " + std::to_string(lo) + ".." + std::to_string(hi));
+    set_error(
+        res, 422, "out_of_range",
+        std::string(field) + ": must be in " + std::to_string(lo) + ".." + std::to_string(hi));
     return false;
   }
   out = x;
@@ -178,7 +190,8 @@ bool read_view(const json& body, OrbitView& v, httplib::Response& res) {
   if (!read_number(body, "distance", 0.2, 5.0, v.distance, res)) return false;
   if (body.contains("target")) {
     const json& t = body["target"];
-    if (!t.is_array() || t.size() != 3 || !t[0].is_number() || !t[1].is_number() || !t[2].is_number()) {
+    if (!t.is_array() || t.size() != 3 || !t[0].is_number() || !t[1].is_number() ||
+        !t[2].is_number()) {
       set_error(res, 400, "bad_request", "target: expected [x, y, z] in metres");
       return false;
     }
@@ -198,7 +211,8 @@ bool read_view_query(const httplib::Request& req, OrbitView& v, httplib::Respons
     const char* name;
     double lo, hi;
     double* out;
-  } fields[] = {{"azimuth", -4 * kPi, 4 * kPi, &v.azimuth}, {"elevation", -1.5, 1.5, &v.elevation},
+  } fields[] = {{"azimuth", -4 * kPi, 4 * kPi, &v.azimuth},
+                {"elevation", -1.5, 1.5, &v.elevation},
                 {"distance", 0.2, 5.0, &v.distance}};
   for (const Field& f : fields) {
     if (!req.has_param(f.name)) continue;
@@ -216,9 +230,8 @@ json list_sessions(const std::string& dir, const std::string& live) {
     const std::string name = e.path().filename().string();
     if (e.is_regular_file() && std::regex_match(name, kSessionId)) files.push_back(e);
   }
-  std::sort(files.begin(), files.end(), [](const auto& a, const auto& b) {
-    return a.last_write_time() > b.last_write_time();
-  });
+  std::sort(files.begin(), files.end(),
+            [](const auto& a, const auto& b) { return a.last_write_time() > b.last_write_time(); });
   json out = json::array();
   for (const auto& f : files) {
     const std::string name = f.path().filename().string();
@@ -233,6 +246,26 @@ std::optional<std::string> session_path(const std::string& dir, const std::strin
   std::error_code ec;
   if (!fs::is_regular_file(p, ec)) return std::nullopt;
   return p.string();
+}
+
+bool send_file(httplib::Response& res, const std::string& path, const std::string& mime,
+               const std::string& download_name) {
+  auto in = std::make_shared<std::ifstream>(path, std::ios::binary);
+  if (!*in) return false;
+  res.set_header("Content-Disposition", "attachment; filename=\"" + download_name + "\"");
+  res.set_chunked_content_provider(mime, [in](size_t, httplib::DataSink& sink) {
+    try {
+      char buf[65536];
+      in->read(buf, sizeof buf);
+      const std::streamsize n = in->gcount();
+      if (n > 0 && !sink.write(buf, static_cast<size_t>(n))) return false;
+      if (!*in) sink.done();
+      return true;
+    } catch (...) {
+      return false;  // a provider must not throw: httplib would end the process
+    }
+  });
+  return true;
 }
 
 }  // namespace jenga::web

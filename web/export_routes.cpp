@@ -64,7 +64,8 @@ void register_export_routes(Router& r, ExportJobs& jobs, GameRuntime& rt) {
          {"422",
           error_response("the session file is corrupt, truncated or of another format version")},
          {"429", error_response("too many exports waiting")},
-         {"503", error_response("this server runs no export jobs (started without a jenga executable)")}}}},
+         {"503", error_response(
+                     "this server runs no export jobs (started without a jenga executable)")}}}},
       [&jobs, &rt](const httplib::Request& req, httplib::Response& res) {
         json body = json::object();
         if (!req.body.empty() && !parse_body(req, res, body)) return;
@@ -121,24 +122,9 @@ void register_export_routes(Router& r, ExportJobs& jobs, GameRuntime& rt) {
           return set_error(res, 409, "export_not_done",
                            "export job '" + id + "' is " + to_string(status->state) +
                                (status->error.empty() ? "" : ": " + status->error));
-        auto in = std::make_shared<std::ifstream>(status->file, std::ios::binary);
-        if (!*in)
-          return set_error(res, 404, "export_gone", "the file of export job '" + id + "' is gone");
         const std::string name = status->session.substr(0, status->session.rfind('.')) + ".mp4";
-        res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
-        // streamed from disk in pieces, never read whole into memory
-        res.set_chunked_content_provider("video/mp4", [in](size_t, httplib::DataSink& sink) {
-          try {
-            char buf[65536];
-            in->read(buf, sizeof buf);
-            const std::streamsize n = in->gcount();
-            if (n > 0 && !sink.write(buf, static_cast<size_t>(n))) return false;
-            if (!*in) sink.done();
-            return true;
-          } catch (...) {
-            return false;
-          }
-        });
+        if (!send_file(res, status->file, "video/mp4", name))
+          return set_error(res, 404, "export_gone", "the file of export job '" + id + "' is gone");
       });
 }
 

@@ -11,8 +11,8 @@
 #include "engine/imaging/png_codec.h"
 #include "web/api.h"
 #include "web/export_routes.h"
-#include "web/lab_routes.h"
 #include "web/http_transport.h"
+#include "web/lab_routes.h"
 
 namespace jenga::web {
 
@@ -110,8 +110,8 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
       return refuse("bad_framing", "both Content-Length and Transfer-Encoding given");
     // httplib reads a body for these methods only; for the others (GET, HEAD,
     // OPTIONS, ...) a body would be left unread: it is refused, not ignored
-    const bool reads_body = req.method == "POST" || req.method == "PUT" ||
-                            req.method == "PATCH" || req.method == "DELETE" || req.method == "PRI";
+    const bool reads_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH" ||
+                            req.method == "DELETE" || req.method == "PRI";
     if (!reads_body && (codings > 0 || (lengths == 1 && std::stoull(len) != 0)))
       return refuse("body_on_get", "a " + req.method + " request must not carry a body");
     // a body comes with its length. httplib reads a body framed by nothing
@@ -140,7 +140,8 @@ int Server::bind() {
     port_ = http_->bind_to_port(options_.host, options_.port) ? options_.port : -1;
   }
   // 0.11.4 listens with a backlog of 5: a burst of viewers would be refused
-  if (port_ > 0 && !static_cast<HardenedHttp&>(*http_).set_backlog(options_.listen_backlog)) port_ = -1;
+  if (port_ > 0 && !static_cast<HardenedHttp&>(*http_).set_backlog(options_.listen_backlog))
+    port_ = -1;
   return port_;
 }
 
@@ -301,14 +302,12 @@ void Server::routes() {
 
   r.post("/api/game",
          {{"summary", "Start a new game"},
-          {"requestBody",
-           json_body({{"type", "object"},
-                      {"properties",
-                       {{"levels", {{"type", "integer"}, {"minimum", 1}}},
-                        {"seed", {{"type", "integer"}, {"minimum", 0}}},
-                        {"mode",
-                         {{"type", "string"}, {"enum", mode_names()}}}}}},
-                     false)},
+          {"requestBody", json_body({{"type", "object"},
+                                     {"properties",
+                                      {{"levels", {{"type", "integer"}, {"minimum", 1}}},
+                                       {"seed", {{"type", "integer"}, {"minimum", 0}}},
+                                       {"mode", {{"type", "string"}, {"enum", mode_names()}}}}}},
+                                    false)},
           {"responses",
            {{"202", json_response("the new game starts")},
             {"400", e400},
@@ -332,8 +331,7 @@ void Server::routes() {
              if (!body["mode"].is_string())
                return set_error(res, 400, "bad_request", "mode: expected a string");
              const auto m = game::mode_from_string(body["mode"]);
-             if (!m)
-               return set_error(res, 422, "bad_mode", "mode: one of " + joined(mode_names()));
+             if (!m) return set_error(res, 422, "bad_mode", "mode: one of " + joined(mode_names()));
              g.mode = *m;
            }
            rt.new_game(g);
@@ -516,22 +514,8 @@ void Server::routes() {
           const std::string id = req.matches[1];
           const auto path = session_path(rt.options().sessions_dir, id);
           if (!path) return set_error(res, 404, "unknown_session", "no session '" + id + "'");
-          // streamed from disk in pieces, never read whole into memory
-          auto in = std::make_shared<std::ifstream>(*path, std::ios::binary);
-          res.set_header("Content-Disposition", "attachment; filename=\"" + id + "\"");
-          res.set_chunked_content_provider(
-              "application/x-ndjson", [in](size_t, httplib::DataSink& sink) {
-                try {
-                  char buf[16384];
-                  in->read(buf, sizeof buf);
-                  const std::streamsize n = in->gcount();
-                  if (n > 0 && !sink.write(buf, static_cast<size_t>(n))) return false;
-                  if (!*in) sink.done();
-                  return true;
-                } catch (...) {
-                  return false;
-                }
-              });
+          if (!send_file(res, *path, "application/x-ndjson", id))
+            return set_error(res, 404, "unknown_session", "no session '" + id + "'");
         });
 
   register_lab_routes(r, rt);  // lab mode, /api/ik, /api/plan (web/lab_routes.cpp)
