@@ -79,6 +79,9 @@ nlohmann::json to_json(const TurnResult& r) {
                       {"push_distance", r.push_distance}};
   if (r.to) j["to"] = {{"level", r.to->level}, {"slot", r.to->slot}};
   if (!r.failure.empty()) j["failure"] = r.failure;
+  nlohmann::json phases = nlohmann::json::array();
+  for (const auto& [phase, start] : r.phases) phases.push_back({{"phase", to_string(phase)}, {"arm", jenga::to_string(phase_arm(phase))}, {"start", start}});
+  j["phases"] = phases;
   return j;
 }
 
@@ -163,25 +166,44 @@ std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointV
 }
 
 std::optional<uint32_t> Game::autoplay_choice() {
-  std::vector<uint32_t> candidates;
+  // the robots' strategy, as a careful player's: every legal block not known
+  // to be tight, ranked by (1) not leaving a level on one edge block (the
+  // levels above would rest on one side), (2) depth: a block at least three
+  // levels under the highest complete one (the levels right above a light top
+  // are dragged by the push), (3) the middle block (pushing an edge block
+  // tips the level above), (4) the push direction the pusher already faces
+  // (even and odd levels are pushed along different axes: turning the stick
+  // round costs a long move), then seeded random
+  struct Ranked {
+    std::array<int, 4> key;
+    uint32_t id;
+  };
+  const int top = rules_.highest_complete_level();
+  const auto pusher_axis = [&](uint32_t id) { return rules_.slot_of(id)->level % 2; };
+  std::vector<uint32_t> legal;
   for (uint32_t id : rules_.legal_blocks())
-    if (!tight_.count(id)) candidates.push_back(id);
-  if (candidates.empty()) return std::nullopt;
-  std::shuffle(candidates.begin(), candidates.end(), autoplay_rng_);
-  // middle blocks first: in a tower built true the edge blocks carry the load
-  std::stable_partition(candidates.begin(), candidates.end(),
-                        [&](uint32_t id) { return rules_.slot_of(id)->slot == 1; });
-  // and not from the level right under the highest complete one: the levels
-  // above it are light, and a push there drags them off the tower
-  const int under_top = rules_.highest_complete_level() - 1;
-  std::stable_partition(candidates.begin(), candidates.end(),
-                        [&](uint32_t id) { return rules_.slot_of(id)->level < under_top; });
-  return candidates.front();
+    if (!tight_.count(id)) legal.push_back(id);
+  if (legal.empty()) return std::nullopt;
+  std::shuffle(legal.begin(), legal.end(), autoplay_rng_);
+  std::vector<Ranked> ranked;
+  for (uint32_t id : legal) {
+    const LevelSlot at = *rules_.slot_of(id);
+    std::vector<int> others;  // the slots still filled beside it
+    for (int slot = 0; slot < kBlocksPerLevel; ++slot)
+      if (slot != at.slot && rules_.block_at({at.level, slot})) others.push_back(slot);
+    const bool lone_edge = others.size() == 1 && others[0] != 1;
+    ranked.push_back({{lone_edge ? 1 : 0, at.level <= top - 3 ? 0 : 1, at.slot == 1 ? 0 : 1,
+                       last_pushed_level_ && pusher_axis(id) != *last_pushed_level_ % 2 ? 1 : 0},
+                      id});
+  }
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) { return a.key < b.key; });
+  return ranked.front().id;
 }
 
 void Game::end_turn() {
   const TurnResult r = turn_->result();
   turn_.reset();
+  last_pushed_level_ = r.from.level;  // the pusher waits at that level's end face
   history_.push_back(r);
   switch (r.outcome) {
     case Outcome::kStanding:

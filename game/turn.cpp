@@ -30,7 +30,6 @@ const char* to_string(Phase p) {
     case Phase::kPusherApproach: return "approaching";
     case Phase::kPushing: return "pushing";
     case Phase::kPusherRetract: return "retracting";
-    case Phase::kPusherHome: return "returning";
     case Phase::kStackerApproach: return "approaching";
     case Phase::kStackerDescend: return "descending";
     case Phase::kGripping: return "gripping";
@@ -44,6 +43,11 @@ const char* to_string(Phase p) {
     case Phase::kDone: return "done";
   }
   return "unknown";
+}
+
+ArmId phase_arm(Phase p) {
+  const bool pusher = p == Phase::kPusherApproach || p == Phase::kPushing || p == Phase::kPusherRetract;
+  return pusher ? ArmId::kPusher : ArmId::kStacker;
 }
 
 const char* to_string(Outcome o) {
@@ -94,8 +98,7 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
 
 ArmActivity Turn::activity(ArmId arm) const {
   ArmActivity a;
-  const bool pusher_phase = phase_ == Phase::kPusherApproach || phase_ == Phase::kPushing ||
-                            phase_ == Phase::kPusherRetract || phase_ == Phase::kPusherHome;
+  const bool pusher_phase = phase_arm(phase_) == ArmId::kPusher;
   const bool settling = phase_ == Phase::kSettling;
   if (settling) {
     a.phase = "settling";
@@ -193,14 +196,19 @@ void Turn::start_stacker_approach() {
         }
         (placeable ? goals : fallback).push_back(hover);
       }
+      std::vector<int> tiers(goals.size(), 0);
       goals.insert(goals.end(), fallback.begin(), fallback.end());
-      plan_free(ArmId::kStacker, goals, "reach the protruding end",
-                {-kUp_W * def_.hover, push_dir_W_ * pull, kUp_W * def_.hover});
+      tiers.resize(goals.size(), 1);
+      check(planner_.plan_free(ArmId::kStacker, goals, "reach the protruding end",
+                               {-kUp_W * def_.hover, push_dir_W_ * pull, kUp_W * def_.hover + push_dir_W_ * def_.lift_out}, {}, {},
+                               {result_.block},
+                               &last_goal_, tiers));
 }
 
 void Turn::enter(Phase p) {
   phase_ = p;
   phase_start_ = world_.time();
+  result_.phases.emplace_back(p, phase_start_);
   const WorldSnapshot snap = world_.snapshot();
   switch (p) {
     case Phase::kPusherApproach: {
@@ -213,8 +221,11 @@ void Turn::enter(Phase p) {
     }
     case Phase::kPushing: {
       // aim with the tool orientation the approach ended in (the roll that planned)
+      // first the probe: slowly through the window in which "tight" is
+      // judged; then, if the block gives, the rest of the push faster
       Eigen::Isometry3d end = snap.arms[arm_index(ArmId::kPusher)].X_WT;
-      end.translation() = contact_W_ + push_dir_W_ * def_.push_depth;
+      end.translation() = contact_W_ + push_dir_W_ * def_.tight_window;
+      probing_ = true;
       plan_line(ArmId::kPusher, end, def_.push_speed, "push the block", push_skip_);
       break;
     }
@@ -238,9 +249,6 @@ void Turn::enter(Phase p) {
       }
       break;
     }
-    case Phase::kPusherHome:
-      plan_home(ArmId::kPusher);
-      break;
     case Phase::kStackerApproach:
       if (!stacker_prestarted_) start_stacker_approach();
       break;
@@ -263,9 +271,9 @@ void Turn::enter(Phase p) {
     case Phase::kLifting: {
       const ArmSnapshot& st = snap.arms[arm_index(ArmId::kStacker)];
       const BlockState b = world_.block(BlockId{result_.block});
-      const Eigen::Isometry3d up = translated(st.X_WT, kUp_W * def_.hover);
-      // the carried block is beside the tower, clear of it by the pull
-      // clearance; its capsule model is checked from the carry on
+      // up and a little further out: the carry starts with the tool and the
+      // block clear of the levels above (they may have been dragged out a few mm)
+      const Eigen::Isometry3d up = translated(st.X_WT, kUp_W * def_.hover + push_dir_W_ * def_.lift_out);
       (void)b;
       plan_line(ArmId::kStacker, up, def_.cartesian_speed, "lift the block", {result_.block});
       break;
@@ -321,7 +329,7 @@ void Turn::after_step() {
     for (const BlockState& b : world_.blocks()) poses[b.id.index] = b.X_WB;
     const FallReport fall = rules_.check_fall(poses);
     if (fall.fallen) {
-      finish(Outcome::kFallen, "the tower fell: " + fall.reason);
+      finish(Outcome::kFallen, std::string("the tower fell while ") + to_string(phase_) + ": " + fall.reason);
       return;
     }
   }
@@ -341,18 +349,20 @@ void Turn::after_step() {
       if ((travel < def_.tight_window && force > def_.tight_force) || force > def_.abort_force) {
         pending_outcome_ = Outcome::kTight;
         enter(Phase::kPusherRetract);
+      } else if (motion_done(ArmId::kPusher) && probing_) {
+        probing_ = false;
+        Eigen::Isometry3d end = world_.tool_pose(ArmId::kPusher);
+        end.translation() = contact_W_ + push_dir_W_ * def_.push_depth;
+        plan_line(ArmId::kPusher, end, def_.push_speed_out, "push the block out", push_skip_);
       } else if (motion_done(ArmId::kPusher)) {
         enter(Phase::kPusherRetract);
       }
       break;
     }
     case Phase::kPusherRetract:
-      // a tight block sends the pusher home; otherwise it waits where it is,
-      // clear of the tower, and the stacker takes over
-      if (motion_done(ArmId::kPusher))
-        enter(pending_outcome_ == Outcome::kTight ? Phase::kPusherHome : Phase::kStackerApproach);
-      break;
-    case Phase::kPusherHome:
+      // the pusher waits where it backed out to, clear of the tower: after a
+      // tight block the player chooses again (the next approach starts from
+      // here), otherwise the stacker takes over
       if (motion_done(ArmId::kPusher)) {
         if (pending_outcome_ == Outcome::kTight) {
           finish(Outcome::kTight, "block " + std::to_string(result_.block) + " is tight: it resisted with " +

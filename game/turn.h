@@ -16,6 +16,8 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/physics/world.h"
 #include "game/skills/skill_planner.h"
@@ -34,7 +36,6 @@ enum class Phase {
   kPusherApproach,   // free move to the pre-push pose
   kPushing,          // the push along the block's axis
   kPusherRetract,    // back out along the axis
-  kPusherHome,       // free move home
   kStackerApproach,  // free move above the protruding end
   kStackerDescend,   // down onto the top face
   kGripping,         // suction on, waiting for the grip
@@ -48,6 +49,8 @@ enum class Phase {
   kDone,
 };
 const char* to_string(Phase p);
+// the arm that works in the phase (the stacker settles: it goes home)
+ArmId phase_arm(Phase p);
 
 enum class Outcome {
   kStanding,  // the block is on top and the tower stands: a successful turn
@@ -68,6 +71,9 @@ struct TurnResult {
   double end_time = 0.0;
   double peak_push_force = 0.0; // N
   double push_distance = 0.0;   // m the stick moved the block
+  // when each phase began (s simulated), in order: where the time of a turn
+  // goes, and in which phase it ended
+  std::vector<std::pair<Phase, double>> phases;
 };
 
 // what the UI shows of each arm
@@ -129,6 +135,7 @@ class Turn {
   Eigen::Vector3d block_start_W_ = Eigen::Vector3d::Zero();
   std::set<uint32_t> push_skip_;  // the block and the levels next to it: the tools work between them
   double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
+  bool probing_ = false;          // the slow first part of the push
   // the pick and place
   LevelSlot target_;
   Eigen::Isometry3d grip_X_WT_ = Eigen::Isometry3d::Identity();

@@ -14,7 +14,8 @@ struct TurnDef {
   // m the block is pushed out (the far end protrudes by this); under half its
   // length, so its centre of mass stays over the level below and it cannot tip
   double push_depth = 0.035;
-  double push_speed = 0.020;          // m/s, the probe's speed
+  double push_speed = 0.020;          // m/s, the probe's speed (through the tight window)
+  double push_speed_out = 0.040;      // m/s for the rest of the push, once the block gives
   double tight_force = 1.2;           // N: above this early in the push the block is "tight"
   double tight_window = 0.015;        // m of push travel during which "tight" is judged
   double abort_force = 4.0;           // N: above this at any time the push stops (tower at risk)
@@ -29,9 +30,10 @@ struct TurnDef {
   // planned as a capsule whose end caps reach 14.6 mm past its end faces, and
   // the blocks above may have been dragged out a few mm by the pull
   double pull_clearance = 0.040;
+  double lift_out = 0.020;        // m the lift after the pull also moves away from the tower
   double place_drop = 0.002;      // m above the slot the block is released
-  double cartesian_speed = 0.05;  // m/s for descents, lifts and retreats
-  double pull_speed = 0.015;      // m/s: the block slides out between loaded levels
+  double cartesian_speed = 0.08;  // m/s for descents, lifts and retreats
+  double pull_speed = 0.030;      // m/s: the block slides out between loaded levels
   double grip_timeout = 0.5;      // s to wait for the grip
   // timing of free moves, as fractions of the UR3 limits
   double velocity_scale = 0.7;

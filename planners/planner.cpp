@@ -182,6 +182,10 @@ PlanResult plan(const PlanRequest& req) {
   result.stats.raw_waypoints = static_cast<int>(rrt.path.size());
   ShortcutOptions so;
   so.iterations = o.shortcut_iterations;
+  for (int i = 0; i < kNumJoints; ++i) {
+    so.max_velocity[i] = model.limits[static_cast<size_t>(i)].velocity * o.timing.velocity_scale;
+    so.max_acceleration[i] = model.limits[static_cast<size_t>(i)].acceleration * o.timing.acceleration_scale;
+  }
   result.path = shortcut_path(rrt.path, motion, so, rng);
   result.stats.waypoints = static_cast<int>(result.path.size());
   result.trajectory = time_parameterize(result.path, model, o.timing);

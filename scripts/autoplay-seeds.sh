@@ -11,7 +11,9 @@ levels=${2:-18}
 turns=${3:-12}
 shift $(( $# > 3 ? 3 : $# )) || true
 seeds=${*:-1 2 3 4 5 6 7 8 9 10}
-out=$(mktemp -d)
+out=${AUTOPLAY_OUT:-$(mktemp -d)}
+mkdir -p "$out"
+echo "raw turn lines in $out" >&2
 for s in $seeds; do
   "$bin" play --autoplay --levels "$levels" --seed "$s" --turns "$turns" > "$out/$s.jsonl" 2>&1 || true
 done

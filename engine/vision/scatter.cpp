@@ -39,6 +39,21 @@ bool inside(const Footprint& f, const Eigen::AlignedBox2d& box) {
   return true;
 }
 
+bool in_annulus(const Footprint& f, const Eigen::Vector2d& c, double r_min, double r_max) {
+  for (int sx : {-1, 1})
+    for (int sy : {-1, 1}) {
+      const double r = (f.c + sx * f.half.x() * f.axis_x + sy * f.half.y() * f.axis_y - c).norm();
+      if (r < r_min || r > r_max) return false;
+    }
+  return true;
+}
+
+// separating-axis test of a footprint against an axis-aligned box
+bool touches(const Footprint& f, const Eigen::AlignedBox2d& box) {
+  const Footprint b{box.center(), {1, 0}, {0, 1}, 0.5 * box.sizes()};
+  return overlap(f, b, 0.0);
+}
+
 }  // namespace
 
 std::vector<Eigen::AlignedBox2d> default_scatter_regions() {
@@ -59,6 +74,8 @@ std::vector<BlockInput> scatter_blocks(const ScatterOptions& o) {
   if (!o.block_size.allFinite() || (o.block_size.array() <= 0).any())
     throw std::invalid_argument("ScatterOptions.block_size: must be positive");
   if (!(o.min_gap >= 0)) throw std::invalid_argument("ScatterOptions.min_gap: must be >= 0");
+  if (!(o.reach_min >= 0) || !(o.reach_max >= 0) || (o.reach_max > 0 && o.reach_max <= o.reach_min))
+    throw std::invalid_argument("ScatterOptions.reach_min/reach_max: need 0 <= reach_min < reach_max (or reach_max 0)");
   const std::vector<Eigen::AlignedBox2d> regions = o.regions.empty() ? default_scatter_regions() : o.regions;
   std::vector<double> areas;
   for (const auto& r : regions) {
@@ -82,7 +99,13 @@ std::vector<BlockInput> scatter_blocks(const ScatterOptions& o) {
     const double yaw = unit(rng) * M_PI;
     const Footprint f = footprint(c, yaw, half);
     if (!inside(f, r)) continue;
+    if (o.reach_max > 0 && !in_annulus(f, o.reach_center, o.reach_min, o.reach_max)) continue;
     bool clear = true;
+    for (const Eigen::AlignedBox2d& k : o.keep_out)
+      if (touches(f, k)) {
+        clear = false;
+        break;
+      }
     for (const Footprint& p : placed)
       if (overlap(f, p, o.min_gap)) {
         clear = false;

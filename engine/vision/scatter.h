@@ -23,6 +23,13 @@ struct ScatterOptions {
   // in the vision camera, so that non-touching blocks never merge in the mask
   double min_gap = 0.006;
   int max_attempts = 400000;  // rejection sampling budget
+  // optionally, an annulus every footprint corner must lie in (e.g. where an
+  // arm reaches the table): centre (world xy, m) and radii; max 0: none
+  Eigen::Vector2d reach_center = Eigen::Vector2d::Zero();
+  double reach_min = 0.0;
+  double reach_max = 0.0;
+  // boxes no footprint may touch (world xy, m)
+  std::vector<Eigen::AlignedBox2d> keep_out;
 };
 
 // the two table quadrants away from the tower and the arm bases of

@@ -73,6 +73,18 @@ std::vector<BlockPose> build_scatter(const SceneDef& scene, const TowerDef& towe
   so.count = blocks;
   so.seed = seed;
   so.regions = build_scatter_regions();
+  if (blocks == 54) {
+    // 54 blocks do not fit in the 24-block bands: the whole table the
+    // stacker's cup reaches pointing down (0.12..0.40 m from its base), but
+    // for the tower site and the pusher's side of the table
+    const Eigen::Vector2d base = scene.arms[arm_index(ArmId::kStacker)].X_WB.translation().head<2>();
+    so.regions = {Eigen::AlignedBox2d(Eigen::Vector2d(-0.57, -0.42), Eigen::Vector2d(0.57, 0.42))};
+    so.reach_center = base;
+    so.reach_min = 0.12;
+    so.reach_max = 0.40;
+    so.keep_out = {Eigen::AlignedBox2d(Eigen::Vector2d(-0.10, -0.10), Eigen::Vector2d(0.10, 0.10)),
+                   Eigen::AlignedBox2d(Eigen::Vector2d(-0.60, -0.45), Eigen::Vector2d(0.06, 0.06))};
+  }
   so.block_size = Eigen::Vector3d(tower.length, tower.width, tower.height);
   so.table_top_z = scene.table_top_z;
   so.max_attempts = 4000000;
@@ -234,11 +246,13 @@ void Build::enter(BuildPhase p) {
           }
           (placeable ? goals : fallback).push_back(hover);
         }
+        std::vector<int> tiers(goals.size(), 0);
         goals.insert(goals.end(), fallback.begin(), fallback.end());
+        tiers.resize(goals.size(), 1);
         current_ = *s;
         const auto error = planner_.plan_free(ArmId::kStacker, goals, "reach the block on the table",
                                               {-kUp_W * def_.hover, kUp_W * def_.hover}, {}, {}, {s->view_id},
-                                              &last_goal_);
+                                              &last_goal_, tiers);
         if (!error) {
           grip_X_WT_ = translated(last_goal_, -kUp_W * def_.hover);
           phase_ = BuildPhase::kApproach;

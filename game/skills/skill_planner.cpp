@@ -1,3 +1,5 @@
+#include <cstdio>
+#include <cstdlib>
 #include "game/skills/skill_planner.h"
 
 #include <algorithm>
@@ -153,42 +155,65 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
                                                   const std::vector<Eigen::Vector3d>& follow_up,
                                                   const std::vector<Capsule>& attached,
                                                   const std::set<uint32_t>& skip,
-                                                  const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached) {
+                                                  const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached,
+                                                  const std::vector<int>& tiers) {
+  if (!tiers.empty() && tiers.size() != goals.size()) throw std::invalid_argument("plan_free: one tier per goal");
   const ArmModel& model = world_.model();
   planners::PlanRequest req = free_move_request(arm, attached, skip);
   const JointVector q0 = world_.joint_state(arm).q;
 
+  // every non-singular solution of every goal, ranked
+  struct Candidate {
+    int tier;
+    double time;  // s of a straight joint move at the speed limits
+    size_t goal;
+    JointVector q;
+  };
   const AnalyticIk ik(model);
   const Eigen::Isometry3d X_FT = model.tool(req.arm.tool).X_FT;
-  std::string last_message = "no IK solution reaches it";
-  std::string code = "no_ik";
-  for (const Eigen::Isometry3d& goal : goals) {
-    AnalyticIkResult sols = ik.solve(req.arm.X_WB.inverse() * goal, X_FT);
+  std::vector<Candidate> candidates;
+  for (size_t g = 0; g < goals.size(); ++g) {
+    const AnalyticIkResult sols = ik.solve(req.arm.X_WB.inverse() * goals[g], X_FT);
     if (sols.status != IkStatus::kOk) continue;
-    for (IkSolution& s : sols.solutions) s.q = unwrap_near(model, s.q, q0);
-    std::stable_sort(sols.solutions.begin(), sols.solutions.end(), [&](const IkSolution& a, const IkSolution& b) {
-      return (a.q - q0).squaredNorm() < (b.q - q0).squaredNorm();
-    });
     for (const IkSolution& s : sols.solutions) {
       if (s.singular) continue;
-      if (!lines_feasible(arm, s.q, goal, follow_up, line_skip)) {
-        code = "no_line";
-        last_message = "no IK solution from which the following straight moves stay clear of singularities";
-        continue;
-      }
-      req.goal = planners::JointGoal{std::vector<double>(s.q.data(), s.q.data() + kNumJoints)};
-      req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
-      const planners::PlanResult r = planners::plan(req);
-      if (r.ok()) {
-        if (reached) *reached = goal;
-        start_motion(arm, r.trajectory);
-        return std::nullopt;
-      }
-      if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision)
-        return SkillError{planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message};
-      code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
-      last_message = r.message;
+      const JointVector q = unwrap_near(model, s.q, q0);
+      double time = 0.0;
+      for (int i = 0; i < kNumJoints; ++i)
+        time = std::max(time, std::abs(q[i] - q0[i]) / model.limits[static_cast<size_t>(i)].velocity);
+      candidates.push_back({tiers.empty() ? 0 : tiers[g], time, g, q});
     }
+  }
+  std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.tier != b.tier ? a.tier < b.tier : a.time < b.time;
+  });
+
+  std::string last_message = "no IK solution reaches it";
+  std::string code = "no_ik";
+  for (const Candidate& c : candidates) {
+    if (!lines_feasible(arm, c.q, goals[c.goal], follow_up, line_skip)) {
+      code = "no_line";
+      last_message = "no IK solution from which the following straight moves stay clear of singularities";
+      continue;
+    }
+    req.goal = planners::JointGoal{std::vector<double>(c.q.data(), c.q.data() + kNumJoints)};
+    req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
+    const planners::PlanResult r = planners::plan(req);
+    if (r.ok()) {
+      if (std::getenv("JENGA_DEBUG_PLANS")) {
+        fprintf(stderr, "plan %s %s: %zu waypoints, %.2f s (est %.2f), dq=", to_string(arm), what.c_str(), r.path.size(),
+                r.trajectory.duration(), c.time);
+        for (int i = 0; i < 6; ++i) fprintf(stderr, " %.2f", c.q[i] - q0[i]);
+        fprintf(stderr, "\n");
+      }
+      if (reached) *reached = goals[c.goal];
+      start_motion(arm, r.trajectory);
+      return std::nullopt;
+    }
+    if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision)
+      return SkillError{planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message};
+    code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
+    last_message = r.message;
   }
   return SkillError{code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message};
 }

@@ -63,9 +63,12 @@ class SkillPlanner {
   // (e.g. blocks found by the camera)
   void set_block_view(std::optional<std::vector<BlockState>> view) { block_view_ = std::move(view); }
 
-  // a free move to the first of `goals` that plans (returned in *reached).
-  // Every closed-form IK solution of every goal is a candidate, nearest the
-  // current configuration first; a candidate must also carry the straight
+  // a free move to one of `goals` (the one reached is returned in *reached).
+  // Every closed-form IK solution of every goal is a candidate; candidates
+  // are tried by tier (`tiers[i]` of goal i, lower first; none given: one
+  // tier), then by the time a straight joint move there would take at the
+  // joint speed limits, so that of equivalent goals (e.g. the rolls of a
+  // round tool) the quickest to reach is taken. A candidate must also carry the straight
   // lines that follow the move (`follow_up`: tool displacements in the world,
   // in order, checked against every block but `line_skip`), so the arm never
   // arrives in a configuration from which the next lines would cross a
@@ -73,7 +76,8 @@ class SkillPlanner {
   std::optional<SkillError> plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
                                       const std::vector<Eigen::Vector3d>& follow_up,
                                       const std::vector<Capsule>& attached, const std::set<uint32_t>& skip,
-                                      const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached = nullptr);
+                                      const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached = nullptr,
+                                      const std::vector<int>& tiers = {});
   // does `goal` have a non-singular IK solution from which the `follow_up`
   // lines are feasible? (no free move is planned)
   bool reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
