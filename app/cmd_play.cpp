@@ -38,7 +38,11 @@ std::function<int()> setup_play(CLI::App& cmd) {
       ->delimiter(',');
   cmd.add_option("--max-turn-seconds", a->max_turn_seconds, "simulated seconds after which a turn is abandoned")
       ->capture_default_str();
-  cmd.add_option("--tight-force", a->turn.tight_force, "N of stick force early in a push that marks a block tight")
+  cmd.add_option("--tight-force-per-level", a->turn.tight_force_per_level, "N the tight threshold grows per level above the block")
+      ->capture_default_str();
+  cmd.add_option("--tight-force", a->turn.tight_force,
+                 "N of stick force early in a push that marks a block at the top level tight (it grows by "
+                 "--tight-force-per-level for each level above the block)")
       ->capture_default_str();
   return [a] {
     int build_blocks = 24;
@@ -86,9 +90,12 @@ std::function<int()> setup_play(CLI::App& cmd) {
     int played = 0, standing = 0, tight = 0;
     for (int k = 0; k < a->turns && !g->over(); ++k) {
       const auto t0 = std::chrono::steady_clock::now();
+      const size_t turns_before = g->history().size();
       if (a->autoplay) {
         g->step();  // autoplay chooses inside the step
-        if (!g->busy()) break;  // nothing left to choose
+        // nothing left to choose (a turn that failed at once, before any
+        // motion, is in the history)
+        if (!g->busy() && g->history().size() == turns_before) break;
       } else {
         if (static_cast<size_t>(k) >= a->blocks.size()) break;
         if (const auto refused = g->select(a->blocks[static_cast<size_t>(k)])) {

@@ -93,6 +93,23 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
     for (int slot = 0; slot < kBlocksPerLevel; ++slot)
       if (const auto id = rules.block_at({level, slot})) push_skip_.insert(*id);
   push_skip_.insert(block);
+  tight_threshold_ = std::min(def.tight_force + def.tight_force_per_level * (rules.top_level() - result_.from.level),
+                              def.tight_force_max);
+  // plan the whole turn before touching the tower: once pushed out, can the
+  // stacker take the block (grip, pull, lift) and place it? Otherwise the
+  // block would be left sticking out
+  Eigen::Isometry3d pushed = b.X_WB;
+  pushed.translation() += push_dir_W_ * def_.push_depth;
+  const TakePlan take = take_plan(pushed, b.size);
+  bool takeable = false;
+  for (size_t g = 0; g < take.goals.size() && !takeable; ++g)
+    takeable = planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
+  if (!takeable) {
+    fail("no_ik", "the stacker could not take block " + std::to_string(block) +
+                      " once pushed out (no pose over its end from which it can pull, lift and then place it): "
+                      "choose another");
+    return;
+  }
   enter(Phase::kPusherApproach);
 }
 
@@ -155,54 +172,68 @@ bool Turn::plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, con
   return check(planner_.plan_line(arm, X_WT, speed, what, skip, attached));
 }
 
-double Turn::pull_distance() const {
+double Turn::pull_length(const Eigen::Isometry3d& X_WB, double length) const {
   // until the block's trailing end is beyond the tower's footprint by the clearance
-  const BlockState b = world_.block(BlockId{result_.block});
   const Eigen::Vector3d tower_c(world_.scene().pedestal_center.x(), world_.scene().pedestal_center.y(), 0);
-  const double trailing = (b.X_WB.translation() - tower_c).dot(push_dir_W_) - 0.5 * b.size.x();
+  const double trailing = (X_WB.translation() - tower_c).dot(push_dir_W_) - 0.5 * length;
   return std::max(0.5 * world_.tower().length + def_.pull_clearance - trailing, 0.0);
 }
 
-void Turn::start_stacker_approach() {
-      const BlockState b = world_.block(BlockId{result_.block});
-      const Eigen::Vector3d end = b.X_WB.translation() + push_dir_W_ * (0.5 * b.size.x());
-      const Eigen::Vector3d grip = end - push_dir_W_ * def_.grip_inset + kUp_W * (0.5 * b.size.z());
-      // the cup must sit wholly beyond the tower's footprint, on the part that sticks out
-      const Eigen::Vector3d tower_c(world_.scene().pedestal_center.x(), world_.scene().pedestal_center.y(), 0);
-      const double out = (grip - tower_c).dot(push_dir_W_) - kCupRadius;
-      if (out < 0.5 * world_.tower().length) {
-        fail("not_out", "the block sticks out only " +
-                            std::to_string(std::lround(((end - tower_c).dot(push_dir_W_) - 0.5 * world_.tower().length) * 1000)) +
-                            " mm: not enough for the cup");
-        return;
-      }
-      grip_X_WT_ = tool_frame(grip + kUp_W * def_.standoff, -kUp_W, push_dir_W_, 0.0);
-      const double pull = pull_distance();
-      // the cup's roll fixes how the block hangs from the L-shaped tool, and
-      // so where the wrist must be to place it: keep the rolls from which the
-      // next slot (either way round) has an IK solution, best first
-      const Eigen::Isometry3d X_slot = rules_.slot_pose(rules_.next_placement());
-      const AnalyticIk ik(world_.model());
-      const Eigen::Isometry3d X_BW = world_.base_pose(ArmId::kStacker).inverse();
-      const Eigen::Isometry3d X_FT = world_.model().tool(world_.scene().arms[arm_index(ArmId::kStacker)].tool).X_FT;
-      std::vector<Eigen::Isometry3d> goals, fallback;
-      for (const Eigen::Isometry3d& hover : rolled(translated(grip_X_WT_, kUp_W * def_.hover), kCupRolls)) {
-        const Eigen::Isometry3d X_TB = translated(hover, -kUp_W * def_.hover).inverse() * b.X_WB;
-        bool placeable = false;
-        for (double turn : {0.0, std::numbers::pi}) {
-          const Eigen::Isometry3d place =
-              X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * X_TB.inverse();
-          placeable = placeable || !ik.solve(X_BW * translated(place, kUp_W * def_.hover), X_FT).solutions.empty();
-        }
-        (placeable ? goals : fallback).push_back(hover);
-      }
-      std::vector<int> tiers(goals.size(), 0);
-      goals.insert(goals.end(), fallback.begin(), fallback.end());
-      tiers.resize(goals.size(), 1);
-      check(planner_.plan_free(ArmId::kStacker, goals, "reach the protruding end",
-                               {-kUp_W * def_.hover, push_dir_W_ * pull, kUp_W * def_.hover + push_dir_W_ * def_.lift_out}, {}, {},
-                               {result_.block},
-                               &last_goal_, tiers));
+Turn::TakePlan Turn::take_plan(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size) const {
+  TakePlan t;
+  const Eigen::Vector3d end = X_WB.translation() + push_dir_W_ * (0.5 * size.x());
+  const Eigen::Vector3d grip = end - push_dir_W_ * def_.grip_inset + kUp_W * (0.5 * size.z());
+  const Eigen::Vector3d tower_c(world_.scene().pedestal_center.x(), world_.scene().pedestal_center.y(), 0);
+  // the cup must sit wholly beyond the tower's footprint, on the part that sticks out
+  t.cup_out = (grip - tower_c).dot(push_dir_W_) - kCupRadius - 0.5 * world_.tower().length;
+  t.end_out = (end - tower_c).dot(push_dir_W_) - 0.5 * world_.tower().length;
+  t.grip_X_WT = tool_frame(grip + kUp_W * def_.standoff, -kUp_W, push_dir_W_, 0.0);
+  t.lines = {-(kUp_W * def_.hover + push_dir_W_ * def_.approach_out), push_dir_W_ * pull_length(X_WB, size.x()), kUp_W * (def_.hover + def_.lift_extra)};
+  // the cup's roll fixes how the block hangs from the L-shaped tool, and
+  // so where the wrist must be to place it: the rolls from which the next
+  // slot (either way round) has an IK solution come first
+  const Eigen::Isometry3d X_slot = rules_.slot_pose(rules_.next_placement());
+  const AnalyticIk ik(world_.model());
+  const Eigen::Isometry3d X_BW = world_.base_pose(ArmId::kStacker).inverse();
+  const Eigen::Isometry3d X_FT = world_.model().tool(world_.scene().arms[arm_index(ArmId::kStacker)].tool).X_FT;
+  std::vector<Eigen::Isometry3d> fallback;
+  // the cup comes down onto the end from above and outside, away from the
+  // levels above the block
+  const Eigen::Vector3d approach = kUp_W * def_.hover + push_dir_W_ * def_.approach_out;
+  for (const Eigen::Isometry3d& hover : rolled(translated(t.grip_X_WT, approach), kCupRolls)) {
+    const Eigen::Isometry3d X_TB = translated(hover, -approach).inverse() * X_WB;
+    bool placeable = false;
+    for (double turn : {0.0, std::numbers::pi}) {
+      const Eigen::Isometry3d place =
+          X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * X_TB.inverse();
+      placeable = placeable || !ik.solve(X_BW * translated(place, kUp_W * def_.hover), X_FT).solutions.empty();
+    }
+    (placeable ? t.goals : fallback).push_back(hover);
+  }
+  t.tiers.assign(t.goals.size(), 0);
+  t.goals.insert(t.goals.end(), fallback.begin(), fallback.end());
+  t.tiers.resize(t.goals.size(), 1);
+  return t;
+}
+
+bool Turn::start_stacker_approach(bool prestart) {
+  const BlockState b = world_.block(BlockId{result_.block});
+  const TakePlan t = take_plan(b.X_WB, b.size);
+  if (t.cup_out < 0) {
+    if (!prestart)
+      fail("not_out", "the block sticks out only " + std::to_string(std::lround(t.end_out * 1000)) +
+                          " mm: not enough for the cup");
+    return false;
+  }
+  grip_X_WT_ = t.grip_X_WT;
+  // the lines are checked as they will be run: the cup works right beside
+  // the levels next to the block (physics has them)
+  const auto error = planner_.plan_free(ArmId::kStacker, t.goals, "reach the protruding end", t.lines, {}, {},
+                                        push_skip_, &last_goal_, t.tiers);
+  // a set-off while the pusher backs out may fail quietly: it is tried
+  // again once the pusher is out of the way
+  if (error && !prestart) fail(error->code, error->message);
+  return !error;
 }
 
 void Turn::enter(Phase p) {
@@ -236,8 +267,7 @@ void Turn::enter(Phase p) {
       if (pending_outcome_ == Outcome::kTight) break;
       // the stacker sets off while the pusher backs out, unless their timed
       // motions would meet (planners/two_arm.h)
-      start_stacker_approach();
-      if (phase_ == Phase::kDone) break;
+      if (!start_stacker_approach(true)) break;
       const planners::TimedArm stacker{&stacker_spheres_, world_.base_pose(ArmId::kStacker),
                                        &planner_.motion(ArmId::kStacker).trajectory, world_.time()};
       const planners::TimedArm pusher{&pusher_spheres_, world_.base_pose(ArmId::kPusher),
@@ -250,7 +280,7 @@ void Turn::enter(Phase p) {
       break;
     }
     case Phase::kStackerApproach:
-      if (!stacker_prestarted_) start_stacker_approach();
+      if (!stacker_prestarted_) start_stacker_approach(false);
       break;
     case Phase::kStackerDescend: {
       Eigen::Isometry3d down = snap.arms[arm_index(ArmId::kStacker)].X_WT;
@@ -264,18 +294,19 @@ void Turn::enter(Phase p) {
     case Phase::kPulling: {
       pulled_ = true;
       Eigen::Isometry3d out = snap.arms[arm_index(ArmId::kStacker)].X_WT;
-      out.translation() += push_dir_W_ * pull_distance();
+      const BlockState b = world_.block(BlockId{result_.block});
+      out.translation() += push_dir_W_ * pull_length(b.X_WB, b.size.x());
       plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", push_skip_);
       break;
     }
     case Phase::kLifting: {
       const ArmSnapshot& st = snap.arms[arm_index(ArmId::kStacker)];
       const BlockState b = world_.block(BlockId{result_.block});
-      // up and a little further out: the carry starts with the tool and the
+      // up, higher than the hover: the carry starts with the tool and the
       // block clear of the levels above (they may have been dragged out a few mm)
-      const Eigen::Isometry3d up = translated(st.X_WT, kUp_W * def_.hover + push_dir_W_ * def_.lift_out);
+      const Eigen::Isometry3d up = translated(st.X_WT, kUp_W * (def_.hover + def_.lift_extra));
       (void)b;
-      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "lift the block", {result_.block});
+      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "lift the block", push_skip_);
       break;
     }
     case Phase::kCarrying: {
@@ -346,7 +377,7 @@ void Turn::after_step() {
       const Eigen::Vector3d tip = world_.tool_pose(ArmId::kPusher).translation();
       const double travel = (tip - contact_W_).dot(push_dir_W_);  // > 0 once the stick is in contact
       result_.push_distance = (world_.block(BlockId{result_.block}).X_WB.translation() - block_start_W_).dot(push_dir_W_);
-      if ((travel < def_.tight_window && force > def_.tight_force) || force > def_.abort_force) {
+      if ((travel < def_.tight_window && force > tight_threshold_) || force > def_.abort_force) {
         pending_outcome_ = Outcome::kTight;
         enter(Phase::kPusherRetract);
       } else if (motion_done(ArmId::kPusher) && probing_) {

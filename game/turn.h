@@ -114,8 +114,23 @@ class Turn {
                  const std::set<uint32_t>& skip, const std::vector<Capsule>& attached = {});
   bool check(const std::optional<SkillError>& error);
   double tool_force(ArmId arm) const;
-  double pull_distance() const;
-  void start_stacker_approach();
+  // how far a block at X_WB must be pulled along the push axis to be clear
+  double pull_length(const Eigen::Isometry3d& X_WB, double length) const;
+  // how the stacker takes a block lying at X_WB (pushed out): the grip pose,
+  // the hover goals over it (tier 0: the next slot is reachable with that
+  // cup roll) and the straight lines after (descend, pull, lift)
+  struct TakePlan {
+    Eigen::Isometry3d grip_X_WT = Eigen::Isometry3d::Identity();
+    std::vector<Eigen::Isometry3d> goals;
+    std::vector<int> tiers;
+    std::vector<Eigen::Vector3d> lines;
+    double cup_out = 0.0;  // m the cup's lip clears the footprint (< 0: the block is not out enough)
+    double end_out = 0.0;  // m the block's end sticks out
+  };
+  TakePlan take_plan(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size) const;
+  // plans the stacker to the protruding end; false if it cannot (a
+  // `prestart` while the pusher backs out fails quietly, else the turn fails)
+  bool start_stacker_approach(bool prestart);
 
   World& world_;
   TowerRules& rules_;
@@ -136,6 +151,7 @@ class Turn {
   std::set<uint32_t> push_skip_;  // the block and the levels next to it: the tools work between them
   double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
   bool probing_ = false;          // the slow first part of the push
+  double tight_threshold_ = 0.0;  // N for this block (TurnDef::tight_force and its growth with depth)
   // the pick and place
   LevelSlot target_;
   Eigen::Isometry3d grip_X_WT_ = Eigen::Isometry3d::Identity();

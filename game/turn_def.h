@@ -16,21 +16,31 @@ struct TurnDef {
   double push_depth = 0.035;
   double push_speed = 0.020;          // m/s, the probe's speed (through the tight window)
   double push_speed_out = 0.040;      // m/s for the rest of the push, once the block gives
-  double tight_force = 1.2;           // N: above this early in the push the block is "tight"
+  // N: above this early in the push the block is "tight". The threshold
+  // grows with the levels above the block: near the top a loaded block drags
+  // the light levels above it off the tower at well under 1 N, while deep in
+  // the tower the weight above pins them and a firmer push is safe
+  double tight_force = 0.2;            // N at the top level
+  double tight_force_per_level = 0.12; // N more per level above the block
+  double tight_force_max = 2.4;        // N, the most it grows to
   double tight_window = 0.015;        // m of push travel during which "tight" is judged
   double abort_force = 4.0;           // N: above this at any time the push stops (tower at risk)
   // stacker
   double grip_inset = 0.0155;     // m from the protruding end to the cup centre (cup radius 10.5 mm)
   double hover = 0.030;           // m above a grip or place pose before descending
+  double approach_out = 0.020;    // m the hover over a protruding end lies beyond it, away from the tower
   // m the cup stops short of the top face: the cup grips within 2 mm
   // (scene.json suction.engage_distance); pressing on the protruding end would
   // lever the blocks above off their level
   double standoff = 0.0005;
   // m beyond the tower's footprint the block is pulled: the carried block is
   // planned as a capsule whose end caps reach 14.6 mm past its end faces, and
-  // the blocks above may have been dragged out a few mm by the pull
-  double pull_clearance = 0.040;
-  double lift_out = 0.020;        // m the lift after the pull also moves away from the tower
+  // the blocks above may have been dragged out a few mm by the pull; the lift
+  // then rises 45 mm clear. Not more: for the even levels the pull runs
+  // toward the stacker's base, and ~70 mm on from the footprint it meets a
+  // singularity
+  double pull_clearance = 0.030;
+  double lift_extra = 0.015;      // m the lift after the pull rises above the hover height
   double place_drop = 0.002;      // m above the slot the block is released
   double cartesian_speed = 0.08;  // m/s for descents, lifts and retreats
   double pull_speed = 0.030;      // m/s: the block slides out between loaded levels

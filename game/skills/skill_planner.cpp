@@ -111,9 +111,10 @@ planners::ObstacleArm SkillPlanner::other_arm_obstacle(ArmId arm) const {
 }
 
 SkillPlanner::LineChecker::LineChecker(const SkillPlanner& p, ArmId arm, const std::set<uint32_t>& skip,
-                                       const std::vector<Capsule>& attached)
+                                       const std::vector<Capsule>& attached, bool other_arm)
     : spheres(planners::build_arm_spheres(p.world_.model(), p.world_.scene().arms[arm_index(arm)].tool, attached)),
-      scene(p.obstacles(skip), {p.other_arm_obstacle(other(arm))}),
+      scene(p.obstacles(skip), other_arm ? std::vector<planners::ObstacleArm>{p.other_arm_obstacle(other(arm))}
+                                         : std::vector<planners::ObstacleArm>{}),
       checker(spheres, p.world_.base_pose(arm), scene, 0.5 * kLineMargin),
       motion(checker, kLineMargin) {}
 
@@ -136,15 +137,18 @@ planners::PlanRequest SkillPlanner::free_move_request(ArmId arm, const std::vect
 
 bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT,
                                   const std::vector<Eigen::Vector3d>& follow_up,
-                                  const std::set<uint32_t>& skip) const {
+                                  const std::set<uint32_t>& skip, bool other_arm) const {
   const ArmModel& model = world_.model();
   const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
-  const LineChecker lc(*this, arm, skip, {});
+  const LineChecker lc(*this, arm, skip, {}, other_arm);
   for (const Eigen::Vector3d& d : follow_up) {
     X_WT.translation() += d;
     const planners::CartesianResult r =
         planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc.checker, &lc.motion);
-    if (!r.ok()) return false;
+    if (!r.ok()) {
+      if (std::getenv("JENGA_DEBUG_PLANS")) fprintf(stderr, "  line %.3f %.3f %.3f: %s\n", d.x(), d.y(), d.z(), r.message.c_str());
+      return false;
+    }
     q = r.path.back();
   }
   return true;
@@ -219,7 +223,7 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
 }
 
 bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
-                             const std::set<uint32_t>& line_skip) const {
+                             const std::set<uint32_t>& line_skip, bool other_arm) const {
   const ArmModel& model = world_.model();
   const AnalyticIk ik(model);
   const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
@@ -227,7 +231,8 @@ bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std
   if (sols.status != IkStatus::kOk) return false;
   const JointVector q0 = world_.joint_state(arm).q;
   for (const IkSolution& s : sols.solutions)
-    if (!s.singular && lines_feasible(arm, unwrap_near(model, s.q, q0), goal, follow_up, line_skip)) return true;
+    if (!s.singular && lines_feasible(arm, unwrap_near(model, s.q, q0), goal, follow_up, line_skip, other_arm))
+      return true;
   return false;
 }
 

@@ -79,9 +79,10 @@ class SkillPlanner {
                                       const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached = nullptr,
                                       const std::vector<int>& tiers = {});
   // does `goal` have a non-singular IK solution from which the `follow_up`
-  // lines are feasible? (no free move is planned)
+  // lines are feasible? (no free move is planned). Without `other_arm` the
+  // other arm is left out (it will have moved by then)
   bool reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
-                 const std::set<uint32_t>& line_skip) const;
+                 const std::set<uint32_t>& line_skip, bool other_arm = true) const;
   std::optional<SkillError> plan_home(ArmId arm, const std::vector<Capsule>& attached = {});
   // a straight tool line, checked against every obstacle but the blocks in
   // `skip` (the block the tool touches on purpose), with `attached` capsules
@@ -96,14 +97,14 @@ class SkillPlanner {
   // block but `skip`, the other arm where it stands
   struct LineChecker {
     LineChecker(const SkillPlanner& p, ArmId arm, const std::set<uint32_t>& skip,
-                const std::vector<Capsule>& attached);
+                const std::vector<Capsule>& attached, bool other_arm = true);
     planners::ArmSpheres spheres;
     planners::CollisionWorld scene;
     planners::ArmChecker checker;
     planners::SphereMotionValidator motion;
   };
   bool lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT, const std::vector<Eigen::Vector3d>& follow_up,
-                      const std::set<uint32_t>& skip) const;
+                      const std::set<uint32_t>& skip, bool other_arm = true) const;
   std::vector<planners::ObstacleBox> obstacles(const std::set<uint32_t>& skip) const;
   planners::ObstacleArm other_arm_obstacle(ArmId arm) const;
   planners::PlanRequest free_move_request(ArmId arm, const std::vector<Capsule>& attached,

@@ -225,6 +225,13 @@ function turnItem(t) {
   const to = t.to ? ` → level ${t.to.level}` : '';
   const figures = [t.sim_seconds != null ? `${t.sim_seconds.toFixed(1)} s` : null,
     t.peak_push_force != null ? `${t.peak_push_force.toFixed(2)} N` : null].filter(Boolean).join(', ');
+  if (Array.isArray(t.phases) && t.phases.length) {
+    // where the turn's time went: each phase until the next began (the last until the end)
+    li.title = t.phases.map((p, i) => {
+      const end = i + 1 < t.phases.length ? t.phases[i + 1].start : t.end_time;
+      return `${p.arm} ${p.phase} ${(end - p.start).toFixed(1)} s`;
+    }).join('\n');
+  }
   li.innerHTML = `<span class="what">Block ${t.block} <span class="muted">(level ${t.from.level}${to})</span></span>` +
     `<span class="outcome-word">${escapeHtml(t.outcome)}</span>` +
     `<span class="why">${escapeHtml(t.reason)}${figures ? ` <span class="muted">· ${figures}</span>` : ''}</span>`;
