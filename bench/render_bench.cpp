@@ -1,7 +1,10 @@
 // Render + JPEG encode of the full default scene (54 blocks, two arms with
 // tools) on llvmpipe, shaded with the stream's settings (Blinn-Phong, PCF
-// shadow map, procedural wood, post-process AA) and
-// as the fixed-function anchor, in the same run. Targets (issue 5): median
+// shadow map, procedural wood, post-process AA), still and with an arm
+// moving (the shadow map redrawn every frame), and as the fixed-function
+// anchor, in the same run. cpu_all_threads_ms is the CPU time of the whole
+// process a frame (llvmpipe's and the AA's threads included): on this shared
+// machine it is steadier than wall time. Targets (issue 5): median
 // <= 8 ms at 640x480 and <= 16 ms at 1280x720 for the shaded path.
 #include <benchmark/benchmark.h>
 
@@ -9,6 +12,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <vector>
 
 #include "bench/machine.h"
 #include "engine/imaging/jpeg.h"
@@ -50,6 +54,26 @@ void BM_Shaded(benchmark::State& state) {
   state.counters["cpu_all_threads_ms"] = (process_cpu_ms() - cpu0) / static_cast<double>(state.iterations());
 }
 
+// the same with the first arm swinging: every frame has a new caster pose,
+// so the shadow map is drawn again each time (a static scene reuses it)
+void BM_ShadedMoving(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+  SceneInput in = default_scene_input(DefaultSceneOptions{}, orbit_camera(OrbitView{}, w, h));
+  std::vector<RenderScene> scenes;
+  for (int k = 0; k < 8; ++k) {
+    in.arms[0].q[0] += 0.02;
+    scenes.push_back(build_scene(in));
+  }
+  JpegEncoder jpeg;
+  size_t frame = 0;
+  const double cpu0 = process_cpu_ms();
+  for (auto _ : state) {
+    const FrameView f = renderer().render_frame(scenes[frame++ % scenes.size()]);
+    benchmark::DoNotOptimize(jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).data());
+  }
+  state.counters["cpu_all_threads_ms"] = (process_cpu_ms() - cpu0) / static_cast<double>(state.iterations());
+}
+
 void BM_ShadedRenderOnly(benchmark::State& state) {
   const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) benchmark::DoNotOptimize(renderer().render_frame(scene).rgba);
@@ -80,6 +104,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_Shaded)->Apply(sizes);
+BENCHMARK(BM_ShadedMoving)->Apply(sizes);
 BENCHMARK(BM_ShadedRenderOnly)->Apply(sizes);
 BENCHMARK(BM_Baseline)->Apply(sizes);
 BENCHMARK(BM_IdPass)->Apply(sizes);

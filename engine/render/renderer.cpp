@@ -138,7 +138,7 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
   caster_bounds.setEmpty();
   const int num_lights = std::min<int>(static_cast<int>(scene.lights.size()), gl::shaders::kMaxLights);
   const bool shadows = options.shadows && num_lights > 0 && scene.lights[0].casts_shadow;
-  std::map<int, std::array<std::vector<std::pair<double, gl::Instance>>, 3>> back_to_front;
+  std::map<int, std::array<std::vector<std::pair<double, gl::Instance>>, 3>> back_to_front, front_to_back;
   auto add = [&](const Drawable& d) {
     const int k = static_cast<int>(d.kind);
     const gl::Instance inst = gl::make_instance(d);
@@ -147,8 +147,8 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
                                             (num_lights << kVariantLightShift));
     if (d.material.alpha < 1.0f)
       back_to_front[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()), inst);
-    else
-      opaque[variant][k].push_back(inst);
+    else  // keyed by the far side of the bounding sphere: the table, under everything, sorts last
+      front_to_back[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()) + 0.5 * d.size.norm(), inst);
     if (d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f) {
       casters[k].push_back(inst);
       const double r = 0.5 * d.size.norm();  // bounding sphere
@@ -184,6 +184,14 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
       add(seg);
     }
   }
+  // opaque shapes front to back: llvmpipe tests depth before it shades, so
+  // whatever is hidden behind a shape drawn earlier costs almost nothing
+  for (auto& [variant, lists] : front_to_back)
+    for (int k = 0; k < 3; ++k) {
+      auto& v = lists[k];
+      std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (auto& [depth_m, inst] : v) opaque[variant][k].push_back(inst);
+    }
   for (auto& [variant, lists] : back_to_front)
     for (int k = 0; k < 3; ++k) {
       auto& v = lists[k];
@@ -192,7 +200,17 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
     }
 }
 
+static bool same_instances(const std::vector<gl::Instance>& a, const std::vector<gl::Instance>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(gl::Instance)) == 0);
+}
+
 void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
+  bool unchanged = map_valid && light_vp == map_light_vp;
+  for (int k = 0; k < 3 && unchanged; ++k) unchanged = same_instances(casters[k], map_casters[k]);
+  if (unchanged) return;
+  map_casters = casters;
+  map_light_vp = light_vp;
+  map_valid = true;
   glBindFramebuffer(GL_FRAMEBUFFER, targets.shadow_fbo);
   glViewport(0, 0, options.shadow_map_size, options.shadow_map_size);
   glClear(GL_DEPTH_BUFFER_BIT);
@@ -243,8 +261,28 @@ void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp
   glDepthMask(GL_TRUE);
   glClear(GL_DEPTH_BUFFER_BIT);
 
-  // the gradient first, without depth
-  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, targets.shadow_tex);
+  // the arms and tools, then the boxes: the wood variant (the tower) before
+  // the plain one, whose table sorts last
+  constexpr int kKindOrder[3] = {static_cast<int>(ShapeKind::kCylinder), static_cast<int>(ShapeKind::kSphere),
+                                 static_cast<int>(ShapeKind::kBox)};
+  for (int k : kKindOrder)
+    for (auto it = opaque.rbegin(); it != opaque.rend(); ++it) {
+      if (it->second[k].empty()) continue;
+      const GLuint prog = lit_program(it->first);
+      glUseProgram(prog);
+      set_lit_uniforms(prog, scene, light_vp);
+      gl::draw_instanced(meshes[k], it->second[k]);
+    }
+
+  // the gradient behind it all, at the far plane: only where nothing was drawn
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
   glDisable(GL_CULL_FACE);
   glUseProgram(background);
   glUniform3fv(glGetUniformLocation(background, "u_top"), 1, scene.background.top.data());
@@ -253,19 +291,8 @@ void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp
   glBindVertexArray(empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
-
-  glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glEnable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, targets.shadow_tex);
-  for (auto& [variant, lists] : opaque) {
-    const GLuint prog = lit_program(variant);
-    glUseProgram(prog);
-    set_lit_uniforms(prog, scene, light_vp);
-    for (int k = 0; k < 3; ++k) gl::draw_instanced(meshes[k], lists[k]);
-  }
 
   // translucent shapes last, back to front, without writing depth
   glEnable(GL_BLEND);

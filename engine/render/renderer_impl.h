@@ -39,6 +39,12 @@ struct Renderer::Impl {
   // by variant, then by shape kind
   std::map<int, std::array<std::vector<gl::Instance>, 3>> opaque, translucent;
   std::array<std::vector<gl::Instance>, 3> casters;
+  // what the shadow map holds: the casters and light it was drawn from
+  // (a frame whose casters did not move reuses it; llvmpipe's depth pass is
+  // about a millisecond)
+  std::array<std::vector<gl::Instance>, 3> map_casters;
+  Mat4f map_light_vp = Mat4f::Zero();
+  bool map_valid = false;
   Eigen::AlignedBox3d caster_bounds;  // world box around every shadow caster
   double shadow_texel_m = 0.002;      // world size of a shadow-map texel
 

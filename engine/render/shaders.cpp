@@ -83,6 +83,17 @@ vec3 tone_map(vec3 x) {
   return sqrt(x);
 }
 
+// t^s for the Blinn-Phong lobe without pow: llvmpipe evaluates pow as
+// exp2(s * log2(t)), two long polynomials a pixel. Near t = 1, t^s =
+// exp(s ln t) ~ exp(-s (1 - t)) ~ (1 - s (1 - t) / 8)^8: three squarings,
+// the same peak and width, a lobe that ends where t^s is under 1 %
+float spec_power(float t, float s) {
+  float x = max(1.0 - s * (1.0 - t) * 0.125, 0.0);
+  x *= x;
+  x *= x;
+  return x * x;
+}
+
 #if WOOD
 // integer hash to [0, 1) (Jarzynski & Olano, "Hash Functions for GPU Rendering", 2020: PCG)
 uint pcg(uint v) {
@@ -179,7 +190,7 @@ void main() {
   {
     vec3 l = u_light_dir[0];
     float ndl = max(dot(n, l), 0.0);
-    float spec = v_mat.x * (v_mat.y + 8.0) / 64.0 * pow(max(dot(n, normalize(l + v)), 0.0), v_mat.y);
+    float spec = v_mat.x * (v_mat.y + 8.0) / 64.0 * spec_power(dot(n, normalize(l + v)), v_mat.y);
     float vis = 1.0;
 #if SHADOWS
     vis = shadow_factor(n, l);

@@ -147,6 +147,26 @@ TEST(Renderer, StillAndBaselineAgreeOnWhereThingsAre) {
   EXPECT_TRUE(is_wood(b.at(static_cast<int>(uv->x()), static_cast<int>(uv->y()))));
 }
 
+// The shadow map is kept while no caster moves: a frame after an arm moved
+// must match what a fresh renderer draws, and moving it back must give the
+// first picture again (a stale map would leave the old arm's shadow)
+TEST(Renderer, ShadowMapFollowsMovedCasters) {
+  SceneInput in = default_input(320, 240);
+  const RenderScene before = build_scene(in);
+  ASSERT_FALSE(in.arms.empty());
+  in.arms[0].q[0] += 0.6;  // swing the first arm about its base
+  const RenderScene moved = build_scene(in);
+  Renderer r;
+  const Image a = r.render(before);
+  const Image b = r.render(moved);
+  const Image a_again = r.render(before);
+  Renderer fresh;
+  const Image b_fresh = fresh.render(moved);
+  EXPECT_NE(a.rgb, b.rgb);       // the arm and its shadow moved
+  EXPECT_EQ(b.rgb, b_fresh.rgb);  // llvmpipe is deterministic: the same scene, the same pixels
+  EXPECT_EQ(a.rgb, a_again.rgb);
+}
+
 TEST(Renderer, RejectsBadOptions) {
   RenderOptions o;
   o.pcf_taps = 3;
