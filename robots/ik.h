@@ -57,8 +57,8 @@ struct AnalyticIkResult {
 struct AnalyticIkOptions {
   bool verify_fk = true;  // drop any candidate whose FK misses the target by > tolerance
   double fk_tolerance = 1e-9;
-  // value for joint 6 (and hence joint 4) at a wrist singularity, where only
-  // their sum is determined
+  // value for joint 6 at a wrist singularity, where the orientation fixes only
+  // q2 + q3 + q4 +- q6; if the elbow cannot reach with it, the nearest q6 that can
   double wrist_singular_q6 = 0.0;
   bool compute_sigma_min = false;  // an SVD of J_s per solution (about 4 us each)
 };

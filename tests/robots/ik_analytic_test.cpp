@@ -1,10 +1,9 @@
-#include "robots/ik.h"
-
 #include <gtest/gtest.h>
 
 #include <numbers>
 #include <random>
 
+#include "robots/ik.h"
 #include "robots/kinematics.h"
 #include "robots/lie.h"
 #include "robots/model_io.h"
@@ -78,16 +77,19 @@ TEST(AnalyticIk, FindsExactlyTheSolutionsThatNewtonFindsFromManyStarts) {
     NewtonIkOptions opt;
     opt.max_restarts = 0;
     for (int k = 0; k < kStarts; ++k) {
-      const NewtonIkResult nr = ik_newton(model, X, Eigen::Isometry3d::Identity(), random_q(rng), rng, opt);
+      const NewtonIkResult nr =
+          ik_newton(model, X, Eigen::Isometry3d::Identity(), random_q(rng), rng, opt);
       if (nr.status != IkStatus::kOk) continue;
       bool known = false;
-      for (const JointVector& s : newton) known = known || same_mod_2pi(s, nr.solution.q, kSameConfigTol);
+      for (const JointVector& s : newton)
+        known = known || same_mod_2pi(s, nr.solution.q, kSameConfigTol);
       if (!known) newton.push_back(nr.solution.q);
     }
     EXPECT_EQ(newton.size(), r.solutions.size()) << "q = " << q.transpose();
     for (const JointVector& s : newton) {
       bool matched = false;
-      for (const IkSolution& a : r.solutions) matched = matched || same_mod_2pi(a.q, s, kSameConfigTol);
+      for (const IkSolution& a : r.solutions)
+        matched = matched || same_mod_2pi(a.q, s, kSameConfigTol);
       EXPECT_TRUE(matched) << "newton found " << s.transpose() << " which the closed form missed";
     }
     eight += r.solutions.size() == 8;
@@ -146,6 +148,64 @@ TEST(AnalyticIk, WristSingularPoseIsSolvedAndMarked) {
   EXPECT_TRUE(some_singular);
 }
 
+// at q5 = 0 or pi (and within rounding of it) q4 and q6 turn about parallel
+// axes: the orientation fixes only q2 + q3 + q4 -+ q6, while q2 + q3 + q4 also
+// places the wrist point. Seeded configurations there, through the tools: each
+// pose must be solved (a q6 for which the elbow reaches), every solution exact
+TEST(AnalyticIk, EveryWristSingularPoseIsSolved) {
+  const ArmModel& model = default_arm_model();
+  const AnalyticIk ik(model);
+  std::mt19937_64 rng(7);
+  constexpr int kPerCase = 500;
+  const double q5_values[] = {0.0, std::numbers::pi, -std::numbers::pi, 1e-9,
+                              std::numbers::pi - 1e-9};
+  int singular_marked = 0, poses = 0;
+  for (const char* tool_name : {"flange", "stick"}) {
+    const ToolDef& tool = model.tool(tool_name);
+    for (const double q5 : q5_values) {
+      for (int n = 0; n < kPerCase; ++n) {
+        JointVector q = random_q(rng);
+        q[4] = q5;
+        const Eigen::Isometry3d X = fk(model, q, tool.X_FT);
+        for (const double q6_request : {0.0, 2.0}) {
+          AnalyticIkOptions options;
+          options.wrist_singular_q6 = q6_request;
+          const AnalyticIkResult r = ik.solve(X, tool.X_FT, options);
+          ASSERT_EQ(r.status, IkStatus::kOk)
+              << "q = " << q.transpose() << " tool " << tool_name << ": " << r.message;
+          for (const IkSolution& s : r.solutions) {
+            EXPECT_LT(pose_error(X, fk(model, s.q, tool.X_FT)), kPoseTol)
+                << "q = " << q.transpose();
+            EXPECT_TRUE(model.within_limits(s.q));
+            singular_marked += s.singular;
+          }
+          ++poses;
+        }
+      }
+    }
+  }
+  EXPECT_GE(singular_marked, poses);  // at least one marked solution a pose
+}
+
+// joints on multiples of pi/4 put many poses on a boundary at once (wrist
+// singular, elbow stretched or folded, wrist centre on the joint-1 cylinder),
+// where rounding alone must not make a reachable pose "unreachable"
+TEST(AnalyticIk, ConfigurationsOnTheQuarterPiGridAreSolved) {
+  const ArmModel& model = default_arm_model();
+  const AnalyticIk ik(model);
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> eighth(-4, 4);
+  for (int n = 0; n < 3000; ++n) {
+    JointVector q;
+    for (int i = 0; i < kNumJoints; ++i) q[i] = eighth(rng) * std::numbers::pi / 4;
+    const Eigen::Isometry3d X = fk_flange(model, q);
+    const AnalyticIkResult r = ik.solve(X, Eigen::Isometry3d::Identity());
+    ASSERT_EQ(r.status, IkStatus::kOk) << "q = " << q.transpose() << ": " << r.message;
+    for (const IkSolution& s : r.solutions)
+      EXPECT_LT(pose_error(X, fk_flange(model, s.q)), kPoseTol) << "q = " << q.transpose();
+  }
+}
+
 TEST(AnalyticIk, NearestSolutionPicksTheClosestConfiguration) {
   const ArmModel& model = default_arm_model();
   std::mt19937_64 rng(7);
@@ -164,7 +224,8 @@ TEST(AnalyticIk, RejectsNonFiniteTarget) {
   const ArmModel& model = default_arm_model();
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   X.translation().x() = std::nan("");
-  EXPECT_EQ(AnalyticIk(model).solve(X, Eigen::Isometry3d::Identity()).status, IkStatus::kInvalidInput);
+  EXPECT_EQ(AnalyticIk(model).solve(X, Eigen::Isometry3d::Identity()).status,
+            IkStatus::kInvalidInput);
 }
 
 TEST(AnalyticIk, RejectsModelWithoutUrStructure) {
