@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "robots/json_reader.h"
 #include "robots/lie.h"
 
 namespace jenga {
@@ -16,80 +17,8 @@ namespace {
 
 using nlohmann::json;
 
-// walks a JSON document keeping the path of the current field for errors
-class Reader {
- public:
-  Reader(const json& j, std::string source, std::string path)
-      : j_(j), source_(std::move(source)), path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw ModelError(source_ + ": " + (path_.empty() ? "(root)" : path_) + ": " + what);
-  }
-
-  Reader at(const std::string& key) const {
-    if (!j_.is_object()) fail("expected an object");
-    auto it = j_.find(key);
-    if (it == j_.end()) Reader(j_, source_, child(key)).fail("missing field");
-    return Reader(*it, source_, child(key));
-  }
-  bool has(const std::string& key) const { return j_.is_object() && j_.contains(key); }
-
-  Reader at(size_t i) const {
-    return Reader(j_.at(i), source_, path_ + "[" + std::to_string(i) + "]");
-  }
-  size_t array_size() const {
-    if (!j_.is_array()) fail("expected an array");
-    return j_.size();
-  }
-
-  double number() const {
-    if (!j_.is_number()) fail("expected a number");
-    const double v = j_.get<double>();
-    if (!std::isfinite(v)) fail("not a finite number");
-    return v;
-  }
-  double positive() const {
-    const double v = number();
-    if (!(v > 0.0)) fail("must be positive (got " + std::to_string(v) + ")");
-    return v;
-  }
-  double non_negative() const {
-    const double v = number();
-    if (v < 0.0) fail("must not be negative (got " + std::to_string(v) + ")");
-    return v;
-  }
-  std::string string() const {
-    if (!j_.is_string()) fail("expected a string");
-    return j_.get<std::string>();
-  }
-  Eigen::Vector3d vec3() const {
-    if (array_size() != 3) fail("expected 3 numbers, got " + std::to_string(j_.size()));
-    return {at(size_t{0}).number(), at(1).number(), at(2).number()};
-  }
-  Eigen::Isometry3d pose4x4() const {
-    if (array_size() != 4) fail("expected a 4x4 matrix (4 rows)");
-    Eigen::Matrix4d m;
-    for (size_t r = 0; r < 4; ++r) {
-      Reader row = at(r);
-      if (row.array_size() != 4) row.fail("expected 4 numbers");
-      for (size_t c = 0; c < 4; ++c) m(r, c) = row.at(c).number();
-    }
-    const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
-    if ((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0.0)
-      fail("rotation part is not orthonormal");
-    if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 0.0) fail("last row must be 0 0 0 1");
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.linear() = R;
-    X.translation() = m.topRightCorner<3, 1>();
-    return X;
-  }
-
- private:
-  std::string child(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const json& j_;
-  std::string source_;
-  std::string path_;
-};
+// errors name the file and the field (robots/json_reader.h)
+using Reader = JsonReader<ModelError>;
 
 std::vector<Capsule> read_capsules(const Reader& r) {
   std::vector<Capsule> out;
@@ -171,8 +100,8 @@ ArmModel parse_arm_model(const std::string& text, const std::string& source) {
 
   const Reader links = root.at("links");
   if (links.array_size() != kNumJoints + 1)
-    links.fail("expected " + std::to_string(kNumJoints + 1) + " links (base + one per joint), got " +
-               std::to_string(links.array_size()));
+    links.fail("expected " + std::to_string(kNumJoints + 1) +
+               " links (base + one per joint), got " + std::to_string(links.array_size()));
   for (int i = 0; i <= kNumJoints; ++i) {
     const Reader l = links.at(static_cast<size_t>(i));
     LinkDef& link = m.links[i];
@@ -182,10 +111,10 @@ ArmModel parse_arm_model(const std::string& text, const std::string& source) {
     const Reader I = l.at("inertia");
     const double ixx = I.at("ixx").positive(), iyy = I.at("iyy").positive(),
                  izz = I.at("izz").positive();
-    const double ixy = I.at("ixy").number(), ixz = I.at("ixz").number(),
-                 iyz = I.at("iyz").number();
+    const double ixy = I.at("ixy").number(), ixz = I.at("ixz").number(), iyz = I.at("iyz").number();
     link.inertia << ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz;
-    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(link.inertia).eigenvalues().minCoeff() <= 0.0)
+    if (Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(link.inertia).eigenvalues().minCoeff() <=
+        0.0)
       I.fail("not positive definite");
     link.collision = read_capsules(l.at("collision"));
     link.visual = read_visuals(l.at("visual"));

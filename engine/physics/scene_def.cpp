@@ -6,7 +6,7 @@
 #include <random>
 #include <sstream>
 
-#include "engine/physics/json_reader.h"
+#include "robots/json_reader.h"
 #include "robots/lie.h"
 #include "robots/model_io.h"
 
@@ -14,9 +14,10 @@ namespace jenga {
 
 namespace {
 
-using physics_detail::JsonReader;
+// errors name the file and the field (robots/json_reader.h)
+using SceneReader = JsonReader<SceneError>;
 
-ContactDef read_contact(const JsonReader& r, ContactDef c) {
+ContactDef read_contact(const SceneReader& r, ContactDef c) {
   r.read_non_negative("mu", c.mu);
   r.read_non_negative("bounce", c.bounce);
   if (c.bounce > 1.0) r.at("bounce").fail("must be in [0, 1]");
@@ -26,7 +27,7 @@ ContactDef read_contact(const JsonReader& r, ContactDef c) {
   return c;
 }
 
-PhysicsDef read_physics(const JsonReader& r) {
+PhysicsDef read_physics(const SceneReader& r) {
   PhysicsDef p;
   r.read_positive("dt", p.dt);
   if (p.dt > 0.02) r.at("dt").fail("must be at most 0.02 s for a stable tower");
@@ -41,14 +42,14 @@ PhysicsDef read_physics(const JsonReader& r) {
   r.read_non_negative("surface_layer", p.surface_layer);
   r.read_positive("max_correcting_vel", p.max_correcting_vel);
   if (r.has("contacts")) {
-    const JsonReader c = r.at("contacts");
+    const SceneReader c = r.at("contacts");
     if (c.has("block_block")) p.block_block = read_contact(c.at("block_block"), p.block_block);
     if (c.has("block_table")) p.block_table = read_contact(c.at("block_table"), p.block_table);
     if (c.has("tool_block")) p.tool_block = read_contact(c.at("tool_block"), p.tool_block);
     if (c.has("arm_any")) p.arm_any = read_contact(c.at("arm_any"), p.arm_any);
   }
   if (r.has("sleep")) {
-    const JsonReader s = r.at("sleep");
+    const SceneReader s = r.at("sleep");
     s.read_non_negative("linear", p.sleep_linear);
     s.read_non_negative("angular", p.sleep_angular);
     s.read_non_negative("distance", p.sleep_distance);
@@ -59,7 +60,7 @@ PhysicsDef read_physics(const JsonReader& r) {
     s.read_non_negative("wake_speed", p.wake_speed);
   }
   if (r.has("guard")) {
-    const JsonReader g = r.at("guard");
+    const SceneReader g = r.at("guard");
     g.read_positive("max_speed", p.guard_max_speed);
     g.read_positive("max_distance", p.guard_max_distance);
     g.read_int("snapshot_every", p.guard_snapshot_every, 1, 1000000);
@@ -68,18 +69,18 @@ PhysicsDef read_physics(const JsonReader& r) {
   return p;
 }
 
-TowerDef read_tower(const JsonReader& r) {
+TowerDef read_tower(const SceneReader& r) {
   TowerDef t;
   r.read_int("levels", t.levels, 0, 1000);
   if (r.has("block")) {
-    const JsonReader b = r.at("block");
+    const SceneReader b = r.at("block");
     b.read_positive("length", t.length);
     b.read_positive("width", t.width);
     b.read_positive("height", t.height);
     b.read_positive("mass", t.mass);
   }
   if (r.has("tolerance")) {
-    const JsonReader tol = r.at("tolerance");
+    const SceneReader tol = r.at("tolerance");
     tol.read_non_negative("height", t.height_tolerance);
     tol.read_non_negative("width", t.width_tolerance);
     tol.read_non_negative("lateral_gap", t.lateral_gap);
@@ -88,11 +89,11 @@ TowerDef read_tower(const JsonReader& r) {
   return t;
 }
 
-ArmDef read_arm(const JsonReader& r) {
+ArmDef read_arm(const SceneReader& r) {
   ArmDef a;
   a.name = r.at("name").string();
   a.tool = r.at("tool").string();
-  const JsonReader base = r.at("base");
+  const SceneReader base = r.at("base");
   const Eigen::Vector3d xyz = base.at("xyz").vector(3);
   const Eigen::Vector3d rpy = base.at("rpy").vector(3);
   a.X_WB = make_pose(xyz, rpy);
@@ -222,15 +223,15 @@ SceneDef parse_scene_def(const std::string& text, const std::string& source) {
   } catch (const nlohmann::json::parse_error& e) {
     throw SceneError(source + ": not valid JSON: " + e.what());
   }
-  const JsonReader root(doc, source, "");
+  const SceneReader root(doc, source, "");
   if (root.at("format").number() != 1.0) root.at("format").fail("unsupported format version");
   SceneDef s;
-  const JsonReader table = root.at("table");
+  const SceneReader table = root.at("table");
   s.table_size = table.at("size").vector(3);
   for (int i = 0; i < 3; ++i)
     if (!(s.table_size[i] > 0.0)) table.at("size").fail("every extent must be positive");
   s.table_top_z = table.at("top_z").number();
-  const JsonReader ped = root.at("pedestal");
+  const SceneReader ped = root.at("pedestal");
   s.pedestal_size = ped.at("size").vector(3);
   for (int i = 0; i < 3; ++i)
     if (!(s.pedestal_size[i] > 0.0)) ped.at("size").fail("every extent must be positive");
@@ -238,7 +239,7 @@ SceneDef parse_scene_def(const std::string& text, const std::string& source) {
   for (int i = 0; i < 2; ++i)
     if (std::abs(s.pedestal_center[i]) + 0.5 * s.pedestal_size[i] > 0.5 * s.table_size[i])
       ped.at("center").fail("the pedestal does not lie on the table");
-  const JsonReader tower = root.at("tower");
+  const SceneReader tower = root.at("tower");
   tower.read_int("max_levels", s.max_levels, 1, 1000);
   s.tower = read_tower(tower);
   try {
@@ -246,7 +247,7 @@ SceneDef parse_scene_def(const std::string& text, const std::string& source) {
   } catch (const SceneError& e) {
     throw SceneError(source + ": " + e.what());
   }
-  const JsonReader arms = root.at("arms");
+  const SceneReader arms = root.at("arms");
   if (arms.array_size() != 2) arms.fail("expected two arms (pusher, stacker)");
   for (size_t i = 0; i < 2; ++i) s.arms.push_back(read_arm(arms.at(i)));
   if (s.arms[0].name != "pusher")
@@ -254,14 +255,14 @@ SceneDef parse_scene_def(const std::string& text, const std::string& source) {
   if (s.arms[1].name != "stacker") arms.at(1).at("name").fail("the second arm must be the stacker");
   if (root.has("physics")) s.physics = read_physics(root.at("physics"));
   if (root.has("servo")) {
-    const JsonReader r = root.at("servo");
+    const SceneReader r = root.at("servo");
     r.read_positive("kp", s.servo.kp);
     r.read_non_negative("ki", s.servo.ki);
     r.read_positive("integral_limit", s.servo.integral_limit);
     r.read_positive("torque_scale", s.servo.torque_scale);
   }
   if (root.has("suction")) {
-    const JsonReader r = root.at("suction");
+    const SceneReader r = root.at("suction");
     r.read_positive("hold_force", s.suction.hold_force);
     r.read_positive("engage_distance", s.suction.engage_distance);
     r.read_non_negative("grip_stiffness", s.suction.grip_stiffness);

@@ -4,11 +4,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/physics/json_reader.h"
+#include "engine/physics/scene_def.h"
+#include "robots/json_reader.h"
 
 namespace jenga {
 
-using physics_detail::JsonReader;
+// errors name the file and the field (robots/json_reader.h)
+using SceneReader = JsonReader<SceneError>;
 
 SimScript parse_sim_script(const std::string& text, const std::string& source,
                            const ArmModel& model) {
@@ -18,10 +20,10 @@ SimScript parse_sim_script(const std::string& text, const std::string& source,
   } catch (const nlohmann::json::parse_error& e) {
     throw SceneError(source + ": not valid JSON: " + e.what());
   }
-  const JsonReader root(doc, source, "");
+  const SceneReader root(doc, source, "");
   SimScript s;
   for (size_t i = 0; i < root.array_size(); ++i) {
-    const JsonReader c = root.at(i);
+    const SceneReader c = root.at(i);
     ScriptCommand cmd;
     cmd.t = c.at("t").non_negative();
     const std::string arm = c.at("arm").string();
