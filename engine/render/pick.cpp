@@ -1,7 +1,8 @@
 #include "engine/render/pick.h"
 
-#include <cmath>
-#include <limits>
+#include <algorithm>
+
+#include "robots/geometry.h"
 
 namespace jenga {
 
@@ -11,37 +12,16 @@ std::optional<BoxHit> ray_box(const Ray& ray, const BlockBox& box) {
   const Eigen::Vector3d o = R_BW * (ray.origin_W - box.X_WB.translation());
   const Eigen::Vector3d d = R_BW * ray.direction_W;
   const Eigen::Vector3d half = 0.5 * box.size;
-  double t_enter = -std::numeric_limits<double>::infinity(), t_exit = std::numeric_limits<double>::infinity();
-  int enter_axis = -1;
-  double enter_sign = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    if (d[k] == 0.0) {  // parallel to this slab: inside it or a miss
-      if (std::abs(o[k]) > half[k]) return std::nullopt;
-      continue;
-    }
-    double t0 = (-half[k] - o[k]) / d[k], t1 = (half[k] - o[k]) / d[k];
-    double sign = -1.0;  // entering through the -k face
-    if (t0 > t1) {
-      std::swap(t0, t1);
-      sign = 1.0;
-    }
-    if (t0 > t_enter) {
-      t_enter = t0;
-      enter_axis = k;
-      enter_sign = sign;
-    }
-    t_exit = std::min(t_exit, t1);
-    if (t_enter > t_exit) return std::nullopt;
-  }
-  if (t_exit < 0.0 || enter_axis < 0) return std::nullopt;
+  const std::optional<SlabCrossing> c = line_box_slabs(o, d, half);
+  if (!c || c->t_exit < 0.0 || c->enter_axis < 0) return std::nullopt;
   // a ray starting inside the box hits it at its origin
-  const double t = std::max(t_enter, 0.0);
+  const double t = std::max(c->t_enter, 0.0);
   BoxHit hit;
   hit.id = box.id;
   hit.distance = t;
   hit.point_W = ray.origin_W + t * ray.direction_W;
   Eigen::Vector3d n_B = Eigen::Vector3d::Zero();
-  n_B[enter_axis] = enter_sign;
+  n_B[c->enter_axis] = c->enter_sign;
   hit.normal_W = box.X_WB.linear() * n_B;
   return hit;
 }

@@ -4,3 +4,4 @@ jenga_add_test(ik_analytic_test ik_analytic_test.cpp jenga_robots jenga_robots_i
 jenga_add_test(ik_newton_test ik_newton_test.cpp jenga_robots jenga_robots_io)
 jenga_add_test(model_io_test model_io_test.cpp jenga_robots jenga_robots_io)
 jenga_add_test(arm_model_test arm_model_test.cpp jenga_robots jenga_robots_io)
+jenga_add_test(geometry_test geometry_test.cpp jenga_robots)
