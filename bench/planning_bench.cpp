@@ -1,21 +1,26 @@
 // bench/planning_bench: the game's fixed planning problems (bench/planning_problems.h)
 // solved by our RRT-Connect (planners/rrt_connect.h) and by OMPL's RRTConnect,
-// both with our configuration check (OMPL StateValidityChecker wrapping
-// ArmChecker) and our motion validator (OMPL MotionValidator wrapping
-// SphereMotionValidator: the same resolution, the same guarantee), the same
-// sampling box and the same range. Each problem is run with kRuns seeds.
-// Planners: "ours" (RRT-Connect with the direct segment tried first),
-// "ours_no_direct" (pure RRT-Connect), "ompl" (OMPL RRTConnect with our motion
-// validator) and "ompl_discrete" (OMPL RRTConnect with its own
-// DiscreteMotionValidator at the uniform resolution that gives the same
-// guarantee, see equivalent_resolution).
+// all with our configuration check (OMPL StateValidityChecker wrapping
+// ArmChecker), the same sampling box and the same range. Each problem is run
+// with kRuns seeds. Planners:
+//   ours               RRT-Connect, direct segment first, hierarchical motion check
+//   ours_discrete      the same, every motion sample checked (identical plans)
+//   ours_no_direct     pure RRT-Connect, hierarchical motion check
+//   ompl_discrete      OMPL RRTConnect with its own DiscreteMotionValidator at
+//                      the uniform resolution that gives our guarantee
+//                      (equivalent_resolution): OMPL's normal setup, the anchor
+//   ompl_our_samples   OMPL RRTConnect with our motion validator, discrete mode
+//                      (exactly our samples, each checked)
+//   ompl_hierarchical  OMPL RRTConnect with our hierarchical motion validator
 // Reports success rate, median and 95th percentile planning time, and
-// configuration checks per second, per planner, and the configuration check
-// cost on the game scene. `--benchmark_format=json` works (the machine is in
-// the context).
+// configuration checks per second, per planner, the configuration check cost
+// on the game scene, and a closing table with the ratios to the anchor.
+// `--benchmark_format=json` works (the machine is in the context). Times are
+// the planning thread's CPU time (the machine is shared).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -78,11 +83,13 @@ Setup& setup() {
 struct Instance {
   CollisionWorld world;
   ArmChecker checker;
-  planners::SphereMotionValidator motion;
+  planners::SphereMotionValidator motion;           // hierarchical
+  planners::SphereMotionValidator motion_discrete;  // the same samples, each checked
   Instance(const Setup& s, const Problem& p)
       : world(problem_world(s.arms, s.boxes, p)),
         checker(s.arms.spheres(p.arm), GameArms::base(p.arm), world, 0.5 * kMargin),
-        motion(checker, kMargin) {}
+        motion(checker, kMargin, planners::MotionCheck::kHierarchical),
+        motion_discrete(checker, kMargin, planners::MotionCheck::kDiscrete) {}
 };
 
 // this thread's CPU time (s): the machine is shared, and wall time counts the
@@ -152,7 +159,10 @@ double equivalent_resolution(const ArmSpheres& arm, double max_extent) {
   return kMargin / std::sqrt(l2) / max_extent;
 }
 
-Run run_ompl(const Problem& p, Instance& inst, bool own_validator) {
+// OMPL's motion validator: its own discrete one, or ours (one of two modes)
+enum class OmplMotionCheck { kOmplDiscrete, kOurSamples, kOurHierarchical };
+
+Run run_ompl(const Problem& p, Instance& inst, OmplMotionCheck mode) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(kNumJoints);
   const planners::RrtOptions o = our_options(true);
   ob::RealVectorBounds bounds(kNumJoints);
@@ -163,10 +173,11 @@ Run run_ompl(const Problem& p, Instance& inst, bool own_validator) {
   space->setBounds(bounds);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<OmplChecker>(si, inst.checker));
-  if (own_validator) {
+  if (mode == OmplMotionCheck::kOmplDiscrete) {
     si->setStateValidityCheckingResolution(equivalent_resolution(inst.checker.arm(), space->getMaximumExtent()));
   } else {
-    si->setMotionValidator(std::make_shared<OmplMotion>(si, inst.motion));
+    si->setMotionValidator(
+        std::make_shared<OmplMotion>(si, mode == OmplMotionCheck::kOurSamples ? inst.motion_discrete : inst.motion));
   }
   si->setup();
   ob::ScopedState<> start(space), goal(space);
@@ -190,10 +201,11 @@ Run run_ompl(const Problem& p, Instance& inst, bool own_validator) {
   return r;
 }
 
-Run run_ours(const Problem& p, Instance& inst, uint64_t seed, bool direct) {
+Run run_ours(const Problem& p, Instance& inst, uint64_t seed, bool direct, bool discrete) {
   std::mt19937_64 rng(seed);
   const double t0 = cpu_seconds();
-  const planners::RrtResult r = planners::rrt_connect(p.start, p.goal, inst.checker, inst.motion, our_options(direct), rng);
+  const planners::RrtResult r = planners::rrt_connect(p.start, p.goal, inst.checker,
+                                                      discrete ? inst.motion_discrete : inst.motion, our_options(direct), rng);
   return {r.status == planners::RrtStatus::kSolved, cpu_seconds() - t0, r.stats.checks};
 }
 
@@ -204,9 +216,16 @@ void BM_Plan(benchmark::State& state, const std::string& planner, int index) {
   uint64_t checks = 0;
   for (auto _ : state) {
     const uint64_t seed = 1000 + k++;
-    const Run r = planner == "ompl"            ? run_ompl(p, inst, false)
-                  : planner == "ompl_discrete" ? run_ompl(p, inst, true)
-                                               : run_ours(p, inst, seed, planner == "ours");
+    Run r;
+    if (planner == "ompl_discrete") {
+      r = run_ompl(p, inst, OmplMotionCheck::kOmplDiscrete);
+    } else if (planner == "ompl_our_samples") {
+      r = run_ompl(p, inst, OmplMotionCheck::kOurSamples);
+    } else if (planner == "ompl_hierarchical") {
+      r = run_ompl(p, inst, OmplMotionCheck::kOurHierarchical);
+    } else {
+      r = run_ours(p, inst, seed, planner != "ours_no_direct", planner == "ours_discrete");
+    }
     state.SetIterationTime(r.seconds);
     g_runs[planner].push_back(r);
     solved += r.solved;
@@ -225,8 +244,12 @@ double percentile(std::vector<double> v, double q) {
 }
 
 // the aggregate over all problems and seeds; failures count at their time
-void BM_Summary(benchmark::State& state, const std::string& planner) {
-  const std::vector<Run>& runs = g_runs[planner];
+struct Summary {
+  size_t runs = 0;
+  double success = 0.0, median_ms = 0.0, p95_ms = 0.0, checks_per_s = 0.0, median_checks = 0.0,
+         p95_checks = 0.0, us_per_check = 0.0;
+};
+Summary summarize(const std::vector<Run>& runs) {
   std::vector<double> t, c;
   double total = 0.0, checks = 0.0;
   int solved = 0;
@@ -237,16 +260,45 @@ void BM_Summary(benchmark::State& state, const std::string& planner) {
     checks += static_cast<double>(r.checks);
     solved += r.solved;
   }
-  for (auto _ : state) benchmark::DoNotOptimize(t.data());
-  state.counters["runs"] = static_cast<double>(runs.size());
-  state.counters["success_rate"] = runs.empty() ? 0.0 : static_cast<double>(solved) / runs.size();
-  state.counters["median_ms"] = 1e3 * percentile(t, 0.5);
-  state.counters["p95_ms"] = 1e3 * percentile(t, 0.95);
-  state.counters["checks_per_s"] = total > 0 ? checks / total : 0.0;
+  Summary s;
+  s.runs = runs.size();
+  s.success = runs.empty() ? 0.0 : static_cast<double>(solved) / runs.size();
+  s.median_ms = 1e3 * percentile(t, 0.5);
+  s.p95_ms = 1e3 * percentile(t, 0.95);
+  s.checks_per_s = total > 0 ? checks / total : 0.0;
   // configuration checks per run: the machine-independent cost
-  state.counters["median_checks"] = percentile(c, 0.5);
-  state.counters["p95_checks"] = percentile(c, 0.95);
-  state.counters["us_per_check"] = checks > 0 ? 1e6 * total / checks : 0.0;
+  s.median_checks = percentile(c, 0.5);
+  s.p95_checks = percentile(c, 0.95);
+  s.us_per_check = checks > 0 ? 1e6 * total / checks : 0.0;
+  return s;
+}
+
+void BM_Summary(benchmark::State& state, const std::string& planner) {
+  const Summary s = summarize(g_runs[planner]);
+  for (auto _ : state) benchmark::DoNotOptimize(s);
+  state.counters["runs"] = static_cast<double>(s.runs);
+  state.counters["success_rate"] = s.success;
+  state.counters["median_ms"] = s.median_ms;
+  state.counters["p95_ms"] = s.p95_ms;
+  state.counters["checks_per_s"] = s.checks_per_s;
+  state.counters["median_checks"] = s.median_checks;
+  state.counters["p95_checks"] = s.p95_checks;
+  state.counters["us_per_check"] = s.us_per_check;
+}
+
+// the closing table: every planner that ran, its median against the anchor's
+void print_table(const std::vector<std::string>& planners, const std::string& anchor) {
+  const Summary a = summarize(g_runs[anchor]);
+  if (a.runs == 0) return;
+  std::printf("\n%-18s %7s %9s %9s %11s %9s %9s %13s\n", "planner", "success", "median_ms", "p95_ms", "checks/s",
+              "med_chk", "us/check", "median/anchor");
+  for (const std::string& p : planners) {
+    const Summary s = summarize(g_runs[p]);
+    if (s.runs == 0) continue;
+    std::printf("%-18s %6.1f%% %9.3f %9.3f %11.3g %9.0f %9.3f %13.3f\n", p.c_str(), 100.0 * s.success, s.median_ms,
+                s.p95_ms, s.checks_per_s, s.median_checks, s.us_per_check, s.median_ms / a.median_ms);
+  }
+  std::printf("anchor: %s; machine: %s\n", anchor.c_str(), machine().c_str());
 }
 
 // the configuration check alone on the game scene: configurations drawn from
@@ -289,7 +341,9 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("motion_margin_m", std::to_string(kMargin));
   benchmark::RegisterBenchmark("check/segment_configs", BM_ConfigurationCheck, false);
   benchmark::RegisterBenchmark("check/uniform_configs", BM_ConfigurationCheck, true);
-  for (const std::string planner : {"ours", "ours_no_direct", "ompl", "ompl_discrete"}) {
+  const std::vector<std::string> planners = {"ours",          "ours_discrete",    "ours_no_direct",
+                                             "ompl_discrete", "ompl_our_samples", "ompl_hierarchical"};
+  for (const std::string& planner : planners) {
     for (size_t i = 0; i < setup().problems.size(); ++i)
       benchmark::RegisterBenchmark(("plan/" + planner + "/" + std::to_string(i)).c_str(), BM_Plan, planner, static_cast<int>(i))
           ->Iterations(kRuns)
@@ -298,6 +352,7 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark(("summary/" + planner).c_str(), BM_Summary, planner)->Iterations(1);
   }
   benchmark::RunSpecifiedBenchmarks();
+  print_table(planners, "ompl_discrete");
   benchmark::Shutdown();
   return 0;
 }

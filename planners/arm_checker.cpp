@@ -1,30 +1,55 @@
 #include "planners/arm_checker.h"
 
+#include <algorithm>
+
 namespace jenga::planners {
 
 ArmChecker::ArmChecker(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB, const CollisionWorld& world,
                        double inflation)
     : arm_(arm), X_WB_(X_WB), world_(world), inflation_(inflation) {}
 
+namespace {
+constexpr ArmChecker::Growth kNoGrowth{};
+// a body's bound is grown by this when it picks the box parts its spheres test
+// (CollisionWorld::box_parts): far above the rounding by which a transformed
+// sphere may poke out of its transformed bound (~1e-16 m)
+constexpr double kPartsPad = 1e-9;  // m
+}  // namespace
+
 bool ArmChecker::is_valid(const JointVector& q) const {
   count_check();
-  return !check(q).collision();
+  return !check(q, kNoGrowth, true).collision();
 }
 
-CollisionReport ArmChecker::first_collision(const JointVector& q) const { return check(q); }
+CollisionReport ArmChecker::first_collision(const JointVector& q) const { return check(q, kNoGrowth, true); }
 
-CollisionReport ArmChecker::check(const JointVector& q) const {
+bool ArmChecker::is_free_grown(const JointVector& q, const Growth& grow) const {
+  count_check();
+  return !check(q, grow, false).collision();
+}
+
+bool ArmChecker::is_free_swept(const JointVector& q, const JointVector& D) const {
+  count_check();
+  return !check(q, kNoGrowth, false, &D).collision();
+}
+
+CollisionReport ArmChecker::check(const JointVector& q, const Growth& grow_in, bool limits, const JointVector* swept) const {
   CollisionReport rep;
   const ArmModel& model = *arm_.model;
-  for (int i = 0; i < kNumJoints; ++i) {
+  for (int i = 0; limits && i < kNumJoints; ++i) {
     if (!(q[i] >= model.limits[i].lower && q[i] <= model.limits[i].upper)) {
       rep.kind = CollisionReport::Kind::kJointLimit;
       rep.body = i;
       return rep;
     }
   }
-  const BodyFrames f = body_frames(model, X_WB_, q);
+  const BodyFrames f = body_frames(arm_, X_WB_, q);
   const double infl = inflation_;
+  Growth grow = grow_in;
+  if (swept) {
+    grow = body_travel_bound(arm_, f, *swept);
+    for (int b = 1; b < kNumBodies; ++b) grow[b] += kSweptSlack;
+  }
 
   // world spheres, transformed on first use per body; plain storage left
   // uninitialised (a zeroed 512-sphere array cost more than the whole check)
@@ -41,14 +66,15 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
   std::array<Ball, kNumBodies> bound;
   for (int b = 0; b < kNumBodies; ++b) {
     const Body& body = arm_.bodies[b];
-    bound[b] = {f.apply(body.joints, body.bound.c), body.bound.r + infl};
+    bound[b] = {f.apply(body.joints, body.bound.c), body.bound.r + infl + grow[b]};
   }
   auto transform = [&](int b) {
     if (ready[b]) return;
     const Body& body = arm_.bodies[b];
     const Eigen::Matrix3d& R = f.R[body.joints];
     const Eigen::Vector3d& p = f.p[body.joints];
-    for (int s = body.first; s < body.first + body.count; ++s) w[s] = {R * arm_.balls[s].c + p, arm_.balls[s].r + infl};
+    const double g = infl + grow[b];
+    for (int s = body.first; s < body.first + body.count; ++s) w[s] = {R * arm_.balls[s].c + p, arm_.balls[s].r + g};
     ready[b] = true;
   };
 
@@ -56,15 +82,15 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
   // The base stands on the table and never moves: it meets other arms only.
   for (int b = kToolBody; b >= 0; --b) {
     const Body& body = arm_.bodies[b];
-    const bool boxes = b > 0 && world_.may_touch_box(bound[b].c, bound[b].r) &&
-                       world_.first_box_hit(bound[b].c, bound[b].r) >= 0;
+    const uint32_t parts = b > 0 ? world_.box_parts(bound[b].c, bound[b].r + kPartsPad) : 0;
+    const bool boxes = parts != 0 && world_.first_box_hit(bound[b].c, bound[b].r, parts) >= 0;
     const uint64_t groups = world_.may_touch_arm(bound[b].c, bound[b].r) ? world_.arm_groups(bound[b].c, bound[b].r) : 0;
     const bool arms = groups != 0;
     if (!boxes && !arms) continue;
     transform(b);
     for (int s = body.first; s < body.first + body.count; ++s) {
       if (boxes) {
-        const int hit = world_.first_box_hit(w[s].c, w[s].r);
+        const int hit = world_.first_box_hit(w[s].c, w[s].r, parts);
         if (hit >= 0) {
           rep.kind = CollisionReport::Kind::kBox;
           rep.body = b;
@@ -100,10 +126,11 @@ CollisionReport ArmChecker::check(const JointVector& q) const {
     const Body& body = arm_.bodies[b];
     const Eigen::Matrix3d& R = f.R[body.joints];
     const Eigen::Vector3d& p = f.p[body.joints];
+    const double g = infl + grow[b];
     for (int c = body.cap_first; c < body.cap_first + body.cap_count; ++c) {
       const Capsule& cap = arm_.capsules[c];
       const Eigen::Vector3d a = R * cap.a + p, b = R * cap.b + p;
-      segs[c] = {a, b, 0.5 * (a + b), cap.radius + infl, arm_.capsule_half_length[c] + cap.radius + infl};
+      segs[c] = {a, b, 0.5 * (a + b), cap.radius + g, arm_.capsule_half_length[c] + cap.radius + g};
     }
     caps_ready[b] = true;
   };

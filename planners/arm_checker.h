@@ -24,6 +24,11 @@ struct CollisionReport {
 // e.g. "tool against box 'block 17'", "wrist_3 against upper_arm"
 std::string describe(const CollisionReport& report, const ArmModel& model, const CollisionWorld& world);
 
+// added to every growth of the swept test: far above the rounding of the
+// forward kinematics (~1e-15 m), so a swept test that clears a run of samples
+// agrees with the configuration check at each of them (motion_validator.h)
+constexpr double kSweptSlack = 1e-9;  // m
+
 class ArmChecker final : public ValidityChecker {
  public:
   // every sphere is grown by `inflation` (m): the motion validator's margin / 2
@@ -35,13 +40,24 @@ class ArmChecker final : public ValidityChecker {
   // the first colliding pair found (same order as is_valid), for diagnostics
   CollisionReport first_collision(const JointVector& q) const;
 
+  // the swept test of the hierarchical motion check (motion_validator.h):
+  // true if at q every sphere and capsule of body b, grown by grow[b] on top
+  // of the inflation, is free of the world and of the non-adjacent bodies
+  // (grown likewise). Joint limits are not checked. Counts as one check.
+  using Growth = std::array<double, kNumBodies>;
+  bool is_free_grown(const JointVector& q, const Growth& grow) const;
+  // the same with each body grown by body_travel_bound(q, D) + kSweptSlack:
+  // how far it can travel along any straight joint path from q that moves
+  // joint i by at most D[i] (arm_spheres.h)
+  bool is_free_swept(const JointVector& q, const JointVector& D) const;
+
   const ArmSpheres& arm() const { return arm_; }
   const Eigen::Isometry3d& X_WB() const { return X_WB_; }
   const CollisionWorld& world() const { return world_; }
   double inflation() const { return inflation_; }
 
  private:
-  CollisionReport check(const JointVector& q) const;
+  CollisionReport check(const JointVector& q, const Growth& grow, bool limits, const JointVector* swept = nullptr) const;
 
   const ArmSpheres& arm_;
   Eigen::Isometry3d X_WB_;

@@ -45,6 +45,14 @@ Ball enclosing(const std::vector<Ball>& balls, int first, int count) {
   return out;
 }
 
+// which unit axis +-e_k the joint turns about, or -1
+int unit_axis(const Eigen::Vector3d& a) {
+  int k = -1;
+  for (int j = 0; j < 3; ++j)
+    if (std::abs(a[j]) == 1.0) k = j;
+  return k;
+}
+
 }  // namespace
 
 std::vector<Ball> cover_capsule(const Capsule& capsule, const SphereOptions& options) {
@@ -102,12 +110,13 @@ ArmSpheres build_arm_spheres(const ArmModel& model, const std::string& tool_name
   for (int i = 0; i < kNumJoints; ++i) {
     double lever = 0.0;
     for (int b = i + 1; b < kNumBodies; ++b) {
-      const Body& body = arm.bodies[b];
+      Body& body = arm.bodies[b];
       double chain = 0.0;
       for (int j = i; j + 1 < body.joints; ++j) chain += (model.joint_point[j + 1] - model.joint_point[j]).norm();
       const Eigen::Vector3d& last = model.joint_point[body.joints - 1];
       for (int s = 0; s < body.count; ++s)
-        lever = std::max(lever, chain + (arm.balls[body.first + s].c - last).norm());
+        body.lever[i] = std::max(body.lever[i], chain + (arm.balls[body.first + s].c - last).norm());
+      lever = std::max(lever, body.lever[i]);
     }
     arm.lever[i] = lever;
   }
@@ -130,10 +139,17 @@ ArmSpheres build_arm_spheres(const ArmModel& model, const std::string& tool_name
       if (!touch) arm.self_pairs.push_back({a, b});
     }
   }
+  for (int i = 0; i < kNumJoints; ++i) {
+    arm.axis_index[i] = unit_axis(model.joint_axis[i]);
+  }
   return arm;
 }
 
-BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, const JointVector& q) {
+namespace {
+
+// the products of exponentials; `axis(i)` gives joint i's unit_axis
+template <class AxisOf>
+BodyFrames frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, const JointVector& q, AxisOf axis) {
   BodyFrames f;
   f.R[0] = X_WB.linear();
   f.p[0] = X_WB.translation();
@@ -142,9 +158,7 @@ BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, con
     // so P_i+1 = P_i e^[S]q has p_i+1 = p_i + R_i x - R_i+1 x
     const Eigen::Vector3d& a = model.joint_axis[i];
     const Eigen::Vector3d& x = model.joint_point[i];
-    int k = -1;
-    for (int j = 0; j < 3; ++j)
-      if (std::abs(a[j]) == 1.0) k = j;
+    const int k = axis(i);
     if (k >= 0) {
       // an axis along +-e_k (every UR3 joint): R_i+1 keeps column k of R_i and
       // turns the other two, 12 products instead of a 3x3 product and Rodrigues
@@ -162,6 +176,16 @@ BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, con
   return f;
 }
 
+}  // namespace
+
+BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, const JointVector& q) {
+  return frames(model, X_WB, q, [&](int i) { return unit_axis(model.joint_axis[i]); });
+}
+
+BodyFrames body_frames(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB, const JointVector& q) {
+  return frames(*arm.model, X_WB, q, [&](int i) { return arm.axis_index[i]; });
+}
+
 std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB,
                               const JointVector& q) {
   const BodyFrames f = body_frames(*arm.model, X_WB, q);
@@ -171,6 +195,30 @@ std::vector<Ball> world_balls(const ArmSpheres& arm, const Eigen::Isometry3d& X_
       const Ball& b = arm.balls[body.first + s];
       out[body.first + s] = {f.apply(body.joints, b.c), b.r};
     }
+  return out;
+}
+
+std::array<double, kNumBodies> body_travel_bound(const ArmSpheres& arm, const BodyFrames& f, const JointVector& D) {
+  const ArmModel& model = *arm.model;
+  // the axes at f: frame i carries the home axis a_i through p_i
+  std::array<Eigen::Vector3d, kNumJoints> u, x;
+  for (int i = 0; i < kNumJoints; ++i) {
+    u[i] = f.R[i] * model.joint_axis[i];
+    x[i] = f.apply(i, model.joint_point[i]);
+  }
+  std::array<double, kNumBodies> out{};
+  for (int b = 1; b < kNumBodies; ++b) {
+    const Body& body = arm.bodies[b];
+    const Eigen::Vector3d c = f.apply(body.joints, body.bound.c);
+    double g = 0.0, downstream = 0.0;  // sum_{j>i} D_j lever_j, from the wrist inward
+    for (int i = body.joints - 1; i >= 0; --i) {
+      const Eigen::Vector3d v = c - x[i];
+      const double dist = (v - v.dot(u[i]) * u[i]).norm() + body.bound.r;
+      g += D[i] * std::min(body.lever[i], dist + downstream);
+      downstream += D[i] * body.lever[i];
+    }
+    out[b] = g;
+  }
   return out;
 }
 

@@ -42,6 +42,9 @@ struct Body {
   int cap_count = 0;
   int joints = 0;      // number of joints that move it (0 for the base, 6 for wrist 3 and tool)
   Ball bound;          // a sphere enclosing all of the body's spheres, home base frame
+  // lever[i]: ArmSpheres::lever (below) for this body's spheres alone, 0 for
+  // the joints that do not move it; bounds its travel in the swept check
+  std::array<double, kNumJoints> lever{};
 };
 
 // one arm's spheres. Built once per model and tool; shared by both arms.
@@ -62,6 +65,9 @@ struct ArmSpheres {
   // non-adjacent body pairs that are checked for self-collision: those whose
   // capsules do not touch at q = 0
   std::vector<std::array<int, 2>> self_pairs;
+  // joint i's axis is +-e_k (every UR3 joint): axis_index[i] = k; -1 for any
+  // other axis. Saves body_frames the search per call.
+  std::array<int, kNumJoints> axis_index{-1, -1, -1, -1, -1, -1};
 };
 
 // builds the spheres of `model` with tool `tool_name` plus optional capsules
@@ -79,6 +85,19 @@ struct BodyFrames {
   Eigen::Vector3d apply(int k, const Eigen::Vector3d& x) const { return R[k] * x + p[k]; }
 };
 BodyFrames body_frames(const ArmModel& model, const Eigen::Isometry3d& X_WB, const JointVector& q);
+// the same frames, bit for bit, with the axis search done once (ArmSpheres::axis_index)
+BodyFrames body_frames(const ArmSpheres& arm, const Eigen::Isometry3d& X_WB, const JointVector& q);
+
+// per body, a bound on how far any of its points (sphere centres, capsule
+// axes) travels along a straight joint path from the configuration of `f`
+// that moves joint i by at most D[i]:
+//   G_B = sum_i D_i min(lever_i(B), dist_i(B) + sum_{j>i} D_j lever_j(B))
+// dist_i(B) is the distance of B's bound centre from axis i at f plus the
+// bound's radius, so every point of B lies within it of the axis; along the
+// path it changes only through joints j > i (joints <= i move the point and
+// the axis together), by at most sum_{j>i} D_j lever_j(B). The speed bound
+// sum_i |qd_i| dist_i integrates to G_B (travel_bound_at, per body). 0 for the base.
+std::array<double, kNumBodies> body_travel_bound(const ArmSpheres& arm, const BodyFrames& f, const JointVector& D);
 
 // squared distance between the segments p1-q1 and p2-q2 (Ericson, Real-Time
 // Collision Detection 5.1.9)

@@ -124,11 +124,23 @@ bool CollisionWorld::may_touch_arm(const Eigen::Vector3d& c, double r) const {
   return (c - arms_bound_.c).squaredNorm() < s * s;
 }
 
-int CollisionWorld::first_box_hit(const Eigen::Vector3d& c, double r) const {
+int CollisionWorld::first_box_hit(const Eigen::Vector3d& c, double r) const { return first_box_hit(c, r, ~0u); }
+
+uint32_t CollisionWorld::box_parts(const Eigen::Vector3d& c, double r) const {
+  if (big_.size() >= 31) return ~0u;
   const double r2 = r * r;
-  for (int i : big_)
-    if (sphere_box(flat_[i], c, r2)) return i;
-  if (nodes_.empty()) return -1;
+  uint32_t parts = 0;
+  for (size_t i = 0; i < big_.size(); ++i)
+    if (sphere_box(flat_[big_[i]], c, r2)) parts |= 1u << i;
+  if (!nodes_.empty() && aabb_distance2(nodes_[0].lo, nodes_[0].hi, c) < r2) parts |= kTreePart;
+  return parts;
+}
+
+int CollisionWorld::first_box_hit(const Eigen::Vector3d& c, double r, uint32_t parts) const {
+  const double r2 = r * r;
+  for (size_t i = 0; i < big_.size(); ++i)
+    if ((i >= 31 || (parts >> i & 1)) && sphere_box(flat_[big_[i]], c, r2)) return big_[i];
+  if (nodes_.empty() || !(parts & kTreePart)) return -1;
   // iterative descent with a small fixed stack; depth is log2(boxes / leaf)
   int stack[64];
   int top = 0;

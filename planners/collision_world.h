@@ -35,6 +35,15 @@ class CollisionWorld {
 
   // the index (into boxes()) of a box that the sphere (c, r) overlaps, or -1
   int first_box_hit(const Eigen::Vector3d& c, double r) const;
+  // the parts of the box set the sphere (c, r) may touch: bit i for the i-th
+  // big box (tested directly, e.g. the table), kTreePart when it reaches the
+  // tree's root bounds; all bits past 31 big boxes. A sphere inside (c, r)
+  // touches no box outside them, so a body's bound picks the parts once and
+  // its spheres test only those, finding the same first hit.
+  static constexpr uint32_t kTreePart = 1u << 31;
+  uint32_t box_parts(const Eigen::Vector3d& c, double r) const;
+  // first_box_hit among `parts` only (same order: big boxes, then the tree)
+  int first_box_hit(const Eigen::Vector3d& c, double r, uint32_t parts) const;
   // (arm index, body) of another arm's sphere that (c, r) overlaps, or {-1, -1};
   // only the other arms' bodies in `groups` (a bit per body, from arm_groups)
   std::array<int, 2> first_arm_hit(const Eigen::Vector3d& c, double r, uint64_t groups = ~0ull) const;

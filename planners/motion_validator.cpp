@@ -1,5 +1,7 @@
 #include "planners/motion_validator.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -31,8 +33,8 @@ int motion_steps(const ArmSpheres& arm, const JointVector& a, const JointVector&
   return static_cast<int>(motion_samples(arm, a, b, margin).size());
 }
 
-SphereMotionValidator::SphereMotionValidator(const ArmChecker& checker, double margin)
-    : checker_(checker), margin_(margin) {
+SphereMotionValidator::SphereMotionValidator(const ArmChecker& checker, double margin, MotionCheck mode)
+    : checker_(checker), margin_(margin), mode_(mode) {
   if (!(margin > 0.0)) throw std::invalid_argument("motion margin must be positive");
   if (checker.inflation() + kInflationSlack < 0.5 * margin)
     throw std::invalid_argument("checker inflation must be at least margin / 2");
@@ -43,9 +45,13 @@ bool SphereMotionValidator::check_motion(const JointVector& a, const JointVector
   // the end first (a new tree node is usually rejected there)
   if (!checker_.is_valid(b)) return false;
   const std::vector<double> s = motion_samples(checker_.arm(), a, b, margin_);
-  const int n = static_cast<int>(s.size()) - 1;  // the interior samples, s[0..n-1]
-  if (n <= 0) return true;
+  if (s.size() <= 1) return true;
   const JointVector d = b - a;
+  return mode_ == MotionCheck::kDiscrete ? discrete(a, d, s) : hierarchical(a, d, s);
+}
+
+bool SphereMotionValidator::discrete(const JointVector& a, const JointVector& d, const std::vector<double>& s) const {
+  const int n = static_cast<int>(s.size()) - 1;  // the interior samples, s[0..n-1]
   // reversed-bit order over the next power of two, skipping indices past n
   int bits = 0;
   while ((1 << bits) < n) ++bits;
@@ -56,6 +62,45 @@ bool SphereMotionValidator::check_motion(const JointVector& a, const JointVector
       if (i & (1 << bit)) k |= 1 << (bits - 1 - bit);
     if (k >= n) continue;
     if (!checker_.is_valid(a + d * s[k])) return false;
+  }
+  return true;
+}
+
+bool SphereMotionValidator::hierarchical(const JointVector& a, const JointVector& d, const std::vector<double>& s) const {
+  const int n = static_cast<int>(s.size()) - 1;  // the interior samples, s[0..n-1]
+  const ArmSpheres& arm = checker_.arm();
+  const ArmModel& model = *arm.model;
+  // a FIFO of runs [lo, hi] of sample indices (breadth first: coarse runs
+  // everywhere before fine ones); each run queues at most two, over disjoint
+  // samples, so fewer than 2n ever enter
+  std::vector<std::array<int, 2>> runs;
+  runs.reserve(64);
+  runs.push_back({0, n - 1});
+  auto sample = [&](int k) -> JointVector { return a + d * s[k]; };
+  for (size_t head = 0; head < runs.size(); ++head) {
+    const auto [lo, hi] = runs[head];
+    if (hi - lo + 1 <= kExactRun) {
+      for (int k = lo; k <= hi; ++k)
+        if (!checker_.is_valid(sample(k))) return false;
+      continue;
+    }
+    const JointVector q_lo = sample(lo), q_hi = sample(hi);
+    const JointVector q_m = a + d * (0.5 * (s[lo] + s[hi]));
+    bool in_limits = true;
+    for (int i = 0; i < kNumJoints; ++i) {
+      const JointLimits& l = model.limits[i];
+      in_limits = in_limits && q_lo[i] >= l.lower && q_lo[i] <= l.upper && q_hi[i] >= l.lower && q_hi[i] <= l.upper;
+    }
+    if (in_limits) {
+      JointVector D;
+      for (int i = 0; i < kNumJoints; ++i) D[i] = std::max(std::abs(q_lo[i] - q_m[i]), std::abs(q_hi[i] - q_m[i]));
+      if (checker_.is_free_swept(q_m, D)) continue;
+    }
+    // not cleared at once: the middle sample exactly, then both halves
+    const int mid = lo + (hi - lo) / 2;
+    if (!checker_.is_valid(sample(mid))) return false;
+    if (mid > lo) runs.push_back({lo, mid - 1});
+    if (mid < hi) runs.push_back({mid + 1, hi});
   }
   return true;
 }

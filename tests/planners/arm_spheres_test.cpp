@@ -132,6 +132,52 @@ TEST(ArmSpheres, TravelBoundHoldsAlongSegments) {
   }
 }
 
+// the per-body bound of the swept test holds: along straight paths from q
+// that move joint i by up to D_i (the run of a hierarchical motion check),
+// densely sampled, no sphere centre of body B travels farther than G_B, and
+// the frames with the precomputed axes are the model's, bit for bit
+TEST(ArmSpheres, BodyTravelBoundHoldsAlongPathsWithinTheJointBox) {
+  const ArmModel& model = default_arm_model();
+  const ArmSpheres s = build_arm_spheres(model, "suction");
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), mag(0.0, 0.4);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  X_WB.translation() << 0.2, 0.2, 0.0;
+  X_WB.linear() = Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  double worst = 0.0;  // largest travel / bound seen
+  for (int k = 0; k < 200; ++k) {
+    const JointVector q = random_q(rng);
+    JointVector D, d;
+    for (int i = 0; i < kNumJoints; ++i) {
+      D[i] = mag(rng);
+      d[i] = u(rng) * D[i];  // a corner-or-inside point of the box q +- D
+    }
+    const BodyFrames f = body_frames(s, X_WB, q);
+    const BodyFrames g = body_frames(model, X_WB, q);
+    for (int i = 0; i <= kNumJoints; ++i) {
+      EXPECT_EQ(f.R[i], g.R[i]);
+      EXPECT_EQ(f.p[i], g.p[i]);
+    }
+    const std::array<double, kNumBodies> G = body_travel_bound(s, f, D);
+    EXPECT_EQ(G[0], 0.0);
+    std::vector<Ball> prev = world_balls(s, X_WB, q);
+    std::vector<double> path(s.balls.size(), 0.0);
+    constexpr int kDense = 100;
+    for (int j = 1; j <= kDense; ++j) {
+      const std::vector<Ball> w = world_balls(s, X_WB, q + d * (double(j) / kDense));
+      for (size_t i = 0; i < w.size(); ++i) path[i] += (w[i].c - prev[i].c).norm();
+      prev = w;
+    }
+    for (int b = 1; b < kNumBodies; ++b)
+      for (int i = s.bodies[b].first; i < s.bodies[b].first + s.bodies[b].count; ++i) {
+        EXPECT_LE(path[i], G[b] + kRound) << "body " << b;
+        if (G[b] > 0.0) worst = std::max(worst, path[i] / G[b]);
+      }
+  }
+  // conservative, not absurdly so
+  EXPECT_GT(worst, 0.3);
+}
+
 TEST(ArmSpheres, SelfPairsAreNonAdjacentAndFreeAtHome) {
   const ArmSpheres s = build_arm_spheres(default_arm_model(), "stick");
   EXPECT_FALSE(s.self_pairs.empty());

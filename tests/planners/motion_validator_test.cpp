@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <random>
 
+#include "bench/planning_problems.h"
 #include "fine_check.h"
 #include "planners/scene_boxes.h"
 #include "robots/model_io.h"
@@ -114,6 +116,87 @@ TEST(MotionValidator, ValidSegmentsAreFreeUnderAFineCheck) {
       ASSERT_EQ(testing::brute_force_check(s, pusher_base(), boxes, a + (b - a) * (double(j) / n)), "");
   }
   EXPECT_GE(valid, 6);
+}
+
+// the hierarchical check answers exactly as the discrete one (motion_validator.h)
+// on thousands of segments of the game problems' worlds (tower, table, the
+// other arm): random ones, ones through the problems' start-goal lines, and
+// near-contact ones, cut by bisection where the discrete answer flips, so the
+// valid side ends within a hair of an obstacle
+TEST(MotionValidator, HierarchicalAnswersExactlyAsTheDiscreteCheck) {
+  const bench::GameArms arms(default_arm_model());
+  const std::vector<ObstacleBox> boxes = scene_boxes();
+  const std::vector<bench::Problem> problems = bench::game_problems(arms, boxes, 0.001);
+  ASSERT_GE(problems.size(), 20u);
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int answers[2] = {0, 0}, near_contact = 0;
+  uint64_t checks[2] = {0, 0};  // discrete, hierarchical: over the valid segments
+  for (const bench::Problem& p : problems) {
+    const CollisionWorld world = bench::problem_world(arms, boxes, p);
+    const ArmChecker checker(arms.spheres(p.arm), bench::GameArms::base(p.arm), world, 0.001);
+    const SphereMotionValidator discrete(checker, 0.002, MotionCheck::kDiscrete);
+    const SphereMotionValidator fast(checker, 0.002, MotionCheck::kHierarchical);
+    auto agree = [&](const JointVector& a, const JointVector& b) {
+      const uint64_t c0 = checker.checks();
+      const bool want = discrete.check_motion(a, b);
+      const uint64_t c1 = checker.checks();
+      const bool got = fast.check_motion(a, b);
+      EXPECT_EQ(got, want) << p.name << "\n a " << a.transpose() << "\n b " << b.transpose();
+      ++answers[want];
+      if (want) {
+        checks[0] += c1 - c0;
+        checks[1] += checker.checks() - c1;
+      }
+      return want;
+    };
+    for (int k = 0; k < 60; ++k) {
+      // from a point of the start-goal line (near the tower) to a random nearby point
+      const JointVector a = p.start + unit(rng) * (p.goal - p.start);
+      const JointVector b = a + random_q(rng, k % 2 ? 0.4 : 1.2);
+      const bool ok = agree(a, b);
+      agree(p.start, p.start + unit(rng) * (p.goal - p.start));
+      agree(random_q(rng), random_q(rng));
+      if (ok) continue;
+      // near contact: bisect the end along the segment to where the answer flips
+      double lo = 0.0, hi = 1.0;  // lo valid (a itself, if a is free), hi invalid
+      if (!checker.is_valid(a)) continue;
+      for (int it = 0; it < 30; ++it) {
+        const double t = 0.5 * (lo + hi);
+        (discrete.check_motion(a, a + t * (b - a)) ? lo : hi) = t;
+      }
+      if (lo > 0.0) {
+        agree(a, a + lo * (b - a));
+        agree(a, a + hi * (b - a));
+        ++near_contact;
+      }
+    }
+  }
+  // both answers well represented, and many segments end within a hair of contact
+  EXPECT_GT(answers[0], 500);
+  EXPECT_GT(answers[1], 500);
+  EXPECT_GT(near_contact, 200);
+  // the point of it: far fewer collision queries on the valid segments
+  EXPECT_LT(checks[1], checks[0] / 2);
+  std::cout << "segments invalid " << answers[0] << " valid " << answers[1] << " near contact " << near_contact
+            << "; queries on valid ones: discrete " << checks[0] << " hierarchical " << checks[1] << "\n";
+}
+
+// with no growth the swept test is the configuration check (inside the limits)
+TEST(MotionValidator, GrownCheckWithoutGrowthIsTheConfigurationCheck) {
+  const bench::GameArms arms(default_arm_model());
+  const CollisionWorld world(scene_boxes(), {});
+  const ArmChecker checker(arms.pusher, pusher_base(), world, 0.001);
+  std::mt19937_64 rng(5);
+  int valid = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const JointVector q = random_q(rng);
+    const bool v = checker.is_valid(q);
+    EXPECT_EQ(checker.is_free_grown(q, ArmChecker::Growth{}), v);
+    valid += v;
+  }
+  EXPECT_GT(valid, 200);
+  EXPECT_LT(valid, 1900);
 }
 
 }  // namespace
