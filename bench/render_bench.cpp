@@ -1,7 +1,8 @@
 // Render + JPEG encode of the full default scene (54 blocks, two arms with
 // tools) on llvmpipe, shaded with the stream's settings (Blinn-Phong, PCF
 // shadow map, procedural wood, post-process AA), still and with an arm
-// moving (the shadow map redrawn every frame), and as the fixed-function
+// moving (the shadow map redrawn every frame), the same scene again (the
+// picture reused), and as the fixed-function
 // anchor, in the same run. cpu_all_threads_ms is the CPU time of the whole
 // process a frame (llvmpipe's and the AA's threads included): on this shared
 // machine it is steadier than wall time. Targets (issue 5): median
@@ -10,6 +11,7 @@
 
 #include <sys/resource.h>
 
+#include <array>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -41,13 +43,24 @@ Renderer& renderer() {
   return r;
 }
 
+// two views a hair apart, taken in turn: the renderer draws every frame
+// (an unchanged scene would return the last picture), the shadow map is
+// reused (no caster moved)
+std::array<RenderScene, 2> nudged_scenes(int w, int h) {
+  OrbitView v;
+  const RenderScene a = build_scene(default_scene_input(DefaultSceneOptions{}, orbit_camera(v, w, h)));
+  v.azimuth += 1e-4;
+  return {a, build_scene(default_scene_input(DefaultSceneOptions{}, orbit_camera(v, w, h)))};
+}
+
 void BM_Shaded(benchmark::State& state) {
-  const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const auto scenes = nudged_scenes(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   JpegEncoder jpeg;
   size_t bytes = 0;
+  size_t frame = 0;
   const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
-    const FrameView f = renderer().render_frame(scene);
+    const FrameView f = renderer().render_frame(scenes[frame++ % 2]);
     bytes = jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).size();
   }
   state.counters["jpeg_KB"] = static_cast<double>(bytes) / 1024.0;
@@ -75,6 +88,13 @@ void BM_ShadedMoving(benchmark::State& state) {
 }
 
 void BM_ShadedRenderOnly(benchmark::State& state) {
+  const auto scenes = nudged_scenes(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  size_t frame = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(renderer().render_frame(scenes[frame++ % 2]).rgba);
+}
+
+// the same scene again: the renderer hands back the picture it has
+void BM_ShadedUnchanged(benchmark::State& state) {
   const RenderScene scene = scene_at(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) benchmark::DoNotOptimize(renderer().render_frame(scene).rgba);
 }
@@ -106,6 +126,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Shaded)->Apply(sizes);
 BENCHMARK(BM_ShadedMoving)->Apply(sizes);
 BENCHMARK(BM_ShadedRenderOnly)->Apply(sizes);
+BENCHMARK(BM_ShadedUnchanged)->Apply(sizes);
 BENCHMARK(BM_Baseline)->Apply(sizes);
 BENCHMARK(BM_IdPass)->Apply(sizes);
 

@@ -308,7 +308,40 @@ void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp
   glDisable(GL_BLEND);
 }
 
+void Renderer::Impl::make_frame_key(const RenderScene& scene) {
+  frame_key.clear();
+  auto put = [&](const auto& v) {
+    for (int i = 0; i < static_cast<int>(v.size()); ++i) frame_key.push_back(static_cast<float>(v.data()[i]));
+  };
+  const Camera& cam = scene.camera;
+  frame_key.push_back(static_cast<float>(cam.width));
+  frame_key.push_back(static_cast<float>(cam.height));
+  put(Eigen::Matrix4d(cam.projection_gl() * cam.view_gl()));
+  put(cam.position_W());
+  for (const DirectionalLight& l : scene.lights) {
+    put(l.towards_light_W);
+    put(l.color);
+    frame_key.push_back(l.intensity);
+    frame_key.push_back(l.casts_shadow ? 1.0f : 0.0f);
+  }
+  put(scene.ambient_sky);
+  put(scene.ambient_ground);
+  put(scene.background.top);
+  put(scene.background.bottom);
+  put(scene.shadow_bounds_W.min());
+  put(scene.shadow_bounds_W.max());
+  for (const auto* lists : {&opaque, &translucent})
+    for (const auto& [variant, by_kind] : *lists)
+      for (int k = 0; k < 3; ++k) {
+        if (by_kind[k].empty()) continue;
+        frame_key.push_back(static_cast<float>(variant * 3 + k));  // where one list ends
+        const float* f = reinterpret_cast<const float*>(by_kind[k].data());
+        frame_key.insert(frame_key.end(), f, f + by_kind[k].size() * sizeof(gl::Instance) / sizeof(float));
+      }
+}
+
 void Renderer::Impl::read_back(GLuint fbo, int w, int h) {
+  frame_valid = false;  // the caller's frame, kept until then, is gone
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   pixels.resize(static_cast<size_t>(w) * h * 4);
@@ -323,6 +356,14 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   const int w = scene.camera.width, h = scene.camera.height;
   m.targets.ensure_size(w, h, m.options.msaa_samples);
   m.sort_instances(scene);
+  // the same scene as the picture in hand: nothing to draw
+  m.make_frame_key(scene);
+  if (m.frame_valid && m.frame_key == m.last_frame_key) {
+    m.timings = RenderTimings{};
+    m.timings.reused = true;
+    return {w, h, m.pixels.data()};
+  }
+  m.frame_valid = false;
   Mat4f light_vp = Mat4f::Identity();
   if (m.caster_bounds.isEmpty()) m.caster_bounds.extend(scene.shadow_bounds_W.center());  // nothing casts: an empty map
   if (!scene.lights.empty())
@@ -346,6 +387,9 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   m.timings.submit_ms = std::chrono::duration<double, std::milli>(t_submit - t_start).count();
   m.timings.execute_ms = std::chrono::duration<double, std::milli>(t_read - t_submit).count();
   m.timings.post_aa_ms = std::chrono::duration<double, std::milli>(t_end - t_read).count();
+  m.timings.reused = false;
+  std::swap(m.last_frame_key, m.frame_key);
+  m.frame_valid = true;
   return {w, h, m.pixels.data()};
 }
 

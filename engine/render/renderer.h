@@ -63,6 +63,7 @@ struct RenderTimings {
   double submit_ms = 0;   // building instance lists and issuing GL calls
   double execute_ms = 0;  // llvmpipe rasterising, waited for by the read-back
   double post_aa_ms = 0;  // the CPU anti-aliasing pass
+  bool reused = false;    // the scene was the last one: its picture handed back
 };
 
 class Renderer {

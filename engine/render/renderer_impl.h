@@ -45,6 +45,10 @@ struct Renderer::Impl {
   std::array<std::vector<gl::Instance>, 3> map_casters;
   Mat4f map_light_vp = Mat4f::Zero();
   bool map_valid = false;
+  // what `pixels` shows when frame_valid: a frame of the same key (camera,
+  // lights, every instance) is not drawn again (an idle game, a paused export)
+  std::vector<float> frame_key, last_frame_key;
+  bool frame_valid = false;
   Eigen::AlignedBox3d caster_bounds;  // world box around every shadow caster
   double shadow_texel_m = 0.002;      // world size of a shadow-map texel
 
@@ -58,6 +62,7 @@ struct Renderer::Impl {
   void shadow_pass(const RenderScene& scene, const Mat4f& light_vp);
   void shaded_pass(const RenderScene& scene, const Mat4f& light_vp);
   void read_back(GLuint fbo, int w, int h);
+  void make_frame_key(const RenderScene& scene);
 };
 
 }  // namespace jenga

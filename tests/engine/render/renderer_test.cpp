@@ -167,6 +167,19 @@ TEST(Renderer, ShadowMapFollowsMovedCasters) {
   EXPECT_EQ(a.rgb, a_again.rgb);
 }
 
+// An unchanged scene hands back the picture in hand; an id pass in between
+// uses the same read-back memory, so the picture must be drawn again
+TEST(Renderer, UnchangedSceneGivesTheSamePicture) {
+  const RenderScene scene = build_scene(default_input(320, 240));
+  Renderer r;
+  const Image first = r.render(scene);
+  EXPECT_EQ(r.render(scene).rgb, first.rgb);
+  r.render_ids(scene);
+  EXPECT_EQ(r.render(scene).rgb, first.rgb);
+  r.render_baseline(scene);
+  EXPECT_EQ(r.render(scene).rgb, first.rgb);
+}
+
 TEST(Renderer, RejectsBadOptions) {
   RenderOptions o;
   o.pcf_taps = 3;
