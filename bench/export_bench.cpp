@@ -154,6 +154,7 @@ int main(int argc, char** argv) {
   // 2. replay + render, keeping 90 frames for the encode-only runs
   std::vector<std::vector<uint8_t>> kept;  // RGB top-down
   const int64_t keep_every = std::max<int64_t>(1, n / 90);
+  int64_t reused = 0;  // frames whose scene was the one before: not drawn again
   const Row render = timed("replay + render (no encode)", n, [&] {
     Renderer renderer(o.render);
     const Camera camera = orbit_camera(o.view, kWidth, kHeight);
@@ -163,12 +164,14 @@ int main(int argc, char** argv) {
         const FrameView f =
             renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
         if (next % keep_every == 0 && kept.size() < 90) kept.push_back(to_image(f).rgb);
+        reused += renderer.last_timings().reused ? 1 : 0;
         ++next;
       }
     });
   });
-  std::printf("%-46s %8.1f ms a frame\n\n", "  replay + render, per frame",
-              1e3 * render.wall / static_cast<double>(n));
+  std::printf("%-46s %8.1f ms a frame, %lld of %lld frames unchanged (reused)\n\n", "  replay + render, per frame",
+              1e3 * render.wall / static_cast<double>(n), static_cast<long long>(reused),
+              static_cast<long long>(n));
 
   // 3. encode only, the same frames cycled to the same count
   timed("encode only: Mp4Writer (libavcodec libx264)", n, [&] {

@@ -3,10 +3,15 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "engine/imaging/png_codec.h"
@@ -56,6 +61,97 @@ std::string frame_name(int64_t k) {
   std::snprintf(buf, sizeof buf, "frame_%06lld.png", static_cast<long long>(k));
   return buf;
 }
+
+// The render stage of an MP4 export on a thread of its own: the replay (the
+// caller's thread) builds each frame's scene and hands it over, this thread
+// renders it and gives the pixels to the writer, whose own thread encodes.
+// The three stages overlap; a bounded queue keeps the replay at most `depth`
+// frames ahead. The renderer (an OSMesa context) lives on this thread.
+class RenderStage {
+ public:
+  RenderStage(const RenderOptions& options, Mp4Writer& writer, size_t depth)
+      : options_(options), writer_(writer), depth_(depth), thread_([this] { run(); }) {}
+  ~RenderStage() {  // without finish(): the frames still queued are dropped
+    {
+      std::lock_guard lock(mutex_);
+      queue_.clear();
+      closing_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  RenderStage(const RenderStage&) = delete;
+  RenderStage& operator=(const RenderStage&) = delete;
+
+  // queues a scene, waiting while the queue is full; rethrows what the
+  // render thread met (a renderer or encoder error)
+  void push(RenderScene scene) {
+    std::unique_lock lock(mutex_);
+    cv_.wait(lock, [&] { return error_ || queue_.size() < depth_; });
+    if (error_) std::rethrow_exception(error_);
+    queue_.push_back(std::move(scene));
+    lock.unlock();
+    cv_.notify_all();
+  }
+  // renders and writes everything queued, then stops the thread; rethrows
+  void finish() {
+    {
+      std::lock_guard lock(mutex_);
+      closing_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    if (error_) std::rethrow_exception(error_);
+  }
+
+ private:
+  void run() {
+    std::unique_ptr<Renderer> renderer;
+    try {
+      renderer = std::make_unique<Renderer>(options_);
+    } catch (...) {
+      fail();
+    }
+    for (;;) {
+      RenderScene scene;
+      {
+        std::unique_lock lock(mutex_);
+        cv_.wait(lock, [&] { return closing_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // closing, nothing left
+        scene = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      cv_.notify_all();
+      if (!renderer || error_) continue;  // after an error: drain, the caller throws
+      try {
+        const FrameView fv = renderer->render_frame(scene);
+        writer_.write(fv.rgba, PixelLayout::kRgbaBottomUp);
+      } catch (...) {
+        fail();
+      }
+    }
+  }
+  void fail() {
+    {
+      std::lock_guard lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+    }
+    cv_.notify_all();
+  }
+
+  const RenderOptions options_;
+  Mp4Writer& writer_;
+  const size_t depth_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<RenderScene> queue_;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: started once the members above exist
+};
+
+// scenes the replay may build ahead of the renderer
+constexpr size_t kRenderQueueDepth = 2;
 
 }  // namespace
 
@@ -182,7 +278,14 @@ ExportResult export_session(const game::Session& session, const ArmModel& model,
     result.out = o.frames_dir;
   }
 
-  Renderer renderer(o.render);
+  // MP4: replay here, render on the render stage's thread, encode on the
+  // writer's; PNG frames: all on this thread
+  std::unique_ptr<RenderStage> stage;
+  std::unique_ptr<Renderer> renderer;
+  if (mp4)
+    stage = std::make_unique<RenderStage>(o.render, *writer, kRenderQueueDepth);
+  else
+    renderer = std::make_unique<Renderer>(o.render);
   const Camera camera = orbit_camera(o.view, o.width, o.height);
   ExportProgress prog;
   prog.frames_total = plan.frames;
@@ -191,15 +294,14 @@ ExportResult export_session(const game::Session& session, const ArmModel& model,
   auto on_step = [&](const game::Game& g) {
     prog.steps_done = g.world().step_count();
     while (next < plan.frames && plan.step_of(next) == prog.steps_done) {
-      const RenderScene rs = build_scene(export_scene_input(g, scene, model, camera));
+      RenderScene rs = build_scene(export_scene_input(g, scene, model, camera));
       if (mp4) {
-        const FrameView fv = renderer.render_frame(rs);
-        writer->write(fv.rgba, PixelLayout::kRgbaBottomUp);
+        stage->push(std::move(rs));
       } else {
         const fs::path final_name = fs::path(o.frames_dir) / frame_name(next);
         const fs::path tmp = final_name.string() + ".part";
         cleanup.paths.push_back(tmp);
-        write_png(tmp.string(), renderer.render(rs));
+        write_png(tmp.string(), renderer->render(rs));
         fs::rename(tmp, final_name);
         cleanup.paths.push_back(final_name);
       }
@@ -211,6 +313,7 @@ ExportResult export_session(const game::Session& session, const ArmModel& model,
   };
   try {
     result.replay = game::replay_session(session, model, scene, on_step);
+    if (stage && result.replay.ok) stage->finish();
   } catch (const game::SessionError& e) {
     throw ExportError(ExportError::Kind::kBadInput, std::string(e.kind_name()) + ": " + e.what());
   } catch (const std::invalid_argument& e) {

@@ -36,7 +36,7 @@ struct ExportOptions {
   std::string frames_dir;        // non-empty: PNG frames here instead of an MP4
   RenderOptions render;          // the stream's settings (fast, post-AA)
   int crf = 23;                  // x264 quality
-  bool threaded_encoder = true;  // encode on another thread while rendering
+  bool threaded_encoder = true;  // encode on another thread while rendering (MP4 renders on its own thread too)
 };
 
 // what went wrong, machine-readable: bad options or paths (a user's error),
@@ -68,6 +68,8 @@ ExportPlan plan_export(const game::Session& session, const SceneDef& scene,
                        const ExportOptions& options);
 
 struct ExportProgress {
+  // frames replayed and handed to the renderer (an MP4's render thread is at
+  // most a couple of frames behind; the file is complete when the call returns)
   int64_t frames_done = 0;
   int64_t frames_total = 0;
   uint64_t steps_done = 0;

@@ -4,6 +4,6 @@
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
-add_library(jenga_video STATIC mp4_writer.cpp video_reader.cpp)
+add_library(jenga_video STATIC mp4_writer.cpp video_reader.cpp yuv.cpp)
 target_include_directories(jenga_video PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jenga_video PUBLIC jenga_imaging PRIVATE PkgConfig::LIBAV Threads::Threads)

@@ -7,7 +7,6 @@ extern "C" {
 #include <libavutil/imgutils.h>
 #include <libavutil/log.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 #include <condition_variable>
@@ -18,6 +17,7 @@ extern "C" {
 #include <thread>
 #include <vector>
 
+#include "engine/video/yuv.h"
 namespace jenga {
 
 namespace {
@@ -61,21 +61,21 @@ struct Mp4Writer::Impl {
   AVFormatContext* format = nullptr;
   AVCodecContext* codec = nullptr;
   AVStream* stream = nullptr;
-  AVFrame* frame = nullptr;
+  AVFrame* frame = nullptr;  // the frame of the caller's thread (threaded: unused)
   AVPacket* packet = nullptr;
-  SwsContext* sws_rgb = nullptr;   // RGB24 top-down
-  SwsContext* sws_rgba = nullptr;  // RGBA bottom-up
   bool header_written = false;
   bool finished = false;
   int64_t frames = 0;   // handed to write()
   int64_t encoded = 0;  // sent to the encoder (the pts)
 
-  // the encoder thread and its queue of RGB(A) frames
+  // the encoder thread, its queue of YUV frames (converted by write() on the
+  // caller's thread, straight from its pixels) and the free frames
   std::thread worker;
   std::mutex mutex;
   std::condition_variable cv;
-  std::deque<std::pair<std::vector<uint8_t>, PixelLayout>> queue;
-  std::vector<std::vector<uint8_t>> spare;  // buffers to reuse
+  std::deque<AVFrame*> queue;
+  std::vector<AVFrame*> spare;
+  std::vector<AVFrame*> pool;  // all of them, owned
   bool closing = false;
   std::exception_ptr error;
 
@@ -86,8 +86,7 @@ struct Mp4Writer::Impl {
       queue.clear();
     }
     stop_worker();
-    sws_freeContext(sws_rgb);
-    sws_freeContext(sws_rgba);
+    for (AVFrame*& f : pool) av_frame_free(&f);
     av_frame_free(&frame);
     av_packet_free(&packet);
     avcodec_free_context(&codec);
@@ -147,36 +146,28 @@ struct Mp4Writer::Impl {
     check(err, "writing the mp4 header of " + path);
     header_written = true;
 
-    frame = av_frame_alloc();
     packet = av_packet_alloc();
-    if (!frame || !packet) throw VideoError("out of memory");
-    frame->format = codec->pix_fmt;
-    frame->width = codec->width;
-    frame->height = codec->height;
-    check(av_frame_get_buffer(frame, 0), "frame buffer");
-
-    // RGB -> BT.709 limited-range YUV 4:2:0 (what the stream's tags say)
-    sws_rgb = make_sws(AV_PIX_FMT_RGB24);
-    sws_rgba = make_sws(AV_PIX_FMT_RGBA);
+    if (!packet) throw VideoError("out of memory");
+    frame = new_frame();
+    // the frames in flight: queued, being encoded, being filled
+    if (options.threaded)
+      for (int k = 0; k < options.queue_depth + 1; ++k) {
+        pool.push_back(new_frame());
+        spare.push_back(pool.back());
+      }
   }
-
-  SwsContext* make_sws(AVPixelFormat from) const {
-    SwsContext* s =
-        sws_getContext(options.width, options.height, from, options.width, options.height,
-                       AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr, nullptr);
-    if (!s) throw VideoError("sws_getContext failed");
-    set_709(s);
-    return s;
-  }
-
-  static void set_709(SwsContext* s) {
-    int* inv = nullptr;
-    int* table = nullptr;
-    int src_range = 0, dst_range = 0, brightness = 0, contrast = 0, saturation = 0;
-    sws_getColorspaceDetails(s, &inv, &src_range, &table, &dst_range, &brightness, &contrast,
-                             &saturation);
-    const int* c709 = sws_getCoefficients(SWS_CS_ITU709);
-    sws_setColorspaceDetails(s, c709, src_range, c709, 0, brightness, contrast, saturation);
+  AVFrame* new_frame() const {
+    AVFrame* f = av_frame_alloc();
+    if (!f) throw VideoError("out of memory");
+    f->format = codec->pix_fmt;
+    f->width = codec->width;
+    f->height = codec->height;
+    const int err = av_frame_get_buffer(f, 0);
+    if (err < 0) {
+      av_frame_free(&f);
+      check(err, "frame buffer");
+    }
+    return f;
   }
 
   void drain_packets() {
@@ -191,44 +182,43 @@ struct Mp4Writer::Impl {
     }
   }
 
-  // converts and encodes one frame (on the caller's or the worker's thread)
-  void encode(const uint8_t* pixels, PixelLayout layout) {
-    check(av_frame_make_writable(frame), "frame buffer");
-    const int w = options.width, h = options.height;
-    if (layout == PixelLayout::kRgbTopDown) {
-      const uint8_t* src[1] = {pixels};
-      const int stride[1] = {3 * w};
-      sws_scale(sws_rgb, src, stride, 0, h, frame->data, frame->linesize);
-    } else {
-      // bottom-up rows: start at the last row and walk backwards
-      const uint8_t* src[1] = {pixels + static_cast<size_t>(h - 1) * 4 * w};
-      const int stride[1] = {-4 * w};
-      sws_scale(sws_rgba, src, stride, 0, h, frame->data, frame->linesize);
-    }
-    frame->pts = encoded++;
-    check(avcodec_send_frame(codec, frame), "encoding");
+  // RGB(A) -> BT.709 limited-range YUV 4:2:0 (what the stream's tags say)
+  void convert(const uint8_t* pixels, PixelLayout layout, AVFrame* f) const {
+    // the encoder may still hold a reference to the last picture in f
+    check(av_frame_make_writable(f), "frame buffer");
+    const YuvPlanes planes{f->data[0], f->data[1], f->data[2], f->linesize[0], f->linesize[1], f->linesize[2]};
+    if (layout == PixelLayout::kRgbTopDown)
+      rgb_to_yuv420(pixels, options.width, options.height, 3, false, planes);
+    else
+      rgb_to_yuv420(pixels, options.width, options.height, 4, true, planes);
+  }
+  // encodes one converted frame (on the caller's or the worker's thread)
+  void encode(AVFrame* f) {
+    f->pts = encoded++;
+    check(avcodec_send_frame(codec, f), "encoding");
     drain_packets();
   }
-
   void run_worker() {
     for (;;) {
-      std::pair<std::vector<uint8_t>, PixelLayout> item;
+      AVFrame* item = nullptr;
       {
         std::unique_lock lock(mutex);
         cv.wait(lock, [&] { return closing || !queue.empty(); });
         if (queue.empty()) return;  // closing and nothing left
-        item = std::move(queue.front());
+        item = queue.front();
         queue.pop_front();
       }
-      cv.notify_all();
       try {
-        if (!error) encode(item.first.data(), item.second);
+        if (!error) encode(item);
       } catch (...) {
         std::lock_guard lock(mutex);
         error = std::current_exception();
       }
-      std::lock_guard lock(mutex);
-      spare.push_back(std::move(item.first));
+      {
+        std::lock_guard lock(mutex);
+        spare.push_back(item);
+      }
+      cv.notify_all();
     }
   }
 
@@ -258,29 +248,30 @@ void Mp4Writer::write(const uint8_t* pixels, PixelLayout layout) {
   if (m.finished) throw VideoError("write after finish");
   if (!pixels) throw std::invalid_argument("write: no pixels");
   if (!m.options.threaded) {
-    m.encode(pixels, layout);
+    m.convert(pixels, layout, m.frame);
+    m.encode(m.frame);
     ++m.frames;
     return;
   }
-  const size_t bytes = static_cast<size_t>(m.options.width) * m.options.height *
-                       (layout == PixelLayout::kRgbTopDown ? 3 : 4);
-  std::vector<uint8_t> copy;
+  AVFrame* f = nullptr;
   {
-    // wait for room: the queue bounds memory and keeps the caller in step
+    // wait for a free frame: the pool bounds memory and keeps the caller in step
     std::unique_lock lock(m.mutex);
-    m.cv.wait(lock,
-              [&] { return m.error || static_cast<int>(m.queue.size()) < m.options.queue_depth; });
+    m.cv.wait(lock, [&] { return m.error || !m.spare.empty(); });
     if (m.error) std::rethrow_exception(m.error);
-    if (!m.spare.empty()) {
-      copy = std::move(m.spare.back());
-      m.spare.pop_back();
-    }
+    f = m.spare.back();
+    m.spare.pop_back();
   }
-  copy.resize(bytes);
-  std::memcpy(copy.data(), pixels, bytes);
+  try {
+    m.convert(pixels, layout, f);
+  } catch (...) {
+    std::lock_guard lock(m.mutex);
+    m.spare.push_back(f);
+    throw;
+  }
   {
     std::lock_guard lock(m.mutex);
-    m.queue.emplace_back(std::move(copy), layout);
+    m.queue.push_back(f);
   }
   m.cv.notify_all();
   ++m.frames;

@@ -1,10 +1,12 @@
 // H.264 in MP4 through FFmpeg's libraries (libavcodec's libx264, libavformat's
-// mp4 muxer, libswscale for RGB -> YUV 4:2:0), so any player and any browser
-// opens the file: yuv420p, BT.709 tags, the index up front (+faststart).
+// mp4 muxer), so any player and any browser opens the file: yuv420p, BT.709
+// tags, the index up front (+faststart). RGB -> YUV 4:2:0 is our own
+// fixed-point pass (yuv.h), several times cheaper than libswscale's.
 //
-// The writer can encode on a thread of its own: write() then copies the frame
-// into a small queue and returns, so the caller renders frame k+1 while frame
-// k is converted and encoded (llvmpipe and x264 share the machine's cores).
+// The writer can encode on a thread of its own: write() then converts the
+// frame straight into one of a few YUV frames and queues it, so the caller
+// renders frame k+1 while frame k is encoded (llvmpipe and x264 share the
+// machine's cores).
 #pragma once
 
 #include <cstdint>
@@ -36,7 +38,7 @@ struct VideoOptions {
   std::string preset = "veryfast";  // x264 speed/size trade-off
   int threads = 0;                  // encoder threads, 0: FFmpeg's choice for the machine
   bool threaded = true;             // convert and encode on the writer's own thread
-  int queue_depth = 3;              // frames waiting for the encoder thread at most
+  int queue_depth = 3;              // converted frames waiting for the encoder thread at most
 
   // throws std::invalid_argument naming the field
   void validate() const;

@@ -1,2 +1,3 @@
 jenga_add_test(mp4_writer_test mp4_writer_test.cpp jenga_video)
 jenga_add_test(video_reader_test video_reader_test.cpp jenga_video)
+jenga_add_test(yuv_test yuv_test.cpp jenga_video)

@@ -1,0 +1,59 @@
+#include "engine/video/yuv.h"
+
+#include <cstddef>
+
+namespace jenga {
+
+namespace {
+
+// BT.709: Kr = 0.2126, Kb = 0.0722; limited range scales Y' by 219/255 and
+// Cb, Cr by 224/255. Coefficients in 1/2^16, rounded.
+constexpr int kShift = 16;
+constexpr double kScale = 1 << kShift;
+constexpr double kKr = 0.2126, kKb = 0.0722, kKg = 1.0 - kKr - kKb;
+constexpr int fix(double c) { return static_cast<int>(c * kScale + (c < 0 ? -0.5 : 0.5)); }
+constexpr int kYr = fix(219.0 / 255.0 * kKr), kYg = fix(219.0 / 255.0 * kKg), kYb = fix(219.0 / 255.0 * kKb);
+constexpr double kCbScale = 224.0 / 255.0 * 0.5 / (1.0 - kKb), kCrScale = 224.0 / 255.0 * 0.5 / (1.0 - kKr);
+constexpr int kUr = fix(-kKr * kCbScale), kUg = fix(-kKg * kCbScale), kUb = fix((1.0 - kKb) * kCbScale);
+constexpr int kVr = fix((1.0 - kKr) * kCrScale), kVg = fix(-kKg * kCrScale), kVb = fix(-kKb * kCrScale);
+constexpr int kYOffset = (16 << kShift) + (1 << (kShift - 1));    // +16, rounded
+constexpr int kCOffset = (128 << kShift) + (1 << (kShift - 1));  // +128, rounded
+
+template <int C>
+void convert(const uint8_t* pixels, int w, int h, bool bottom_up, const YuvPlanes& out) {
+  const ptrdiff_t stride = static_cast<ptrdiff_t>(w) * C;
+  for (int y = 0; y < h; y += 2) {
+    // picture rows y and y + 1 (top-down) in the source's order
+    const uint8_t* r0 = pixels + (bottom_up ? h - 1 - y : y) * stride;
+    const uint8_t* r1 = bottom_up ? r0 - stride : r0 + stride;
+    uint8_t* y0 = out.y + static_cast<ptrdiff_t>(y) * out.y_stride;
+    uint8_t* y1 = y0 + out.y_stride;
+    uint8_t* u = out.u + static_cast<ptrdiff_t>(y / 2) * out.u_stride;
+    uint8_t* v = out.v + static_cast<ptrdiff_t>(y / 2) * out.v_stride;
+    for (int x = 0; x < w; x += 2) {
+      const uint8_t* a = r0 + x * C;
+      const uint8_t* b = r1 + x * C;
+      y0[x] = static_cast<uint8_t>((kYr * a[0] + kYg * a[1] + kYb * a[2] + kYOffset) >> kShift);
+      y0[x + 1] = static_cast<uint8_t>((kYr * a[C] + kYg * a[C + 1] + kYb * a[C + 2] + kYOffset) >> kShift);
+      y1[x] = static_cast<uint8_t>((kYr * b[0] + kYg * b[1] + kYb * b[2] + kYOffset) >> kShift);
+      y1[x + 1] = static_cast<uint8_t>((kYr * b[C] + kYg * b[C + 1] + kYb * b[C + 2] + kYOffset) >> kShift);
+      // chroma of the 2x2 block's mean colour (sums of 4: a further shift of 2)
+      const int sr = a[0] + a[C] + b[0] + b[C], sg = a[1] + a[C + 1] + b[1] + b[C + 1],
+                sb = a[2] + a[C + 2] + b[2] + b[C + 2];
+      u[x / 2] = static_cast<uint8_t>((kUr * sr + kUg * sg + kUb * sb + 4 * kCOffset) >> (kShift + 2));
+      v[x / 2] = static_cast<uint8_t>((kVr * sr + kVg * sg + kVb * sb + 4 * kCOffset) >> (kShift + 2));
+    }
+  }
+}
+
+}  // namespace
+
+void rgb_to_yuv420(const uint8_t* pixels, int width, int height, int channels, bool bottom_up,
+                   const YuvPlanes& out) {
+  if (channels == 4)
+    convert<4>(pixels, width, height, bottom_up, out);
+  else
+    convert<3>(pixels, width, height, bottom_up, out);
+}
+
+}  // namespace jenga
