@@ -10,8 +10,11 @@
 //   2. replay + render: the renderer's share (stream settings)
 //   3. encode only: 90 rendered frames cycled to the length, through our
 //      Mp4Writer and through `ffmpeg -f rawvideo ... -i -` from a pipe
-//   4. end to end: export_session with the encoder on its own thread, on the
-//      caller's thread, and replay + render piped into ffmpeg
+//   4. end to end: export_session (replay, render and encode each on a
+//      thread of its own), the same with the encoder on the render thread,
+//      and replay + render piped into ffmpeg
+// CPU seconds count every thread (and ffmpeg's, as a child): with 2 cores
+// the best wall time is about half of them.
 // Wall times on a shared machine: the load average is printed beside them.
 #include <sys/resource.h>
 #include <unistd.h>
@@ -196,12 +199,12 @@ int main(int argc, char** argv) {
 
   // 4. end to end
   const std::string out = (dir / "export.mp4").string();
-  timed("jenga export (encoder thread)", n,
+  timed("jenga export (3 threads: replay, render, encode)", n,
         [&] { web::export_session(session, model, scene, out, o); });
   const VideoInfo info = probe_video(out);
   web::ExportOptions one = o;
   one.threaded_encoder = false;
-  timed("jenga export (one thread)", n,
+  timed("jenga export (encode on the render thread)", n,
         [&] { web::export_session(session, model, scene, (dir / "export1.mp4").string(), one); });
   timed("replay + render | ffmpeg pipe (anchor)", n, [&] {
     FILE* p = open_ffmpeg((dir / "pipe.mp4").string());

@@ -7,6 +7,12 @@
 // overlays. The id pass (render_ids) draws every opaque shape in the flat
 // colour of its pick id, for hover and for tests. The baseline pass is plain
 // fixed-function GL lighting, the anchor of the benchmark.
+//
+// Work a frame does not redo: opaque shapes go front to back (llvmpipe tests
+// depth before it shades, so hidden pixels cost little) and the background
+// fills only what is left; the shadow map is kept while no caster moves; a
+// scene equal to the last one (camera, lights, every instance) returns the
+// picture in hand (RenderTimings.reused).
 #pragma once
 
 #include <cstdint>
@@ -19,8 +25,9 @@
 
 namespace jenga {
 
-// The defaults are the stream's: they meet the frame budget on llvmpipe.
-// still() trades time for the best picture (MSAA, more PCF taps).
+// The defaults are the stream's (and the video export's): the cheapest that
+// keep the look on llvmpipe. still() trades time for the best picture (MSAA,
+// more PCF taps, a finer shadow map).
 struct RenderOptions {
   int msaa_samples = 0;         // 0 or 1: no multisampling (llvmpipe's MSAA costs more than a frame)
   bool post_aa = true;          // CPU FXAA-style pass on the read-back (post_aa.h)
