@@ -1,7 +1,7 @@
 // H.264 in MP4 through FFmpeg's libraries (libavcodec's libx264, libavformat's
 // mp4 muxer), so any player and any browser opens the file: yuv420p, BT.709
 // tags, the index up front (+faststart). RGB -> YUV 4:2:0 is our own
-// fixed-point pass (yuv.h), several times cheaper than libswscale's.
+// fixed-point pass (yuv.h), a little cheaper than libswscale's.
 //
 // The writer can encode on a thread of its own: write() then converts the
 // frame straight into one of a few YUV frames and queues it, so the caller

@@ -3,8 +3,10 @@
 // over each pair of rows in fixed point, reading the renderer's RGBA rows
 // bottom-up or an Image's RGB rows top-down as they are; chroma is the
 // average of each 2x2 block (the MPEG-2 / H.264 default siting is ignored,
-// as swscale's unscaled conversion does). Several times cheaper than
-// libswscale's bicubic path, which cost a third of the encode here.
+// as swscale's unscaled conversion does). Measured at 1280x720 on this
+// machine (loaded): 1.2-2.2 ms a frame against 1.8-3.4 ms for libswscale's
+// bicubic path, and the writer converts straight from the renderer's
+// read-back instead of copying it into a queue first.
 #pragma once
 
 #include <cstdint>
