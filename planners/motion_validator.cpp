@@ -71,8 +71,8 @@ bool SphereMotionValidator::hierarchical(const JointVector& a, const JointVector
   const ArmSpheres& arm = checker_.arm();
   const ArmModel& model = *arm.model;
   // a FIFO of runs [lo, hi] of sample indices (breadth first: coarse runs
-  // everywhere before fine ones); each run queues at most two, over disjoint
-  // samples, so fewer than 2n ever enter
+  // everywhere before fine ones); a run splits into two disjoint halves, so
+  // fewer than 2n ever enter
   std::vector<std::array<int, 2>> runs;
   runs.reserve(64);
   runs.push_back({0, n - 1});
@@ -96,11 +96,10 @@ bool SphereMotionValidator::hierarchical(const JointVector& a, const JointVector
       for (int i = 0; i < kNumJoints; ++i) D[i] = std::max(std::abs(q_lo[i] - q_m[i]), std::abs(q_hi[i] - q_m[i]));
       if (checker_.is_free_swept(q_m, D)) continue;
     }
-    // not cleared at once: the middle sample exactly, then both halves
+    // not cleared at once: both halves
     const int mid = lo + (hi - lo) / 2;
-    if (!checker_.is_valid(sample(mid))) return false;
-    if (mid > lo) runs.push_back({lo, mid - 1});
-    if (mid < hi) runs.push_back({mid + 1, hi});
+    runs.push_back({lo, mid});
+    runs.push_back({mid + 1, hi});
   }
   return true;
 }

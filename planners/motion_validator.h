@@ -55,13 +55,15 @@ enum class MotionCheck {
 // inflated sphere is free with kSweptSlack to spare, which covers the
 // rounding of the forward kinematics: the discrete check says "free" at each
 // of them. Joint limits are checked at the run's two ends (monotone, so they
-// bound the run). When the swept test fails, the run's middle sample is
-// checked exactly (a collision is usually there) and the two halves are
-// queued, breadth first; runs of kExactRun samples or fewer are checked
-// sample by sample. No sample, b included, is skipped unless proven free, so
+// bound the run). When the swept test fails, the run's two halves are
+// queued, breadth first (coarse runs everywhere before fine ones, so a
+// collision anywhere is narrowed down early); runs of kExactRun samples or
+// fewer are checked sample by sample. (Checking the failed run's middle
+// sample exactly first cost 6 % more instructions over the bench's plans.) No sample, b included, is skipped unless proven free, so
 // the answer is the discrete check's (tested on thousands of segments,
 // near-contact ones included: motion_validator_test).
 constexpr int kExactRun = 2;          // samples; shorter runs are checked one by one
+static_assert(kExactRun >= 1, "a run of one sample is checked, never split");
 
 class SphereMotionValidator final : public MotionValidator {
  public:
@@ -69,8 +71,8 @@ class SphereMotionValidator final : public MotionValidator {
   SphereMotionValidator(const ArmChecker& checker, double margin, MotionCheck mode = MotionCheck::kHierarchical);
 
   // checks b first, then the interior motion_samples: in bisection order (van
-  // der Corput over their indices) for kDiscrete, by the swept test above for
-  // kHierarchical, so a collision mid-segment is found early either way
+  // der Corput over their indices) for kDiscrete, by the swept test above,
+  // breadth first, for kHierarchical
   bool check_motion(const JointVector& a, const JointVector& b) const override;
   double margin() const { return margin_; }
   MotionCheck mode() const { return mode_; }
