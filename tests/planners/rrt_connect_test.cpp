@@ -144,5 +144,37 @@ TEST(RrtConnect, SameSeedSamePlanInTheGameScene) {
   }
 }
 
+// the hierarchical motion check answers as the discrete one, so RRT-Connect
+// grows the same trees: same seed, bit-identical plans on every game problem,
+// with and without the direct segment; and it needs far fewer collision queries
+TEST(RrtConnect, HierarchicalMotionCheckGivesTheDiscretePlans) {
+  const bench::GameArms arms(default_arm_model());
+  const std::vector<ObstacleBox> boxes = scene_boxes();
+  const std::vector<bench::Problem> problems = bench::game_problems(arms, boxes, 0.001);
+  ASSERT_GE(problems.size(), 20u);
+  uint64_t checks[2] = {0, 0};
+  for (const bench::Problem& p : problems) {
+    const CollisionWorld world = bench::problem_world(arms, boxes, p);
+    const ArmChecker checker(arms.spheres(p.arm), bench::GameArms::base(p.arm), world, 0.001);
+    const SphereMotionValidator discrete(checker, 0.002, MotionCheck::kDiscrete);
+    const SphereMotionValidator fast(checker, 0.002, MotionCheck::kHierarchical);
+    for (const bool direct : {true, false}) {
+      RrtOptions o;
+      o.try_direct = direct;
+      std::mt19937_64 rng_a(31), rng_b(31);
+      const RrtResult a = rrt_connect(p.start, p.goal, checker, discrete, o, rng_a);
+      const RrtResult b = rrt_connect(p.start, p.goal, checker, fast, o, rng_b);
+      ASSERT_EQ(a.status, b.status) << p.name;
+      EXPECT_EQ(a.stats.iterations, b.stats.iterations) << p.name;
+      EXPECT_EQ(a.stats.motions, b.stats.motions) << p.name;
+      ASSERT_EQ(a.path.size(), b.path.size()) << p.name;
+      for (size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]) << p.name;
+      checks[0] += a.stats.checks;
+      checks[1] += b.stats.checks;
+    }
+  }
+  EXPECT_LT(checks[1], checks[0] / 2);
+}
+
 }  // namespace
 }  // namespace jenga::planners
