@@ -10,8 +10,11 @@
 //   2. replay + render: the renderer's share (stream settings)
 //   3. encode only: 90 rendered frames cycled to the length, through our
 //      Mp4Writer and through `ffmpeg -f rawvideo ... -i -` from a pipe
-//   4. end to end: export_session with the encoder on its own thread, on the
-//      caller's thread, and replay + render piped into ffmpeg
+//   4. end to end: export_session (replay, render and encode each on a
+//      thread of its own), the same with the encoder on the render thread,
+//      and replay + render piped into ffmpeg
+// CPU seconds count every thread (and ffmpeg's, as a child): with 2 cores
+// the best wall time is about half of them.
 // Wall times on a shared machine: the load average is printed beside them.
 #include <sys/resource.h>
 #include <unistd.h>
@@ -154,6 +157,7 @@ int main(int argc, char** argv) {
   // 2. replay + render, keeping 90 frames for the encode-only runs
   std::vector<std::vector<uint8_t>> kept;  // RGB top-down
   const int64_t keep_every = std::max<int64_t>(1, n / 90);
+  int64_t reused = 0;  // frames whose scene was the one before: not drawn again
   const Row render = timed("replay + render (no encode)", n, [&] {
     Renderer renderer(o.render);
     const Camera camera = orbit_camera(o.view, kWidth, kHeight);
@@ -163,12 +167,14 @@ int main(int argc, char** argv) {
         const FrameView f =
             renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
         if (next % keep_every == 0 && kept.size() < 90) kept.push_back(to_image(f).rgb);
+        reused += renderer.last_timings().reused ? 1 : 0;
         ++next;
       }
     });
   });
-  std::printf("%-46s %8.1f ms a frame\n\n", "  replay + render, per frame",
-              1e3 * render.wall / static_cast<double>(n));
+  std::printf("%-46s %8.1f ms a frame, %lld of %lld frames unchanged (reused)\n\n", "  replay + render, per frame",
+              1e3 * render.wall / static_cast<double>(n), static_cast<long long>(reused),
+              static_cast<long long>(n));
 
   // 3. encode only, the same frames cycled to the same count
   timed("encode only: Mp4Writer (libavcodec libx264)", n, [&] {
@@ -193,12 +199,12 @@ int main(int argc, char** argv) {
 
   // 4. end to end
   const std::string out = (dir / "export.mp4").string();
-  timed("jenga export (encoder thread)", n,
+  timed("jenga export (3 threads: replay, render, encode)", n,
         [&] { web::export_session(session, model, scene, out, o); });
   const VideoInfo info = probe_video(out);
   web::ExportOptions one = o;
   one.threaded_encoder = false;
-  timed("jenga export (one thread)", n,
+  timed("jenga export (encode on the render thread)", n,
         [&] { web::export_session(session, model, scene, (dir / "export1.mp4").string(), one); });
   timed("replay + render | ffmpeg pipe (anchor)", n, [&] {
     FILE* p = open_ffmpeg((dir / "pipe.mp4").string());

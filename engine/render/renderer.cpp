@@ -138,7 +138,7 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
   caster_bounds.setEmpty();
   const int num_lights = std::min<int>(static_cast<int>(scene.lights.size()), gl::shaders::kMaxLights);
   const bool shadows = options.shadows && num_lights > 0 && scene.lights[0].casts_shadow;
-  std::map<int, std::array<std::vector<std::pair<double, gl::Instance>>, 3>> back_to_front;
+  std::map<int, std::array<std::vector<std::pair<double, gl::Instance>>, 3>> back_to_front, front_to_back;
   auto add = [&](const Drawable& d) {
     const int k = static_cast<int>(d.kind);
     const gl::Instance inst = gl::make_instance(d);
@@ -147,8 +147,8 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
                                             (num_lights << kVariantLightShift));
     if (d.material.alpha < 1.0f)
       back_to_front[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()), inst);
-    else
-      opaque[variant][k].push_back(inst);
+    else  // keyed by the far side of the bounding sphere: the table, under everything, sorts last
+      front_to_back[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()) + 0.5 * d.size.norm(), inst);
     if (d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f) {
       casters[k].push_back(inst);
       const double r = 0.5 * d.size.norm();  // bounding sphere
@@ -184,6 +184,14 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
       add(seg);
     }
   }
+  // opaque shapes front to back: llvmpipe tests depth before it shades, so
+  // whatever is hidden behind a shape drawn earlier costs almost nothing
+  for (auto& [variant, lists] : front_to_back)
+    for (int k = 0; k < 3; ++k) {
+      auto& v = lists[k];
+      std::stable_sort(v.begin(), v.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (auto& [depth_m, inst] : v) opaque[variant][k].push_back(inst);
+    }
   for (auto& [variant, lists] : back_to_front)
     for (int k = 0; k < 3; ++k) {
       auto& v = lists[k];
@@ -192,7 +200,17 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
     }
 }
 
+static bool same_instances(const std::vector<gl::Instance>& a, const std::vector<gl::Instance>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(gl::Instance)) == 0);
+}
+
 void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
+  bool unchanged = map_valid && light_vp == map_light_vp;
+  for (int k = 0; k < 3 && unchanged; ++k) unchanged = same_instances(casters[k], map_casters[k]);
+  if (unchanged) return;
+  map_casters = casters;
+  map_light_vp = light_vp;
+  map_valid = true;
   glBindFramebuffer(GL_FRAMEBUFFER, targets.shadow_fbo);
   glViewport(0, 0, options.shadow_map_size, options.shadow_map_size);
   glClear(GL_DEPTH_BUFFER_BIT);
@@ -243,8 +261,28 @@ void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp
   glDepthMask(GL_TRUE);
   glClear(GL_DEPTH_BUFFER_BIT);
 
-  // the gradient first, without depth
-  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, targets.shadow_tex);
+  // the arms and tools, then the boxes: the wood variant (the tower) before
+  // the plain one, whose table sorts last
+  constexpr int kKindOrder[3] = {static_cast<int>(ShapeKind::kCylinder), static_cast<int>(ShapeKind::kSphere),
+                                 static_cast<int>(ShapeKind::kBox)};
+  for (int k : kKindOrder)
+    for (auto it = opaque.rbegin(); it != opaque.rend(); ++it) {
+      if (it->second[k].empty()) continue;
+      const GLuint prog = lit_program(it->first);
+      glUseProgram(prog);
+      set_lit_uniforms(prog, scene, light_vp);
+      gl::draw_instanced(meshes[k], it->second[k]);
+    }
+
+  // the gradient behind it all, at the far plane: only where nothing was drawn
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
   glDisable(GL_CULL_FACE);
   glUseProgram(background);
   glUniform3fv(glGetUniformLocation(background, "u_top"), 1, scene.background.top.data());
@@ -253,19 +291,8 @@ void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp
   glBindVertexArray(empty_vao);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
-
-  glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glEnable(GL_CULL_FACE);
-  glCullFace(GL_BACK);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, targets.shadow_tex);
-  for (auto& [variant, lists] : opaque) {
-    const GLuint prog = lit_program(variant);
-    glUseProgram(prog);
-    set_lit_uniforms(prog, scene, light_vp);
-    for (int k = 0; k < 3; ++k) gl::draw_instanced(meshes[k], lists[k]);
-  }
 
   // translucent shapes last, back to front, without writing depth
   glEnable(GL_BLEND);
@@ -281,7 +308,40 @@ void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp
   glDisable(GL_BLEND);
 }
 
+void Renderer::Impl::make_frame_key(const RenderScene& scene) {
+  frame_key.clear();
+  auto put = [&](const auto& v) {
+    for (int i = 0; i < static_cast<int>(v.size()); ++i) frame_key.push_back(static_cast<float>(v.data()[i]));
+  };
+  const Camera& cam = scene.camera;
+  frame_key.push_back(static_cast<float>(cam.width));
+  frame_key.push_back(static_cast<float>(cam.height));
+  put(Eigen::Matrix4d(cam.projection_gl() * cam.view_gl()));
+  put(cam.position_W());
+  for (const DirectionalLight& l : scene.lights) {
+    put(l.towards_light_W);
+    put(l.color);
+    frame_key.push_back(l.intensity);
+    frame_key.push_back(l.casts_shadow ? 1.0f : 0.0f);
+  }
+  put(scene.ambient_sky);
+  put(scene.ambient_ground);
+  put(scene.background.top);
+  put(scene.background.bottom);
+  put(scene.shadow_bounds_W.min());
+  put(scene.shadow_bounds_W.max());
+  for (const auto* lists : {&opaque, &translucent})
+    for (const auto& [variant, by_kind] : *lists)
+      for (int k = 0; k < 3; ++k) {
+        if (by_kind[k].empty()) continue;
+        frame_key.push_back(static_cast<float>(variant * 3 + k));  // where one list ends
+        const float* f = reinterpret_cast<const float*>(by_kind[k].data());
+        frame_key.insert(frame_key.end(), f, f + by_kind[k].size() * sizeof(gl::Instance) / sizeof(float));
+      }
+}
+
 void Renderer::Impl::read_back(GLuint fbo, int w, int h) {
+  frame_valid = false;  // the caller's frame, kept until then, is gone
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   pixels.resize(static_cast<size_t>(w) * h * 4);
@@ -296,6 +356,14 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   const int w = scene.camera.width, h = scene.camera.height;
   m.targets.ensure_size(w, h, m.options.msaa_samples);
   m.sort_instances(scene);
+  // the same scene as the picture in hand: nothing to draw
+  m.make_frame_key(scene);
+  if (m.frame_valid && m.frame_key == m.last_frame_key) {
+    m.timings = RenderTimings{};
+    m.timings.reused = true;
+    return {w, h, m.pixels.data()};
+  }
+  m.frame_valid = false;
   Mat4f light_vp = Mat4f::Identity();
   if (m.caster_bounds.isEmpty()) m.caster_bounds.extend(scene.shadow_bounds_W.center());  // nothing casts: an empty map
   if (!scene.lights.empty())
@@ -319,6 +387,9 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   m.timings.submit_ms = std::chrono::duration<double, std::milli>(t_submit - t_start).count();
   m.timings.execute_ms = std::chrono::duration<double, std::milli>(t_read - t_submit).count();
   m.timings.post_aa_ms = std::chrono::duration<double, std::milli>(t_end - t_read).count();
+  m.timings.reused = false;
+  std::swap(m.last_frame_key, m.frame_key);
+  m.frame_valid = true;
   return {w, h, m.pixels.data()};
 }
 

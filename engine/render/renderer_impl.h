@@ -39,6 +39,16 @@ struct Renderer::Impl {
   // by variant, then by shape kind
   std::map<int, std::array<std::vector<gl::Instance>, 3>> opaque, translucent;
   std::array<std::vector<gl::Instance>, 3> casters;
+  // what the shadow map holds: the casters and light it was drawn from
+  // (a frame whose casters did not move reuses it; llvmpipe's depth pass is
+  // about a millisecond)
+  std::array<std::vector<gl::Instance>, 3> map_casters;
+  Mat4f map_light_vp = Mat4f::Zero();
+  bool map_valid = false;
+  // what `pixels` shows when frame_valid: a frame of the same key (camera,
+  // lights, every instance) is not drawn again (an idle game, a paused export)
+  std::vector<float> frame_key, last_frame_key;
+  bool frame_valid = false;
   Eigen::AlignedBox3d caster_bounds;  // world box around every shadow caster
   double shadow_texel_m = 0.002;      // world size of a shadow-map texel
 
@@ -52,6 +62,7 @@ struct Renderer::Impl {
   void shadow_pass(const RenderScene& scene, const Mat4f& light_vp);
   void shaded_pass(const RenderScene& scene, const Mat4f& light_vp);
   void read_back(GLuint fbo, int w, int h);
+  void make_frame_key(const RenderScene& scene);
 };
 
 }  // namespace jenga
