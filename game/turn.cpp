@@ -39,6 +39,7 @@ const char* to_string(Phase p) {
     case Phase::kPlacing: return "placing";
     case Phase::kReleasing: return "releasing";
     case Phase::kStackerRetreat: return "returning";
+    case Phase::kRecovering: return "recovering";
     case Phase::kSettling: return "settling";
     case Phase::kDone: return "done";
   }
@@ -103,7 +104,7 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
   const TakePlan take = take_plan(pushed, b.size);
   bool takeable = false;
   for (size_t g = 0; g < take.goals.size() && !takeable; ++g)
-    takeable = planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
+    takeable = take.tiers[g] == 0 && planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
   if (!takeable) {
     fail("no_ik", "the stacker could not take block " + std::to_string(block) +
                       " once pushed out (no pose over its end from which it can pull, lift and then place it): "
@@ -133,6 +134,16 @@ double Turn::tool_force(ArmId arm) const { return world_.tool_force(arm).norm();
 void Turn::before_step() { planner_.before_step(); }
 
 void Turn::fail(const std::string& failure, const std::string& reason) {
+  // a failure with the stacker at the tower: it lets go and backs off
+  // before the turn ends, so that the next turn does not start with the cup
+  // among the blocks
+  const bool at_tower = phase_ >= Phase::kStackerDescend && phase_ <= Phase::kStackerRetreat;
+  if (at_tower && phase_ != Phase::kRecovering) {
+    recover_failure_ = failure;
+    recover_reason_ = reason;
+    enter(Phase::kRecovering);
+    return;
+  }
   result_.failure = failure;
   finish(Outcome::kFailed, reason);
 }
@@ -345,6 +356,19 @@ void Turn::enter(Phase p) {
     case Phase::kSettling:
       plan_home(ArmId::kStacker);
       break;
+    case Phase::kRecovering: {
+      if (world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
+      planner_.hold_all();
+      // straight up: the cup works beside the tower, so nothing is above it;
+      // the planner's blocks are left out (physics has them)
+      std::set<uint32_t> all;
+      for (const BlockState& b : world_.blocks()) all.insert(b.id.index);
+      const Eigen::Isometry3d up = translated(world_.tool_pose(ArmId::kStacker), kUp_W * (def_.hover + def_.lift_extra));
+      // (if even that cannot be planned, it goes home from where it is)
+      recover_home_ = false;
+      (void)planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "back off", all);
+      break;
+    }
     case Phase::kIdle:
     case Phase::kDone:
       break;
@@ -440,6 +464,15 @@ void Turn::after_step() {
       break;
     case Phase::kStackerRetreat:
       if (motion_done(ArmId::kStacker)) enter(Phase::kSettling);
+      break;
+    case Phase::kRecovering:
+      if (!motion_done(ArmId::kStacker)) break;
+      if (!recover_home_) {
+        recover_home_ = true;
+        if (!planner_.plan_home(ArmId::kStacker)) break;
+      }
+      result_.failure = recover_failure_;
+      finish(Outcome::kFailed, recover_reason_);
       break;
     case Phase::kSettling:
       if (motion_done(ArmId::kStacker) && t > def_.settle_min &&

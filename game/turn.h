@@ -45,6 +45,7 @@ enum class Phase {
   kPlacing,          // down into the slot
   kReleasing,        // suction off
   kStackerRetreat,   // up and free move home
+  kRecovering,       // after a failure at the tower: suction off, straight up, home
   kSettling,         // the tower comes to rest
   kDone,
 };
@@ -151,6 +152,8 @@ class Turn {
   std::set<uint32_t> push_skip_;  // the block and the levels next to it: the tools work between them
   double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
   bool probing_ = false;          // the slow first part of the push
+  bool recover_home_ = false;     // the recovery's rise is done: going home
+  std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered
   double tight_threshold_ = 0.0;  // N for this block (TurnDef::tight_force and its growth with depth)
   // the pick and place
   LevelSlot target_;

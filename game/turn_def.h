@@ -11,18 +11,19 @@ namespace jenga::game {
 struct TurnDef {
   // pusher
   double approach_clearance = 0.015;  // m between the stick tip and the block's end face before the push
-  // m the block is pushed out (the far end protrudes by this); under half its
-  // length, so its centre of mass stays over the level below and it cannot tip
-  double push_depth = 0.035;
+  // m the block is pushed out (the far end protrudes by this); it slides on
+  // about 4 mm after the stick stops, and 35 mm in all keeps its centre of
+  // mass over the level below (half the footprint, 38 mm), so it cannot tip
+  double push_depth = 0.031;
   double push_speed = 0.020;          // m/s, the probe's speed (through the tight window)
   double push_speed_out = 0.040;      // m/s for the rest of the push, once the block gives
   // N: above this early in the push the block is "tight". The threshold
   // grows with the levels above the block: near the top a loaded block drags
   // the light levels above it off the tower at well under 1 N, while deep in
   // the tower the weight above pins them and a firmer push is safe
-  double tight_force = 0.2;            // N at the top level
-  double tight_force_per_level = 0.12; // N more per level above the block
-  double tight_force_max = 2.4;        // N, the most it grows to
+  double tight_force = 0.1;            // N at the top level
+  double tight_force_per_level = 0.08; // N more per level above the block
+  double tight_force_max = 1.6;        // N, the most it grows to
   double tight_window = 0.015;        // m of push travel during which "tight" is judged
   double abort_force = 4.0;           // N: above this at any time the push stops (tower at risk)
   // stacker
