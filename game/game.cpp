@@ -143,9 +143,17 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
     const std::string code = why == game::Refusal::kUnknownBlock ? "unknown_block" : "illegal";
     return CommandRefusal{code, describe(why, block)};
   }
+  const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_);
+  auto turn = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed);
+  // the turn plans the take before anything moves: a block the stacker could
+  // not take is refused, and the game is as it was (nothing recorded)
+  if (turn->refusal()) {
+    untakeable_.insert(block);
+    return CommandRefusal{"cannot_take", *turn->refusal()};
+  }
   record_command({{"op", "select"}, {"block", block}, {"source", source}});
-  const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_++);
-  turn_ = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed);
+  ++turns_started_;
+  turn_ = std::move(turn);
   if (turn_->done()) end_turn();  // failed at once (e.g. no path to the block)
   return std::nullopt;
 }
@@ -182,7 +190,7 @@ std::optional<uint32_t> Game::autoplay_choice() {
   const auto pusher_axis = [&](uint32_t id) { return rules_.slot_of(id)->level % 2; };
   std::vector<uint32_t> legal;
   for (uint32_t id : rules_.legal_blocks())
-    if (!tight_.count(id)) legal.push_back(id);
+    if (!tight_.count(id) && !untakeable_.count(id)) legal.push_back(id);
   if (legal.empty()) return std::nullopt;
   std::shuffle(legal.begin(), legal.end(), autoplay_rng_);
   std::vector<Ranked> ranked;
@@ -208,6 +216,7 @@ void Game::end_turn() {
   switch (r.outcome) {
     case Outcome::kStanding:
       ++score_[player_];
+      untakeable_.clear();  // the next slot is another: the stacker may take them now
       if (players() == 2) player_ = 1 - player_;
       break;
     case Outcome::kTight:
@@ -259,7 +268,12 @@ void Game::step() {
   if (autoplays() && !turn_ && !over_ && !(build_ && !build_->progress().ok)) {
     // a failed turn leaves the block in play: don't choose it again at once
     if (!history_.empty() && history_.back().outcome == Outcome::kFailed) tight_.insert(history_.back().block);
-    if (const auto choice = autoplay_choice()) select(*choice, "autoplay");
+    // a refused choice (the stacker could not take it) is not chosen again
+    // until the tower changes: choose another, until one starts or none is left
+    while (!turn_ && !over_) {
+      const auto choice = autoplay_choice();
+      if (!choice || !select(*choice, "autoplay")) break;
+    }
   }
   for (const auto& m : motions_)
     if (m) m->before_step(world_);

@@ -119,6 +119,7 @@ class Game {
   std::unique_ptr<Build> build_;
   std::vector<TurnResult> history_;
   std::set<uint32_t> tight_;
+  std::set<uint32_t> untakeable_;  // refused since the last standing turn: the stacker could not take them
   std::optional<int> last_pushed_level_;  // the level of the last block the pusher went for
   std::mt19937_64 autoplay_rng_;
   int turns_started_ = 0;

@@ -106,9 +106,12 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
   for (size_t g = 0; g < take.goals.size() && !takeable; ++g)
     takeable = take.tiers[g] == 0 && planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
   if (!takeable) {
-    fail("no_ik", "the stacker could not take block " + std::to_string(block) +
-                      " once pushed out (no pose over its end from which it can pull, lift and then place it): "
-                      "choose another");
+    // nothing has moved: the block goes back in the books and no arm is commanded
+    refusal_ = "the stacker could not take block " + std::to_string(block) +
+               " once pushed out (no pose over its end from which it can pull, lift and then place it): "
+               "choose another";
+    rules_.place(block, result_.from);
+    phase_ = Phase::kDone;
     return;
   }
   enter(Phase::kPusherApproach);

@@ -94,6 +94,9 @@ class Turn {
   void after_step();
 
   bool done() const { return phase_ == Phase::kDone; }
+  // set when the turn was refused before anything moved (the stacker could
+  // not take the block once pushed out): the caller drops the turn
+  const std::optional<std::string>& refusal() const { return refusal_; }
   Phase phase() const { return phase_; }
   const TurnResult& result() const { return result_; }
   ArmActivity activity(ArmId arm) const;
@@ -152,6 +155,7 @@ class Turn {
   std::set<uint32_t> push_skip_;  // the block and the levels next to it: the tools work between them
   double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
   bool probing_ = false;          // the slow first part of the push
+  std::optional<std::string> refusal_;
   bool recover_home_ = false;     // the recovery's rise is done: going home
   std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered
   double tight_threshold_ = 0.0;  // N for this block (TurnDef::tight_force and its growth with depth)

@@ -21,9 +21,11 @@ struct TurnDef {
   // grows with the levels above the block: near the top a loaded block drags
   // the light levels above it off the tower at well under 1 N, while deep in
   // the tower the weight above pins them and a firmer push is safe
-  double tight_force = 0.1;            // N at the top level
-  double tight_force_per_level = 0.08; // N more per level above the block
-  double tight_force_max = 1.6;        // N, the most it grows to
+  double tight_force = 0.2;            // N at the top level
+  double tight_force_per_level = 0.12; // N more per level above the block
+  // N, the most it grows to: a 2.2 N push at the bottom shook a placed
+  // block off the top of a 23-level tower
+  double tight_force_max = 2.0;
   double tight_window = 0.015;        // m of push travel during which "tight" is judged
   double abort_force = 4.0;           // N: above this at any time the push stops (tower at risk)
   // stacker
