@@ -240,10 +240,16 @@ bool Turn::start_stacker_approach(bool prestart) {
     return false;
   }
   grip_X_WT_ = t.grip_X_WT;
+  // only the cup rolls from which the next slot is reachable, if there are
+  // any: a block taken with another could not be placed
+  std::vector<Eigen::Isometry3d> goals;
+  for (size_t g = 0; g < t.goals.size(); ++g)
+    if (t.tiers[g] == 0) goals.push_back(t.goals[g]);
+  if (goals.empty()) goals = t.goals;
   // the lines are checked as they will be run: the cup works right beside
   // the levels next to the block (physics has them)
-  const auto error = planner_.plan_free(ArmId::kStacker, t.goals, "reach the protruding end", t.lines, {}, {},
-                                        push_skip_, &last_goal_, t.tiers);
+  const auto error = planner_.plan_free(ArmId::kStacker, goals, "reach the protruding end", t.lines, {}, {},
+                                        push_skip_, &last_goal_);
   // a set-off while the pusher backs out may fail quietly: it is tried
   // again once the pusher is out of the way
   if (error && !prestart) fail(error->code, error->message);
@@ -353,7 +359,13 @@ void Turn::enter(Phase p) {
       break;
     case Phase::kStackerRetreat: {
       const Eigen::Isometry3d up = translated(snap.arms[arm_index(ArmId::kStacker)].X_WT, kUp_W * def_.hover);
-      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise from the tower", {result_.block});
+      // straight up from the top: nothing of the level placed into or the
+      // one under it can be in the way
+      std::set<uint32_t> below = {result_.block};
+      for (int level = target_.level - 1; level <= target_.level; ++level)
+        for (int slot = 0; slot < kBlocksPerLevel; ++slot)
+          if (const auto id = rules_.block_at({level, slot})) below.insert(*id);
+      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise from the tower", below);
       break;
     }
     case Phase::kSettling:
@@ -443,7 +455,15 @@ void Turn::after_step() {
         enter(Phase::kPulling);
       } else if (held) {
         fail("grip_failed", "the cup gripped block " + std::to_string(held->index) + " instead");
-      } else if (t > def_.grip_timeout) {
+      } else if (t > def_.grip_timeout && !grip_retried_) {
+        // the end may sit a little lower than planned (the block tilts on a
+        // light level): come down a few mm more, once
+        grip_retried_ = true;
+        phase_start_ = world_.time();
+        Eigen::Isometry3d lower = world_.tool_pose(ArmId::kStacker);
+        lower.translation() -= kUp_W * def_.grip_retry_drop;
+        plan_line(ArmId::kStacker, lower, 0.25 * def_.cartesian_speed, "press the cup onto the block", push_skip_);
+      } else if (t > def_.grip_timeout && motion_done(ArmId::kStacker)) {
         fail("grip_failed", "the cup did not grip the block");
       }
       break;

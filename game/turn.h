@@ -156,6 +156,7 @@ class Turn {
   double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
   bool probing_ = false;          // the slow first part of the push
   std::optional<std::string> refusal_;
+  bool grip_retried_ = false;     // the cup came down a little more once
   bool recover_home_ = false;     // the recovery's rise is done: going home
   std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered
   double tight_threshold_ = 0.0;  // N for this block (TurnDef::tight_force and its growth with depth)

@@ -48,6 +48,7 @@ struct TurnDef {
   double cartesian_speed = 0.08;  // m/s for descents, lifts and retreats
   double pull_speed = 0.030;      // m/s: the block slides out between loaded levels
   double grip_timeout = 0.5;      // s to wait for the grip
+  double grip_retry_drop = 0.003; // m the cup comes down further when it has not gripped
   // timing of free moves, as fractions of the UR3 limits
   double velocity_scale = 0.7;
   double acceleration_scale = 0.7;

@@ -40,6 +40,29 @@ TEST(Turn, MiddleBlockIsPushedPulledAndPlacedOnTop) {
   EXPECT_LT((p - slot.translation()).norm(), kPlaceTol) << p.transpose() << " vs " << slot.translation().transpose();
   EXPECT_EQ(game.score(0), 1);
   EXPECT_LT(r.end_time - r.start_time, kTurnLimit);
+  // where the time went: the phases in order, pusher first, ending settled
+  ASSERT_GE(r.phases.size(), 10u);
+  EXPECT_EQ(r.phases.front().first, Phase::kPusherApproach);
+  EXPECT_EQ(r.phases.back().first, Phase::kSettling);
+  EXPECT_DOUBLE_EQ(r.phases.front().second, r.start_time);
+  for (size_t i = 1; i < r.phases.size(); ++i) EXPECT_GE(r.phases[i].second, r.phases[i - 1].second);
+}
+
+TEST(Turn, ABlockTheStackerCouldNotTakeIsRefusedBeforeAnythingMoves) {
+  GameOptions o = eight_levels();
+  o.turn.pull_clearance = 0.6;  // a pull far beyond the stacker's reach
+  Game game(default_arm_model(), default_scene_def(), o);
+  const auto refused = game.select(3 * 3 + 1);
+  ASSERT_TRUE(refused.has_value());
+  EXPECT_EQ(refused->code, "cannot_take");
+  EXPECT_NE(refused->message.find("could not take block 10"), std::string::npos) << refused->message;
+  EXPECT_FALSE(game.busy());
+  EXPECT_TRUE(game.history().empty());
+  EXPECT_EQ(game.rules().slot_of(10)->level, 3);  // still in its place in the books
+  game.step();
+  Game untouched(default_arm_model(), default_scene_def(), eight_levels());
+  untouched.step();
+  EXPECT_EQ(game.world().state_hash(), untouched.world().state_hash()) << "the refusal moved something";
 }
 
 TEST(Turn, SelectionsAreRefusedWhileBusyOrIllegal) {

@@ -78,4 +78,42 @@ TEST(Shortcut, TrivialPaths) {
 }
 
 }  // namespace
+// the time to run a path when the arm stops at every waypoint
+double path_time(const std::vector<JointVector>& p, const JointVector& v, const JointVector& a) {
+  double t = 0.0;
+  for (size_t i = 1; i < p.size(); ++i) t += segment_time(p[i - 1], p[i], v, a);
+  return t;
+}
+
+TEST(Shortcut, SegmentTimeIsTheRestToRestProfile) {
+  const JointVector v = JointVector::Constant(2.0), a = JointVector::Constant(4.0);
+  JointVector b = JointVector::Zero();
+  b[2] = 0.5;  // triangular: sqrt(0.5 / 4) up, as long down
+  EXPECT_NEAR(segment_time(JointVector::Zero(), b, v, a), 2.0 * std::sqrt(0.5 / 4.0), 1e-12);
+  b[2] = 3.0;  // trapezoidal: 0.5 s ramps, 1 m of ramps, 2 m at 2 rad/s
+  EXPECT_NEAR(segment_time(JointVector::Zero(), b, v, a), 0.5 + 1.0 + 0.5, 1e-12);
+  b[4] = -3.0;  // another joint as far: the same time (all joints move together)
+  EXPECT_NEAR(segment_time(JointVector::Zero(), b, v, a), 2.0, 1e-12);
+  EXPECT_EQ(segment_time(b, b, v, a), 0.0);
+}
+
+TEST(Shortcut, WithLimitsThePathGetsQuickerToRun) {
+  Pillar c;
+  StepMotion m(c);
+  ShortcutOptions o;
+  o.max_velocity = JointVector::Constant(2.0);
+  o.max_acceleration = JointVector::Constant(3.0);
+  const std::vector<JointVector> p = detour();
+  for (uint64_t seed : {1u, 2u, 3u, 4u}) {
+    std::mt19937_64 rng(seed);
+    const std::vector<JointVector> s = shortcut_path(p, m, o, rng);
+    EXPECT_LT(path_time(s, o.max_velocity, o.max_acceleration), path_time(p, o.max_velocity, o.max_acceleration));
+    EXPECT_EQ(s.front(), p.front());
+    EXPECT_EQ(s.back(), p.back());
+    for (size_t i = 1; i < s.size(); ++i) EXPECT_TRUE(m.check_motion(s[i - 1], s[i]));
+    // no waypoint is left that the straight segment past it could skip
+    for (size_t i = 2; i < s.size(); ++i) EXPECT_FALSE(m.check_motion(s[i - 2], s[i])) << "waypoint " << i - 1;
+  }
+}
+
 }  // namespace jenga::planners

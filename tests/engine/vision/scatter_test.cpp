@@ -85,5 +85,36 @@ TEST(Scatter, TooManyBlocksIsAnError) {
   EXPECT_THROW(scatter_blocks(o), std::invalid_argument);
 }
 
+TEST(Scatter, ReachAnnulusAndKeepOutsHold) {
+  ScatterOptions o;
+  o.count = 40;
+  o.seed = 11;
+  o.regions = {Eigen::AlignedBox2d(Eigen::Vector2d(-0.57, -0.42), Eigen::Vector2d(0.57, 0.42))};
+  o.reach_center = Eigen::Vector2d(0.2, 0.2);
+  o.reach_min = 0.12;
+  o.reach_max = 0.40;
+  const Eigen::AlignedBox2d tower(Eigen::Vector2d(-0.1, -0.1), Eigen::Vector2d(0.1, 0.1));
+  o.keep_out = {tower};
+  const auto blocks = scatter_blocks(o);
+  ASSERT_EQ(blocks.size(), 40u);
+  for (const BlockInput& b : blocks) {
+    for (const Eigen::Vector2d& c : corners(b)) {
+      const double r = (c - o.reach_center).norm();
+      EXPECT_GE(r, o.reach_min);
+      EXPECT_LE(r, o.reach_max);
+    }
+    // no point of the footprint inside the keep-out: sample it densely
+    const Eigen::Vector3d hx = b.X_WB.linear().col(0) * 0.5 * b.size.x();
+    const Eigen::Vector3d hy = b.X_WB.linear().col(1) * 0.5 * b.size.y();
+    for (int i = -10; i <= 10; ++i)
+      for (int j = -10; j <= 10; ++j) {
+        const Eigen::Vector3d p = b.X_WB.translation() + hx * (i / 10.0) + hy * (j / 10.0);
+        EXPECT_FALSE(tower.contains(p.head<2>())) << p.transpose();
+      }
+  }
+  o.reach_max = 0.1;  // inside reach_min
+  EXPECT_THROW(scatter_blocks(o), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace jenga
