@@ -113,6 +113,9 @@ CollisionReport ArmChecker::check(const JointVector& q, const Growth& grow_in, b
 
   // self-collision between the non-adjacent pairs (arm_spheres.h), on the
   // capsules themselves, each grown by the inflation
+  // Two stages per capsule: its enclosing sphere (the home midpoint moved,
+  // padded by kPartsPad for the rounding against the ends' midpoint), then
+  // its end points, only for capsules whose spheres meet
   struct Seg {
     Eigen::Vector3d a, b, mid;
     double r, reach;  // radius; half length + radius (the enclosing sphere about mid)
@@ -120,6 +123,7 @@ CollisionReport ArmChecker::check(const JointVector& q, const Growth& grow_in, b
   constexpr int kMaxCaps = 64;
   Seg segs[kMaxCaps];
   std::array<bool, kNumBodies> caps_ready{};
+  bool ends_ready[kMaxCaps];
   const bool caps_fit = arm_.capsules.size() <= kMaxCaps;
   auto capsules = [&](int b) {
     if (caps_ready[b]) return;
@@ -129,10 +133,21 @@ CollisionReport ArmChecker::check(const JointVector& q, const Growth& grow_in, b
     const double g = infl + grow[b];
     for (int c = body.cap_first; c < body.cap_first + body.cap_count; ++c) {
       const Capsule& cap = arm_.capsules[c];
-      const Eigen::Vector3d a = R * cap.a + p, b = R * cap.b + p;
-      segs[c] = {a, b, 0.5 * (a + b), cap.radius + g, arm_.capsule_half_length[c] + cap.radius + g};
+      segs[c].mid = R * arm_.capsule_mid[c] + p;
+      segs[c].r = cap.radius + g;
+      segs[c].reach = arm_.capsule_half_length[c] + cap.radius + g + kPartsPad;
+      ends_ready[c] = false;
     }
     caps_ready[b] = true;
+  };
+  auto ends = [&](int c, int b) {
+    if (ends_ready[c]) return;
+    const Body& body = arm_.bodies[b];
+    const Eigen::Matrix3d& R = f.R[body.joints];
+    const Eigen::Vector3d& p = f.p[body.joints];
+    segs[c].a = R * arm_.capsules[c].a + p;
+    segs[c].b = R * arm_.capsules[c].b + p;
+    ends_ready[c] = true;
   };
   for (const auto& [a, b] : arm_.self_pairs) {
     const double s = bound[a].r + bound[b].r;
@@ -147,6 +162,8 @@ CollisionReport ArmChecker::check(const JointVector& q, const Growth& grow_in, b
           // the capsules' enclosing spheres first
           const double e = segs[i].reach + segs[j].reach;
           if ((segs[i].mid - segs[j].mid).squaredNorm() >= e * e) continue;
+          ends(i, a);
+          ends(j, b);
           const double t = segs[i].r + segs[j].r;
           if (segment_distance2(segs[i].a, segs[i].b, segs[j].a, segs[j].b) < t * t) {
             rep.kind = CollisionReport::Kind::kSelf;

@@ -100,6 +100,7 @@ ArmSpheres build_arm_spheres(const ArmModel& model, const std::string& tool_name
       for (const Ball& ball : cover_capsule(cap, options)) add_unique(arm.balls, body.first, {M * ball.c, ball.r});
       arm.capsules.push_back({M * cap.a, M * cap.b, cap.radius});
       arm.capsule_half_length.push_back(0.5 * (cap.b - cap.a).norm());
+      arm.capsule_mid.push_back(0.5 * (arm.capsules.back().a + arm.capsules.back().b));
     }
     body.count = static_cast<int>(arm.balls.size()) - body.first;
     body.cap_count = static_cast<int>(arm.capsules.size()) - body.cap_first;

@@ -57,6 +57,7 @@ struct ArmSpheres {
   // links sit millimetres apart where the spheres' excess would touch
   std::vector<Capsule> capsules;
   std::vector<double> capsule_half_length;  // |b - a| / 2, fixed by the rigid link
+  std::vector<Eigen::Vector3d> capsule_mid;  // (a + b) / 2, at q = 0 in the base frame
   // lever[i]: an upper bound, over every configuration, on the distance of any
   // sphere centre moved by joint i from joint i's axis. Built from the chain of
   // joint points p_i -> p_{i+1} -> ... -> centre, whose legs are each fixed in
