@@ -307,8 +307,9 @@ std::optional<Phase> Game::phase() const {
   return turn_->phase();
 }
 
-nlohmann::json Game::state_json() const {
-  const WorldSnapshot snap = world_.snapshot();
+nlohmann::json Game::state_json() const { return state_json(world_.snapshot()); }
+
+nlohmann::json Game::state_json(const WorldSnapshot& snap) const {
   nlohmann::json blocks = nlohmann::json::array();
   for (const BlockState& b : snap.blocks) {
     nlohmann::json j = {{"id", b.id.index}, {"pose", pose_json(b.X_WB)}, {"size", vec_json(b.size)},
@@ -321,9 +322,13 @@ nlohmann::json Game::state_json() const {
       j["slot"] = nullptr;
     }
     const game::Refusal why = over_ ? game::Refusal::kTowerFallen : rules_.legality(b.id.index);
-    j["legal"] = why == game::Refusal::kNone && !turn_ && !tight_.count(b.id.index);
+    const bool untakeable = untakeable_.count(b.id.index) > 0;
+    j["legal"] = why == game::Refusal::kNone && !turn_ && !tight_.count(b.id.index) && !untakeable;
     if (building()) j["why_not"] = "block " + std::to_string(b.id.index) + ": the tower is being built";
     else if (why != game::Refusal::kNone) j["why_not"] = describe(why, b.id.index);
+    else if (untakeable)
+      j["why_not"] = "block " + std::to_string(b.id.index) +
+                     ": the stacker could not take it once pushed out (until the tower changes)";
     j["tight"] = tight_.count(b.id.index) > 0;
     blocks.push_back(j);
   }

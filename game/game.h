@@ -97,6 +97,8 @@ class Game {
 
   // the whole state as JSON (tower, arms, turn, score, ...), for REST and the CLI
   nlohmann::json state_json() const;
+  // the same, from a snapshot the caller already took (one snapshot per publish)
+  nlohmann::json state_json(const WorldSnapshot& snap) const;
 
   // the session: the header this game records, closing the file cleanly
   SessionHeader session_header() const;

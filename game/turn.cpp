@@ -98,13 +98,20 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
                               def.tight_force_max);
   // plan the whole turn before touching the tower: once pushed out, can the
   // stacker take the block (grip, pull, lift) and place it? Otherwise the
-  // block would be left sticking out
-  Eigen::Isometry3d pushed = b.X_WB;
-  pushed.translation() += push_dir_W_ * def_.push_depth;
-  const TakePlan take = take_plan(pushed, b.size);
-  bool takeable = false;
-  for (size_t g = 0; g < take.goals.size() && !takeable; ++g)
-    takeable = take.tiers[g] == 0 && planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
+  // block would be left sticking out. Where its end will be is known to a
+  // few mm (it slides on after the stick stops): the take must work from
+  // either end of that range
+  bool takeable = true;
+  for (double slide : {0.0, def.push_slide}) {
+    Eigen::Isometry3d pushed = b.X_WB;
+    pushed.translation() += push_dir_W_ * (def_.push_depth + slide);
+    const TakePlan take = take_plan(pushed, b.size);
+    bool any = false;
+    for (size_t g = 0; g < take.goals.size() && !any; ++g)
+      any = take.tiers[g] == 0 && planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
+    takeable = takeable && any;
+    if (!takeable) break;
+  }
   if (!takeable) {
     // nothing has moved: the block goes back in the books and no arm is commanded
     refusal_ = "the stacker could not take block " + std::to_string(block) +

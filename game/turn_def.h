@@ -15,6 +15,7 @@ struct TurnDef {
   // about 4 mm after the stick stops, and 35 mm in all keeps its centre of
   // mass over the level below (half the footprint, 38 mm), so it cannot tip
   double push_depth = 0.031;
+  double push_slide = 0.005;          // m the block may slide on after the stick stops (the take is planned for both)
   double push_speed = 0.020;          // m/s, the probe's speed (through the tight window)
   double push_speed_out = 0.040;      // m/s for the rest of the push, once the block gives
   // N: above this early in the push the block is "tight". The threshold

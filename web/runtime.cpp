@@ -212,10 +212,10 @@ void GameRuntime::publish() {
   auto p = std::make_shared<Published>();
   p->seq = ++publish_seq_;
   p->game_id = game_id_;
-  p->state = game_->state_json();
+  p->snapshot = game_->world().snapshot();
+  p->state = game_->state_json(p->snapshot);
   p->state["real_time_factor"] = rtf_.load();
   p->state["session"] = session_id_;
-  p->snapshot = game_->world().snapshot();
   p->busy = game_->busy();
   p->moving = game_->moving();
   p->over = game_->over();

@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 #include "game/skills/skill_planner.h"
 
 #include <algorithm>
@@ -145,10 +143,7 @@ bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_
     X_WT.translation() += d;
     const planners::CartesianResult r =
         planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc.checker, &lc.motion);
-    if (!r.ok()) {
-      if (std::getenv("JENGA_DEBUG_PLANS")) fprintf(stderr, "  line %.3f %.3f %.3f: %s\n", d.x(), d.y(), d.z(), r.message.c_str());
-      return false;
-    }
+    if (!r.ok()) return false;
     q = r.path.back();
   }
   return true;
@@ -204,12 +199,6 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
     req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
     const planners::PlanResult r = planners::plan(req);
     if (r.ok()) {
-      if (std::getenv("JENGA_DEBUG_PLANS")) {
-        fprintf(stderr, "plan %s %s: %zu waypoints, %.2f s (est %.2f), dq=", to_string(arm), what.c_str(), r.path.size(),
-                r.trajectory.duration(), c.time);
-        for (int i = 0; i < 6; ++i) fprintf(stderr, " %.2f", c.q[i] - q0[i]);
-        fprintf(stderr, "\n");
-      }
       if (reached) *reached = goals[c.goal];
       start_motion(arm, r.trajectory);
       return std::nullopt;
