@@ -112,6 +112,7 @@ SessionHeader Game::session_header() const {
   h.hash_every = options_.hash_every;
   h.tower = tower_def_json(world_.tower());
   h.scene = {{"levels", options_.levels}};
+  h.extra["turn"] = options_.turn;
   if (options_.mode == Mode::kBuild)
     h.extra["build"] = {{"blocks", options_.build.blocks}, {"autoplay", options_.autoplay_after_build}};
   return h;

@@ -12,6 +12,13 @@ GameOptions options_from_header(const SessionHeader& h) {
   if (!h.tower.contains("levels") || !h.tower["levels"].is_number_integer())
     throw SessionError(SessionError::Kind::kCorrupt, "header: tower.levels: expected an integer");
   o.levels = h.tower["levels"].get<int>();
+  if (h.extra.is_object() && h.extra.contains("turn")) {
+    try {
+      o.turn = h.extra["turn"].get<TurnDef>();
+    } catch (const nlohmann::json::exception& e) {
+      throw SessionError(SessionError::Kind::kCorrupt, std::string("header: extra.turn: ") + e.what());
+    }
+  }
   if (o.mode == Mode::kBuild) {
     const nlohmann::json b = h.extra.is_object() ? h.extra.value("build", nlohmann::json()) : nlohmann::json();
     if (!b.is_object() || !b.contains("blocks") || !b["blocks"].is_number_integer())

@@ -29,6 +29,7 @@ const char* to_string(Phase p) {
     case Phase::kIdle: return "idle";
     case Phase::kPusherApproach: return "approaching";
     case Phase::kPushing: return "pushing";
+    case Phase::kPusherClear: return "clearing";
     case Phase::kPusherRetract: return "retracting";
     case Phase::kStackerApproach: return "approaching";
     case Phase::kStackerDescend: return "descending";
@@ -47,7 +48,8 @@ const char* to_string(Phase p) {
 }
 
 ArmId phase_arm(Phase p) {
-  const bool pusher = p == Phase::kPusherApproach || p == Phase::kPushing || p == Phase::kPusherRetract;
+  const bool pusher = p == Phase::kPusherApproach || p == Phase::kPushing || p == Phase::kPusherRetract ||
+                      p == Phase::kPusherClear;
   return pusher ? ArmId::kPusher : ArmId::kStacker;
 }
 
@@ -307,7 +309,14 @@ void Turn::enter(Phase p) {
       break;
     }
     case Phase::kStackerApproach:
-      if (!stacker_prestarted_) start_stacker_approach(false);
+      // first with the pusher where it backed out to; if the stacker cannot
+      // take the block so, the pusher goes home and the stacker tries again
+      if (!stacker_prestarted_ && !start_stacker_approach(!pusher_cleared_) && !pusher_cleared_)
+        enter(Phase::kPusherClear);
+      break;
+    case Phase::kPusherClear:
+      pusher_cleared_ = true;
+      plan_home(ArmId::kPusher);
       break;
     case Phase::kStackerDescend: {
       Eigen::Isometry3d down = snap.arms[arm_index(ArmId::kStacker)].X_WT;
@@ -449,6 +458,9 @@ void Turn::after_step() {
           enter(Phase::kStackerApproach);
         }
       }
+      break;
+    case Phase::kPusherClear:
+      if (motion_done(ArmId::kPusher)) enter(Phase::kStackerApproach);
       break;
     case Phase::kStackerApproach:
       if (motion_done(ArmId::kStacker)) enter(Phase::kStackerDescend);

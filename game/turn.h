@@ -36,6 +36,7 @@ enum class Phase {
   kPusherApproach,   // free move to the pre-push pose
   kPushing,          // the push along the block's axis
   kPusherRetract,    // back out along the axis
+  kPusherClear,      // home, when the stacker could not take the block with the pusher where it was
   kStackerApproach,  // free move above the protruding end
   kStackerDescend,   // down onto the top face
   kGripping,         // suction on, waiting for the grip
@@ -156,6 +157,7 @@ class Turn {
   double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
   bool probing_ = false;          // the slow first part of the push
   std::optional<std::string> refusal_;
+  bool pusher_cleared_ = false;   // the pusher went home to make room for the stacker
   bool grip_retried_ = false;     // the cup came down a little more once
   bool recover_home_ = false;     // the recovery's rise is done: going home
   std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered

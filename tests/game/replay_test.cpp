@@ -16,10 +16,11 @@ std::string temp_path(const std::string& name) {
 }
 
 // records a session: one player's turn on an 8-level tower, then some idle steps
-std::string record(const std::string& name) {
+std::string record(const std::string& name, const TurnDef& turn = {}) {
   GameOptions o;
   o.levels = 8;
   o.seed = 3;
+  o.turn = turn;
   o.hash_every = 250;
   o.record_path = temp_path(name);
   Game g(default_arm_model(), default_scene_def(), o);
@@ -40,6 +41,22 @@ TEST(Replay, RecordedSessionReplaysBitForBit) {
   EXPECT_EQ(r.commands, 1);
   ASSERT_EQ(r.turns.size(), 1u);
   EXPECT_FALSE(r.first_mismatch_step.has_value());
+}
+
+TEST(Replay, ASessionPlayedWithOtherTurnNumbersReplaysAsPlayed) {
+  TurnDef turn;
+  turn.push_speed_out = 0.03;  // a slower push, a slower carry: every hash after the push differs
+  turn.velocity_scale = 0.5;
+  const Session s = read_session(record("turndef", turn));
+  ASSERT_TRUE(s.header.extra.contains("turn"));
+  EXPECT_DOUBLE_EQ(s.header.extra["turn"]["velocity_scale"].get<double>(), 0.5);
+  const ReplayReport r = replay_session(s, default_arm_model(), default_scene_def());
+  EXPECT_TRUE(r.ok) << r.message;
+  // the same session read with the turn numbers dropped from the header does not replay
+  Session dropped = s;
+  dropped.header.extra.erase("turn");
+  const ReplayReport d = replay_session(dropped, default_arm_model(), default_scene_def());
+  EXPECT_FALSE(d.ok);
 }
 
 TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
