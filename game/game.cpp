@@ -179,7 +179,7 @@ std::optional<uint32_t> Game::autoplay_choice() {
   // to be tight, ranked by (1) not leaving a level on one edge block (the
   // levels above would rest on one side), (2) depth: a block at least four
   // levels under the highest complete one (the levels right above a light top
-  // are dragged by the push), (3) the middle block (pushing an edge block
+  // are dragged by the push) and above the bottom three, (3) the middle block (pushing an edge block
   // tips the level above), (4) the push direction the pusher already faces
   // (even and odd levels are pushed along different axes: turning the stick
   // round costs a long move), then seeded random
@@ -201,7 +201,10 @@ std::optional<uint32_t> Game::autoplay_choice() {
     for (int slot = 0; slot < kBlocksPerLevel; ++slot)
       if (slot != at.slot && rules_.block_at({at.level, slot})) others.push_back(slot);
     const bool lone_edge = others.size() == 1 && others[0] != 1;
-    ranked.push_back({{lone_edge ? 1 : 0, at.level <= top - 4 ? 0 : 1, at.slot == 1 ? 0 : 1,
+    // the bottom three levels come last: there the cup must come down beside
+    // the pedestal and the stacker's straight lines often do not work out
+    const int depth = at.level > top - 4 ? 2 : at.level < 3 ? 1 : 0;
+    ranked.push_back({{lone_edge ? 1 : 0, depth, at.slot == 1 ? 0 : 1,
                        last_pushed_level_ && pusher_axis(id) != *last_pushed_level_ % 2 ? 1 : 0},
                       id});
   }

@@ -90,7 +90,12 @@ namespace {
 
 // the largest displacement of any block but `played` over one turn on `block`
 double turn_disturbance(const SceneDef& scene, uint32_t block, TurnResult* result) {
-  Game game(default_arm_model(), scene, eight_levels());
+  // the grip is under test, not the tight detection: a loaded edge block
+  // reads about 0.8 N, so the threshold is set above that
+  GameOptions o = eight_levels();
+  o.turn.tight_force = 1.2;
+  o.turn.tight_force_per_level = 0.0;
+  Game game(default_arm_model(), scene, o);
   std::map<uint32_t, Eigen::Vector3d> before;
   for (const BlockState& b : game.world().blocks()) before[b.id.index] = b.X_WB.translation();
   EXPECT_FALSE(game.select(block).has_value());
