@@ -88,7 +88,8 @@ TEST(Turn, SelectionsAreRefusedWhileBusyOrIllegal) {
 namespace jenga::game {
 namespace {
 
-// the largest displacement of any block but `played` over one turn on `block`
+// the largest displacement of any block but `block` while the stacker pulls
+// it out and lifts it (the part of the turn the grip acts in)
 double turn_disturbance(const SceneDef& scene, uint32_t block, TurnResult* result) {
   // the grip is under test, not the tight detection: a loaded edge block
   // reads about 0.8 N, so the threshold is set above that
@@ -96,14 +97,25 @@ double turn_disturbance(const SceneDef& scene, uint32_t block, TurnResult* resul
   o.turn.tight_force = 1.2;
   o.turn.tight_force_per_level = 0.0;
   Game game(default_arm_model(), scene, o);
-  std::map<uint32_t, Eigen::Vector3d> before;
-  for (const BlockState& b : game.world().blocks()) before[b.id.index] = b.X_WB.translation();
   EXPECT_FALSE(game.select(block).has_value());
-  game.run_turn(static_cast<uint64_t>(kTurnLimit / game.world().dt()));
+  const auto positions = [&] {
+    std::map<uint32_t, Eigen::Vector3d> p;
+    for (const BlockState& b : game.world().blocks()) p[b.id.index] = b.X_WB.translation();
+    return p;
+  };
+  const auto steps = static_cast<uint64_t>(kTurnLimit / game.world().dt());
+  std::map<uint32_t, Eigen::Vector3d> before, after;
+  for (uint64_t i = 0; i < steps && game.busy(); ++i) {
+    const auto phase = game.phase();
+    if (phase == Phase::kPulling && before.empty()) before = positions();
+    if (phase == Phase::kCarrying && after.empty()) after = positions();
+    game.step();
+  }
   *result = game.history().back();
+  EXPECT_FALSE(before.empty() || after.empty()) << "the turn never pulled and lifted: " << result->reason;
   double worst = 0.0;
-  for (const BlockState& b : game.world().blocks())
-    if (b.id.index != block) worst = std::max(worst, (b.X_WB.translation() - before[b.id.index]).norm());
+  for (const auto& [id, p] : after)
+    if (id != block) worst = std::max(worst, (p - before[id]).norm());
   return worst;
 }
 
@@ -116,7 +128,7 @@ TEST(Turn, ACompliantGripDisturbsTheNeighboursLessThanARigidOne) {
   TurnResult r_rigid, r_compliant;
   const double d_rigid = turn_disturbance(rigid, block, &r_rigid);
   const double d_compliant = turn_disturbance(compliant, block, &r_compliant);
-  std::cout << "largest neighbour displacement over the turn: rigid grip " << d_rigid * 1000 << " mm ("
+  std::cout << "largest neighbour displacement over the pull and lift: rigid grip " << d_rigid * 1000 << " mm ("
             << to_string(r_rigid.outcome) << "), compliant " << d_compliant * 1000 << " mm ("
             << to_string(r_compliant.outcome) << ")\n";
   EXPECT_EQ(r_compliant.outcome, Outcome::kStanding) << r_compliant.reason;

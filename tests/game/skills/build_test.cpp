@@ -54,8 +54,17 @@ TEST(Build, ScatterIsSeededInsideTheRegionsAndOnTheTable) {
     EXPECT_GT((p.X_WB.translation().head<2>() - scene.pedestal_center).norm(), BuildDef{}.tower_zone);
   }
   EXPECT_THROW(build_scatter(scene, scene.tower, 25, 1), std::invalid_argument);
-  // 54 blocks, 6 mm apart, do not fit in the stacker's reach: a clear refusal, not a crash
-  EXPECT_THROW(build_scatter(scene, scene.tower, 54, 1), std::invalid_argument);
+  // 54 blocks do not fit in the bands: they lie wherever the cup reaches the table
+  const auto many = build_scatter(scene, scene.tower, 54, 1);
+  ASSERT_EQ(many.size(), 54u);
+  const Eigen::Vector2d base = scene.arms[1].X_WB.translation().head<2>();
+  for (const BlockPose& p : many) {
+    const Eigen::Vector2d c = p.X_WB.translation().head<2>();
+    EXPECT_LT((c - base).norm(), 0.40) << c.transpose();
+    EXPECT_GT((c - base).norm(), 0.12) << c.transpose();
+    EXPECT_GT((c - scene.pedestal_center).norm(), 0.10) << c.transpose();
+    EXPECT_FALSE(c.x() < 0.06 && c.y() < 0.06) << "on the pusher's side: " << c.transpose();
+  }
 }
 
 TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
