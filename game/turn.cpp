@@ -22,6 +22,15 @@ constexpr int kCupRolls = 8;    // so is the cup, before it holds a block
 constexpr double kForceTau = 0.1;  // s
 const Eigen::Vector3d kUp_W(0, 0, 1);
 
+// the blocks the rules have in levels lo..hi, and `block`
+std::set<uint32_t> blocks_in_levels(const TowerRules& rules, int lo, int hi, uint32_t block) {
+  std::set<uint32_t> out = {block};
+  for (int level = lo; level <= hi; ++level)
+    for (int slot = 0; slot < kBlocksPerLevel; ++slot)
+      if (const auto id = rules.block_at({level, slot})) out.insert(*id);
+  return out;
+}
+
 }  // namespace
 
 const char* to_string(Phase p) {
@@ -92,10 +101,7 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
   // the stick slides between the levels above and below, and the cup works
   // right beside them: their blocks are not obstacles for the straight push,
   // retreat, descent and pull (physics has them)
-  for (int level = result_.from.level - 1; level <= result_.from.level + 1; ++level)
-    for (int slot = 0; slot < kBlocksPerLevel; ++slot)
-      if (const auto id = rules.block_at({level, slot})) push_skip_.insert(*id);
-  push_skip_.insert(block);
+  push_skip_ = blocks_in_levels(rules, result_.from.level - 1, result_.from.level + 1, block);
   tight_threshold_ = std::min(def.tight_force + def.tight_force_per_level * (rules.top_level() - result_.from.level),
                               def.tight_force_max);
   // plan the whole turn before touching the tower: once pushed out, can the
@@ -377,11 +383,8 @@ void Turn::enter(Phase p) {
       const Eigen::Isometry3d up = translated(snap.arms[arm_index(ArmId::kStacker)].X_WT, kUp_W * def_.hover);
       // straight up from the top: nothing of the level placed into or the
       // one under it can be in the way
-      std::set<uint32_t> below = {result_.block};
-      for (int level = target_.level - 1; level <= target_.level; ++level)
-        for (int slot = 0; slot < kBlocksPerLevel; ++slot)
-          if (const auto id = rules_.block_at({level, slot})) below.insert(*id);
-      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise from the tower", below);
+      plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise from the tower",
+                blocks_in_levels(rules_, target_.level - 1, target_.level, result_.block));
       break;
     }
     case Phase::kSettling:
