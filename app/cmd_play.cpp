@@ -88,34 +88,52 @@ std::function<int()> setup_play(CLI::App& cmd) {
     }
     const uint64_t max_steps = static_cast<uint64_t>(a->max_turn_seconds / g->world().dt());
     int played = 0, standing = 0, tight = 0;
-    for (int k = 0; k < a->turns && !g->over(); ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const size_t turns_before = g->history().size();
-      if (a->autoplay) {
-        g->step();  // autoplay chooses inside the step
-        // nothing left to choose (a turn that failed at once, before any
-        // motion, is in the history)
-        if (!g->busy() && g->history().size() == turns_before) break;
-      } else {
-        if (static_cast<size_t>(k) >= a->blocks.size()) break;
-        if (const auto refused = g->select(a->blocks[static_cast<size_t>(k)])) {
-          std::cout << nlohmann::json({{"block", a->blocks[static_cast<size_t>(k)]}, {"refused", refused->code},
-                                       {"message", refused->message}}).dump() << "\n";
-          continue;
+    auto t0 = std::chrono::steady_clock::now();
+    size_t printed = g->history().size();
+    // prints the turns that ended since the last call
+    const auto report = [&] {
+      for (; printed < g->history().size() && played < a->turns; ++printed) {
+        const auto& r = g->history()[printed];
+        nlohmann::json line = game::to_json(r);
+        const auto now = std::chrono::steady_clock::now();
+        line["wall_seconds"] = std::chrono::duration<double>(now - t0).count();
+        t0 = now;
+        std::cout << line.dump() << std::endl;
+        ++played;
+        standing += r.outcome == game::Outcome::kStanding;
+        tight += r.outcome == game::Outcome::kTight;
+      }
+    };
+    if (a->autoplay) {
+      // the robots choose inside the step, and queue the next push while the
+      // stacker carries: turns overlap, so the results are printed as they end
+      uint64_t since_result = 0;
+      while (played < a->turns && !g->over()) {
+        const size_t before = g->history().size();
+        g->step();
+        since_result = g->history().size() > before ? 0 : since_result + 1;
+        report();
+        // nothing left to choose (a turn that failed at once is in the history)
+        if (!g->busy() && g->history().size() == before) break;
+        if (since_result > max_steps) {
+          std::cout << nlohmann::json({{"error", "turn did not finish within --max-turn-seconds"}}).dump() << "\n";
+          break;
         }
+      }
+      report();
+    }
+    for (size_t k = 0; !a->autoplay && k < a->blocks.size() && played < a->turns && !g->over(); ++k) {
+      if (const auto refused = g->select(a->blocks[k])) {
+        std::cout << nlohmann::json({{"block", a->blocks[k]}, {"refused", refused->code},
+                                     {"message", refused->message}}).dump() << "\n";
+        continue;
       }
       g->run_turn(max_steps);
       if (g->busy()) {
         std::cout << nlohmann::json({{"error", "turn did not finish within --max-turn-seconds"}}).dump() << "\n";
         break;
       }
-      const auto& r = g->history().back();
-      nlohmann::json line = game::to_json(r);
-      line["wall_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::cout << line.dump() << std::endl;
-      ++played;
-      standing += r.outcome == game::Outcome::kStanding;
-      tight += r.outcome == game::Outcome::kTight;
+      report();
     }
     g->close_session();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

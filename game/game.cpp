@@ -129,9 +129,24 @@ void Game::record_command(const nlohmann::json& command) {
   if (session_) session_->command(world_.step_count(), command);
 }
 
+bool Game::can_queue() const { return turn_ && !next_ && !queued_ && players() == 1 && !over_; }
+
+std::optional<CommandRefusal> Game::take_late_refusal() {
+  auto r = std::move(late_refusal_);
+  late_refusal_.reset();
+  return r;
+}
+
 std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& source) {
   if (over_) return CommandRefusal{"tower_fallen", "the tower has fallen: the game is over; start a new game"};
-  if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
+  if (turn_ && !can_queue()) {
+    std::string why = "a turn is under way (block " + std::to_string(turn_->result().block) + ")";
+    if (next_ || queued_)
+      why += " and block " + std::to_string(next_ ? next_->result().block : *queued_) + " is queued next";
+    else if (players() == 2)
+      why += ": in a two-player game the next player chooses once it is over";
+    return CommandRefusal{"busy", why};
+  }
   for (ArmId arm : {ArmId::kPusher, ArmId::kStacker})
     if (moving(arm)) return CommandRefusal{"busy", std::string("the ") + jenga::to_string(arm) + " is moving (lab mode)"};
   if (building())
@@ -144,19 +159,50 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
     const std::string code = why == game::Refusal::kUnknownBlock ? "unknown_block" : "illegal";
     return CommandRefusal{code, describe(why, block)};
   }
-  const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_);
-  auto turn = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed);
+  if (turn_) {
+    // queued: recorded now, started when the turn under way lets the pusher go
+    record_command({{"op", "select"}, {"block", block}, {"source", source}});
+    queued_ = block;
+    start_queued();
+    return std::nullopt;
+  }
   // the turn plans the take before anything moves: a block the stacker could
   // not take is refused, and the game is as it was (nothing recorded)
+  const nlohmann::json command = {{"op", "select"}, {"block", block}, {"source", source}};
+  return start_turn(block, false, &command);
+}
+
+std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, const nlohmann::json* command) {
+  const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_);
+  auto turn = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed,
+                                     &schedule_, queued);
   if (turn->refusal()) {
     untakeable_.insert(block);
     return CommandRefusal{"cannot_take", *turn->refusal()};
   }
-  record_command({{"op", "select"}, {"block", block}, {"source", source}});
+  if (command) record_command(*command);
   ++turns_started_;
-  turn_ = std::move(turn);
-  if (turn_->done()) end_turn();  // failed at once (e.g. no path to the block)
+  if (queued) {
+    turn_->release_pusher();
+    next_ = std::move(turn);
+    if (next_->done()) end_turn(next_);
+  } else {
+    turn_ = std::move(turn);
+    if (turn_->done()) end_turn(turn_);  // failed at once (e.g. no path to the block)
+  }
   return std::nullopt;
+}
+
+void Game::start_queued() {
+  if (!queued_ || next_ || over_ || (turn_ && !turn_->takes_queued_push())) return;
+  const uint32_t block = *queued_;
+  queued_.reset();
+  // the tower may have changed since the block was chosen
+  std::optional<CommandRefusal> refused;
+  const game::Refusal why = rules_.legality(block);
+  if (why != game::Refusal::kNone) refused = CommandRefusal{"illegal", describe(why, block)};
+  else refused = start_turn(block, turn_ != nullptr);
+  if (refused) late_refusal_ = refused;
 }
 
 std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointVector>& waypoints,
@@ -212,9 +258,9 @@ std::optional<uint32_t> Game::autoplay_choice() {
   return ranked.front().id;
 }
 
-void Game::end_turn() {
-  const TurnResult r = turn_->result();
-  turn_.reset();
+void Game::end_turn(std::unique_ptr<Turn>& turn) {
+  const TurnResult r = turn->result();
+  turn.reset();
   last_pushed_level_ = r.from.level;  // the pusher waits at that level's end face
   history_.push_back(r);
   switch (r.outcome) {
@@ -229,11 +275,23 @@ void Game::end_turn() {
     case Outcome::kFallen:
       over_ = true;
       loser_ = player_;
+      queued_.reset();
       break;
     case Outcome::kFailed:
       break;
   }
   if (session_) session_->turn(world_.step_count(), to_json(r));
+  // the other turn under way ends with the game; else a queued push takes
+  // over as the turn under way, with both arms once the stacker is free
+  for (std::unique_ptr<Turn>* t : {&turn_, &next_}) {
+    if (!*t || !over_) continue;
+    (*t)->abort("the tower fell in the turn of block " + std::to_string(r.block) + " before this turn was done");
+    end_turn(*t);
+  }
+  if (!turn_ && next_) {
+    turn_ = std::move(next_);
+    if (!turn_->owns(ArmId::kStacker)) turn_->acquire_stacker();
+  }
 }
 
 bool Game::autoplays() const {
@@ -279,16 +337,34 @@ void Game::step() {
       if (!choice || !select(*choice, "autoplay")) break;
     }
   }
+  // autoplay queues its next push once the block in play is in the cup
+  if (autoplays() && options_.turn.autoplay_queue && turn_ && can_queue() && turn_->takes_queued_push()) {
+    while (can_queue() && !next_) {
+      const auto choice = autoplay_choice();
+      if (!choice || select(*choice, "autoplay")) break;
+      if (take_late_refusal()) continue;  // the stacker could not take it: another
+    }
+  }
+  start_queued();
+  // the stacker goes from one turn's block to the next's when that one waits
+  if (turn_ && next_) {
+    if (next_->phase() == Phase::kAwaitStacker) turn_->want_stacker();
+    if (next_->phase() == Phase::kAwaitStacker && turn_->stacker_free()) {
+      turn_->release_stacker();
+      next_->acquire_stacker();
+    }
+  }
   for (const auto& m : motions_)
     if (m) m->before_step(world_);
   if (turn_) turn_->before_step();
+  if (next_) next_->before_step();
   world_.step();
   for (auto& m : motions_)
     if (m && m->done(world_)) m.reset();
-  if (turn_) {
-    turn_->after_step();
-    if (turn_->done()) end_turn();
-  }
+  if (turn_) turn_->after_step();
+  if (next_) next_->after_step();
+  if (turn_ && turn_->done()) end_turn(turn_);
+  if (next_ && next_->done()) end_turn(next_);
   if (session_ && world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
     session_->hash(world_.step_count(), world_.state_hash());
 }
@@ -298,6 +374,7 @@ void Game::run_turn(uint64_t max_steps) {
 }
 
 ArmActivity Game::activity(ArmId arm) const {
+  if (next_ && next_->owns(arm)) return next_->activity(arm);
   if (turn_) return turn_->activity(arm);
   ArmActivity a;
   if (moving(arm)) a.phase = "moving";
@@ -327,7 +404,7 @@ nlohmann::json Game::state_json(const WorldSnapshot& snap) const {
     }
     const game::Refusal why = over_ ? game::Refusal::kTowerFallen : rules_.legality(b.id.index);
     const bool untakeable = untakeable_.count(b.id.index) > 0;
-    j["legal"] = why == game::Refusal::kNone && !turn_ && !tight_.count(b.id.index) && !untakeable;
+    j["legal"] = why == game::Refusal::kNone && (!turn_ || can_queue()) && !tight_.count(b.id.index) && !untakeable;
     if (building()) j["why_not"] = "block " + std::to_string(b.id.index) + ": the tower is being built";
     else if (why != game::Refusal::kNone) j["why_not"] = describe(why, b.id.index);
     else if (untakeable)
@@ -358,6 +435,15 @@ nlohmann::json Game::state_json(const WorldSnapshot& snap) const {
             {"phase", to_string(turn_->phase())},
             {"elapsed", world_.time() - turn_->result().start_time}};
   }
+  // the queued push: selected (phase "queued") or under way
+  nlohmann::json next = nullptr;
+  if (next_) {
+    next = {{"block", next_->result().block},
+            {"phase", to_string(next_->phase())},
+            {"elapsed", world_.time() - next_->result().start_time}};
+  } else if (queued_) {
+    next = {{"block", *queued_}, {"phase", "queued"}, {"elapsed", 0.0}};
+  }
   nlohmann::json scores = nlohmann::json::array();
   for (int p = 0; p < players(); ++p) scores.push_back(score_[p]);
   nlohmann::json j = {{"mode", to_string(options_.mode)},
@@ -366,6 +452,8 @@ nlohmann::json Game::state_json(const WorldSnapshot& snap) const {
                       {"tower", blocks},
                       {"arms", arms},
                       {"turn", turn},
+                      {"next", next},
+                      {"can_queue", can_queue()},
                       {"turns", history_.size()},
                       {"score", scores},
                       {"players", players()},

@@ -53,8 +53,16 @@ class Game {
   ~Game();
 
   // starts a turn on `block`, or refuses; the game is unchanged when refused.
-  // `source` is recorded ("player", "autoplay").
+  // `source` is recorded ("player", "autoplay"). During a turn (one player
+  // and autoplay) the block is queued: its push starts as soon as the block
+  // in play is in the cup, off the tower, while the stacker carries it on
+  // (can_queue). A queued block the stacker could not take once pushed out
+  // is refused when its turn would start (take_late_refusal).
   std::optional<CommandRefusal> select(uint32_t block, const std::string& source = "player");
+  // a select now would be queued behind the turn under way
+  bool can_queue() const;
+  // the refusal of a queued block when its turn was to start, once
+  std::optional<CommandRefusal> take_late_refusal();
 
   // one physics step: the turn's servo commands, the step, the turn's phase,
   // autoplay's next choice, the session's hashes
@@ -105,7 +113,13 @@ class Game {
   void close_session();
 
  private:
-  void end_turn();
+  // starts the turn of a selected block (after the turn before, or during it
+  // as a queued push); a refusal leaves the game as it was. `command` is
+  // recorded once the turn starts (a queued one was recorded when queued)
+  std::optional<CommandRefusal> start_turn(uint32_t block, bool queued, const nlohmann::json* command = nullptr);
+  // the queued block's turn, if its time has come
+  void start_queued();
+  void end_turn(std::unique_ptr<Turn>& turn);
   void end_build();
   bool autoplays() const;
   void record_command(const nlohmann::json& command);
@@ -116,7 +130,11 @@ class Game {
   TowerRules rules_;
   planners::ArmSpheres pusher_spheres_;
   planners::ArmSpheres stacker_spheres_;
-  std::unique_ptr<Turn> turn_;
+  ArmSchedule schedule_;        // the arms' motions, shared by the turn and a queued push
+  std::unique_ptr<Turn> turn_;  // the turn under way
+  std::unique_ptr<Turn> next_;  // the queued push under way, while turn_ finishes
+  std::optional<uint32_t> queued_;  // selected, waiting for its push to start
+  std::optional<CommandRefusal> late_refusal_;
   std::array<std::optional<ArmMotion>, kNumArms> motions_;  // lab motions (move_arm)
   std::unique_ptr<Build> build_;
   std::vector<TurnResult> history_;

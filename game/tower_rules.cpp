@@ -81,7 +81,7 @@ int TowerRules::highest_complete_level() const {
 Refusal TowerRules::legality(uint32_t id) const {
   auto it = slot_of_.find(id);
   if (it == slot_of_.end()) return Refusal::kUnknownBlock;
-  if (in_play_ && *in_play_ == id) return Refusal::kInPlay;
+  if (in_play_.count(id)) return Refusal::kInPlay;
   if (discarded_.count(id)) return Refusal::kNotInTower;
   if (!it->second) return Refusal::kNotInTower;
   if (it->second->level >= highest_complete_level()) return Refusal::kAboveLimit;
@@ -96,13 +96,23 @@ std::vector<uint32_t> TowerRules::legal_blocks() const {
 }
 
 LevelSlot TowerRules::next_placement() const {
-  const int top = top_level();
-  if (top >= 0 && !level_complete(top)) {
+  const auto filled = [&](int level, int slot) { return at_.count({level, slot}) || reserved_.count({level, slot}); };
+  int top = top_level();
+  for (const auto& [place, id] : reserved_) top = std::max(top, place.first);
+  if (top >= 0) {
     // middle first: a single block in the middle stands; then the sides
     for (int s : {1, 0, 2})
-      if (!at_.count({top, s})) return {top, s};
+      if (!filled(top, s)) return {top, s};
   }
   return {top + 1, 1};
+}
+
+void TowerRules::reserve(uint32_t id, LevelSlot p) {
+  if (!in_play_.count(id)) throw std::invalid_argument("reserve: block " + std::to_string(id) + " is not in play");
+  if (at_.count({p.level, p.slot}) || reserved_.count({p.level, p.slot}))
+    throw std::invalid_argument("reserve: slot taken");
+  std::erase_if(reserved_, [&](const auto& r) { return r.second == id; });
+  reserved_[{p.level, p.slot}] = id;
 }
 
 double TowerRules::level_center_z(int level) const {
@@ -126,21 +136,25 @@ void TowerRules::take(uint32_t id) {
   if (it == slot_of_.end() || !it->second) throw std::invalid_argument("take: block not in the tower");
   at_.erase({it->second->level, it->second->slot});
   it->second.reset();
-  in_play_ = id;
+  in_play_.insert(id);
 }
 
 void TowerRules::place(uint32_t id, LevelSlot p) {
   auto it = slot_of_.find(id);
   if (it == slot_of_.end()) throw std::invalid_argument("place: unknown block");
   if (at_.count({p.level, p.slot})) throw std::invalid_argument("place: slot taken");
+  const auto r = reserved_.find({p.level, p.slot});
+  if (r != reserved_.end() && r->second != id) throw std::invalid_argument("place: slot reserved for another block");
+  std::erase_if(reserved_, [&](const auto& e) { return e.second == id; });
   at_[{p.level, p.slot}] = id;
   it->second = p;
-  if (in_play_ && *in_play_ == id) in_play_.reset();
+  in_play_.erase(id);
 }
 
 void TowerRules::discard(uint32_t id) {
-  if (!in_play_ || *in_play_ != id) throw std::invalid_argument("discard: block " + std::to_string(id) + " is not in play");
-  in_play_.reset();
+  if (!in_play_.count(id)) throw std::invalid_argument("discard: block " + std::to_string(id) + " is not in play");
+  in_play_.erase(id);
+  std::erase_if(reserved_, [&](const auto& e) { return e.second == id; });
   discarded_.insert(id);
 }
 

@@ -75,19 +75,26 @@ class TowerRules {
   std::vector<uint32_t> legal_blocks() const;
 
   // where the next block goes: the next free slot of an incomplete top level
-  // (middle first, then the sides), else slot 1 of a new level crosswise
+  // (middle first, then the sides), else slot 1 of a new level crosswise. A
+  // reserved slot (a block on its way there) counts as filled
   LevelSlot next_placement() const;
+  // a block in play is on its way to `place` (it is carried): the next
+  // placement is the one after; place() fills the slot and ends the reservation
+  void reserve(uint32_t id, LevelSlot place);
   // the nominal pose of a place (long axis along x on even levels, y on odd)
   Eigen::Isometry3d slot_pose(LevelSlot place) const;
   double level_center_z(int level) const;
 
-  // bookkeeping of a turn: the block leaves its place, then lands in the next
+  // bookkeeping of a turn: the block leaves its place, then lands in the next.
+  // Two blocks may be in play at once: one carried to the top while the next
+  // is pushed out (a queued push)
   void take(uint32_t id);
   void place(uint32_t id, LevelSlot place);
   // the block in play is out of the game (dropped beside the tower after it
   // was pulled out): no longer in the tower, no longer judged by the referee
   void discard(uint32_t id);
-  std::optional<uint32_t> in_play() const { return in_play_; }
+  bool in_play(uint32_t id) const { return in_play_.count(id) > 0; }
+  const std::set<uint32_t>& in_play() const { return in_play_; }
 
   // the fall criterion against the live poses (block id -> X_WB); the block in
   // play is exempt
@@ -98,8 +105,9 @@ class TowerRules {
   SceneDef scene_;
   std::map<uint32_t, std::optional<LevelSlot>> slot_of_;  // nullopt: in play
   std::map<std::pair<int, int>, uint32_t> at_;            // (level, slot) -> id
-  std::optional<uint32_t> in_play_;
+  std::set<uint32_t> in_play_;
   std::set<uint32_t> discarded_;
+  std::map<std::pair<int, int>, uint32_t> reserved_;  // (level, slot) -> the block on its way there
 };
 
 }  // namespace jenga::game

@@ -38,6 +38,8 @@ const char* to_string(Phase p) {
     case Phase::kIdle: return "idle";
     case Phase::kPusherApproach: return "approaching";
     case Phase::kPushing: return "pushing";
+    case Phase::kPushingOut: return "pushing out";
+    case Phase::kAwaitStacker: return "waiting for the stacker";
     case Phase::kPusherClear: return "clearing";
     case Phase::kPusherRetract: return "retracting";
     case Phase::kStackerApproach: return "approaching";
@@ -57,8 +59,8 @@ const char* to_string(Phase p) {
 }
 
 ArmId phase_arm(Phase p) {
-  const bool pusher = p == Phase::kPusherApproach || p == Phase::kPushing || p == Phase::kPusherRetract ||
-                      p == Phase::kPusherClear;
+  const bool pusher = p == Phase::kPusherApproach || p == Phase::kPushing || p == Phase::kPushingOut ||
+                      p == Phase::kPusherRetract || p == Phase::kPusherClear;
   return pusher ? ArmId::kPusher : ArmId::kStacker;
 }
 
@@ -73,13 +75,15 @@ const char* to_string(Outcome o) {
 }
 
 Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_spheres,
-           const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint32_t block, uint64_t seed)
+           const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint32_t block, uint64_t seed,
+           ArmSchedule* schedule, bool queued)
     : world_(world),
       rules_(rules),
       pusher_spheres_(pusher_spheres),
       stacker_spheres_(stacker_spheres),
       def_(def),
-      planner_(world, pusher_spheres, stacker_spheres, def, seed) {
+      planner_(world, pusher_spheres, stacker_spheres, def, seed, schedule) {
+  if (queued) planner_.set_owns(ArmId::kStacker, false);
   result_.block = block;
   result_.start_time = world.time();
   const auto from = rules.slot_of(block);
@@ -108,7 +112,8 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
   // stacker take the block (grip, pull, lift) and place it? Otherwise the
   // block would be left sticking out. Where its end will be is known to a
   // few mm (it slides on after the stick stops): the take must work from
-  // either end of that range
+  // either end of that range (for a queued push: into the slot after the
+  // one the block before is carried to)
   bool takeable = true;
   for (double slide : {0.0, def.push_slide}) {
     Eigen::Isometry3d pushed = b.X_WB;
@@ -132,6 +137,21 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
   enter(Phase::kPusherApproach);
 }
 
+bool Turn::takes_queued_push() const {
+  const bool carrying = phase_ >= Phase::kCarrying && phase_ <= Phase::kSettling && phase_ != Phase::kRecovering;
+  return carrying && owns(ArmId::kPusher) && motion_done(ArmId::kPusher);
+}
+
+bool Turn::stacker_free() const {
+  return phase_ == Phase::kSettling && owns(ArmId::kStacker) && !waiting_ && motion_done(ArmId::kStacker);
+}
+
+void Turn::abort(const std::string& reason) {
+  if (phase_ == Phase::kDone) return;
+  result_.failure = "game_over";
+  finish(Outcome::kFailed, reason);
+}
+
 ArmActivity Turn::activity(ArmId arm) const {
   ArmActivity a;
   const bool pusher_phase = phase_arm(phase_) == ArmId::kPusher;
@@ -139,7 +159,7 @@ ArmActivity Turn::activity(ArmId arm) const {
   if (settling) {
     a.phase = "settling";
   } else if ((arm == ArmId::kPusher) == pusher_phase && phase_ != Phase::kDone && phase_ != Phase::kIdle) {
-    a.phase = to_string(phase_);
+    a.phase = waiting_ ? "waiting" : to_string(phase_);
   } else if (planner_.motion(arm).active) {
     a.phase = "moving";
   }
@@ -172,18 +192,20 @@ void Turn::finish(Outcome outcome, const std::string& reason) {
   result_.end_time = world_.time();
   // the block goes back to its place in the books, unless it was placed or
   // had already left the tower (pulled out): then it is out of the game
-  if (rules_.in_play() && *rules_.in_play() == result_.block) {
+  if (rules_.in_play(result_.block)) {
     if (pulled_) rules_.discard(result_.block);
     else rules_.place(result_.block, result_.from);
   }
-  if (world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
+  if (owns(ArmId::kStacker) && world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
   planner_.hold_all();  // the arms hold where they are
   phase_ = Phase::kDone;
 }
 
 bool Turn::check(const std::optional<SkillError>& error) {
-  if (error) fail(error->code, error->message);
-  return !error;
+  if (!error) return true;
+  if (error->code == kWaitForOtherArm) waiting_ = true;
+  else fail(error->code, error->message);
+  return false;
 }
 
 bool Turn::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
@@ -245,15 +267,12 @@ Turn::TakePlan Turn::take_plan(const Eigen::Isometry3d& X_WB, const Eigen::Vecto
   return t;
 }
 
-bool Turn::start_stacker_approach(bool prestart) {
+std::optional<SkillError> Turn::start_stacker_approach() {
   const BlockState b = world_.block(BlockId{result_.block});
   const TakePlan t = take_plan(b.X_WB, b.size);
-  if (t.cup_out < 0) {
-    if (!prestart)
-      fail("not_out", "the block sticks out only " + std::to_string(std::lround(t.end_out * 1000)) +
-                          " mm: not enough for the cup");
-    return false;
-  }
+  if (t.cup_out < 0)
+    return SkillError{"not_out", "the block sticks out only " + std::to_string(std::lround(t.end_out * 1000)) +
+                                     " mm: not enough for the cup"};
   grip_X_WT_ = t.grip_X_WT;
   // only the cup rolls from which the next slot is reachable, if there are
   // any: a block taken with another could not be placed
@@ -263,18 +282,16 @@ bool Turn::start_stacker_approach(bool prestart) {
   if (goals.empty()) goals = t.goals;
   // the lines are checked as they will be run: the cup works right beside
   // the levels next to the block (physics has them)
-  const auto error = planner_.plan_free(ArmId::kStacker, goals, "reach the protruding end", t.lines, {}, {},
-                                        push_skip_, &last_goal_);
-  // a set-off while the pusher backs out may fail quietly: it is tried
-  // again once the pusher is out of the way
-  if (error && !prestart) fail(error->code, error->message);
-  return !error;
+  return planner_.plan_free(ArmId::kStacker, goals, "reach the protruding end", t.lines, {}, {}, push_skip_,
+                            &last_goal_);
 }
 
 void Turn::enter(Phase p) {
+  // (a phase planned again after a wait for the other arm is still the same phase)
+  const bool again = phase_ == p;
   phase_ = p;
   phase_start_ = world_.time();
-  result_.phases.emplace_back(p, phase_start_);
+  if (!again) result_.phases.emplace_back(p, phase_start_);
   const WorldSnapshot snap = world_.snapshot();
   switch (p) {
     case Phase::kPusherApproach: {
@@ -291,35 +308,37 @@ void Turn::enter(Phase p) {
       // judged; then, if the block gives, the rest of the push faster
       Eigen::Isometry3d end = snap.arms[arm_index(ArmId::kPusher)].X_WT;
       end.translation() = contact_W_ + push_dir_W_ * def_.tight_window;
-      probing_ = true;
       plan_line(ArmId::kPusher, end, def_.push_speed, "push the block", push_skip_);
+      break;
+    }
+    case Phase::kPushingOut: {
+      Eigen::Isometry3d end = snap.arms[arm_index(ArmId::kPusher)].X_WT;
+      end.translation() = contact_W_ + push_dir_W_ * def_.push_depth;
+      plan_line(ArmId::kPusher, end, def_.push_speed_out, "push the block out", push_skip_);
       break;
     }
     case Phase::kPusherRetract: {
       Eigen::Isometry3d back = snap.arms[arm_index(ArmId::kPusher)].X_WT;
       back.translation() = contact_W_ - push_dir_W_ * def_.approach_clearance;
       if (!plan_line(ArmId::kPusher, back, def_.cartesian_speed, "back out", push_skip_)) break;
-      if (pending_outcome_ == Outcome::kTight) break;
+      if (pending_outcome_ == Outcome::kTight || !owns(ArmId::kStacker)) break;
       // the stacker sets off while the pusher backs out, unless their timed
-      // motions would meet (planners/two_arm.h)
-      if (!start_stacker_approach(true)) break;
-      const planners::TimedArm stacker{&stacker_spheres_, world_.base_pose(ArmId::kStacker),
-                                       &planner_.motion(ArmId::kStacker).trajectory, world_.time()};
-      const planners::TimedArm pusher{&pusher_spheres_, world_.base_pose(ArmId::kPusher),
-                                      &planner_.motion(ArmId::kPusher).trajectory, world_.time()};
-      if (planners::first_conflict(stacker, pusher)) {
-        planner_.motion(ArmId::kStacker).active = false;  // wait for the pusher instead
-      } else {
-        stacker_prestarted_ = true;
-      }
+      // motions would meet (the planner checks them against each other); if
+      // it cannot now, it sets off once the pusher is out of the way
+      stacker_prestarted_ = !start_stacker_approach();
       break;
     }
-    case Phase::kStackerApproach:
+    case Phase::kAwaitStacker:
+      break;
+    case Phase::kStackerApproach: {
       // first with the pusher where it backed out to; if the stacker cannot
       // take the block so, the pusher goes home and the stacker tries again
-      if (!stacker_prestarted_ && !start_stacker_approach(!pusher_cleared_) && !pusher_cleared_)
-        enter(Phase::kPusherClear);
+      if (stacker_prestarted_) break;
+      const auto error = start_stacker_approach();
+      if (error && error->code != kWaitForOtherArm && !pusher_cleared_) enter(Phase::kPusherClear);
+      else check(error);
       break;
+    }
     case Phase::kPusherClear:
       pusher_cleared_ = true;
       plan_home(ArmId::kPusher);
@@ -352,8 +371,12 @@ void Turn::enter(Phase p) {
       break;
     }
     case Phase::kCarrying: {
-      target_ = rules_.next_placement();
-      result_.to = target_;
+      // the slot is the block's from now on: a queued push goes to the next
+      if (!result_.to) {
+        target_ = rules_.next_placement();
+        rules_.reserve(result_.block, target_);
+        result_.to = target_;
+      }
       const Eigen::Isometry3d X_slot = translated(rules_.slot_pose(target_), kUp_W * def_.place_drop);
       const ArmSnapshot& st = snap.arms[arm_index(ArmId::kStacker)];
       const BlockState b = world_.block(BlockId{result_.block});
@@ -388,7 +411,9 @@ void Turn::enter(Phase p) {
       break;
     }
     case Phase::kSettling:
-      plan_home(ArmId::kStacker);
+      // the stacker goes home while the tower settles, unless the next turn's
+      // block waits for it (it goes there straight from here)
+      if (!stacker_wanted_) plan_home(ArmId::kStacker);
       break;
     case Phase::kRecovering: {
       if (world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
@@ -400,7 +425,8 @@ void Turn::enter(Phase p) {
       const Eigen::Isometry3d up = translated(world_.tool_pose(ArmId::kStacker), kUp_W * (def_.hover + def_.lift_extra));
       // (if even that cannot be planned, it goes home from where it is)
       recover_home_ = false;
-      (void)planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "back off", all);
+      const auto error = planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "back off", all);
+      if (error && error->code == kWaitForOtherArm) waiting_ = true;
       break;
     }
     case Phase::kIdle:
@@ -422,12 +448,21 @@ void Turn::after_step() {
       return;
     }
   }
+  if (waiting_) {
+    // plan the phase again once the other arm has come to rest
+    if (motion_done(other(phase_arm(phase_)))) {
+      waiting_ = false;
+      enter(phase_);
+    }
+    return;
+  }
   const double t = world_.time() - phase_start_;
   switch (phase_) {
     case Phase::kPusherApproach:
       if (motion_done(ArmId::kPusher)) enter(Phase::kPushing);
       break;
-    case Phase::kPushing: {
+    case Phase::kPushing:
+    case Phase::kPushingOut: {
       const double raw = tool_force(ArmId::kPusher);
       filtered_force_ += (raw - filtered_force_) * std::min(1.0, world_.dt() / kForceTau);
       const double force = filtered_force_;
@@ -438,13 +473,9 @@ void Turn::after_step() {
       if ((travel < def_.tight_window && force > tight_threshold_) || force > def_.abort_force) {
         pending_outcome_ = Outcome::kTight;
         enter(Phase::kPusherRetract);
-      } else if (motion_done(ArmId::kPusher) && probing_) {
-        probing_ = false;
-        Eigen::Isometry3d end = world_.tool_pose(ArmId::kPusher);
-        end.translation() = contact_W_ + push_dir_W_ * def_.push_depth;
-        plan_line(ArmId::kPusher, end, def_.push_speed_out, "push the block out", push_skip_);
       } else if (motion_done(ArmId::kPusher)) {
-        enter(Phase::kPusherRetract);
+        // the probe is through the window: the block gave; then the rest
+        enter(phase_ == Phase::kPushing ? Phase::kPushingOut : Phase::kPusherRetract);
       }
       break;
     }
@@ -458,9 +489,12 @@ void Turn::after_step() {
                                       std::to_string(std::lround(result_.peak_push_force * 100) / 100.0).substr(0, 4) +
                                       " N early in the push; choose another");
         } else {
-          enter(Phase::kStackerApproach);
+          enter(owns(ArmId::kStacker) ? Phase::kStackerApproach : Phase::kAwaitStacker);
         }
       }
+      break;
+    case Phase::kAwaitStacker:
+      if (owns(ArmId::kStacker)) enter(Phase::kStackerApproach);
       break;
     case Phase::kPusherClear:
       if (motion_done(ArmId::kPusher)) enter(Phase::kStackerApproach);

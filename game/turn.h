@@ -34,9 +34,11 @@ namespace jenga::game {
 enum class Phase {
   kIdle,
   kPusherApproach,   // free move to the pre-push pose
-  kPushing,          // the push along the block's axis
+  kPushing,          // the push along the block's axis: the probe, slowly through the tight window
+  kPushingOut,       // the rest of the push, faster, once the block gave
   kPusherRetract,    // back out along the axis
   kPusherClear,      // home, when the stacker could not take the block with the pusher where it was
+  kAwaitStacker,     // a queued push is done: the stacker is still busy with the turn before
   kStackerApproach,  // free move above the protruding end
   kStackerDescend,   // down onto the top face
   kGripping,         // suction on, waiting for the grip
@@ -86,8 +88,28 @@ struct ArmActivity {
 
 class Turn {
  public:
+  // `schedule` is shared with the turn before when this one is a queued push
+  // (`queued`): it then starts with the pusher only, and gets the stacker
+  // once the turn before lets it go (acquire_stacker)
   Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_spheres,
-       const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint32_t block, uint64_t seed);
+       const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint32_t block, uint64_t seed,
+       ArmSchedule* schedule = nullptr, bool queued = false);
+
+  // the arms this turn commands
+  bool owns(ArmId arm) const { return planner_.owns(arm); }
+  // a queued push may start now: the block is off the tower, in the cup, and
+  // the pusher is this turn's and at rest
+  bool takes_queued_push() const;
+  // the queued push takes the pusher
+  void release_pusher() { planner_.set_owns(ArmId::kPusher, false); }
+  // the next turn waits for the stacker: once this one has placed its block it
+  // does not go home, and lets the stacker go (stacker_free) while it settles
+  void want_stacker() { stacker_wanted_ = true; }
+  bool stacker_free() const;
+  void release_stacker() { planner_.set_owns(ArmId::kStacker, false); }
+  void acquire_stacker() { planner_.set_owns(ArmId::kStacker, true); }
+  // the game is over (the tower fell in the other turn): the turn ends as it stands
+  void abort(const std::string& reason);
 
   // commands the arms for the coming step
   void before_step();
@@ -117,6 +139,8 @@ class Turn {
   bool plan_home(ArmId arm, const std::vector<Capsule>& attached = {});
   bool plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
                  const std::set<uint32_t>& skip, const std::vector<Capsule>& attached = {});
+  // false on an error: a wait (the other arm is in the way) plans the phase
+  // again once the other arm rests; anything else fails the turn
   bool check(const std::optional<SkillError>& error);
   double tool_force(ArmId arm) const;
   // how far a block at X_WB must be pulled along the push axis to be clear
@@ -133,9 +157,8 @@ class Turn {
     double end_out = 0.0;  // m the block's end sticks out
   };
   TakePlan take_plan(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size) const;
-  // plans the stacker to the protruding end; false if it cannot (a
-  // `prestart` while the pusher backs out fails quietly, else the turn fails)
-  bool start_stacker_approach(bool prestart);
+  // plans the stacker to the protruding end (nullopt: it set off)
+  std::optional<SkillError> start_stacker_approach();
 
   World& world_;
   TowerRules& rules_;
@@ -155,7 +178,6 @@ class Turn {
   Eigen::Vector3d block_start_W_ = Eigen::Vector3d::Zero();
   std::set<uint32_t> push_skip_;  // the block and the levels next to it: the tools work between them
   double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
-  bool probing_ = false;          // the slow first part of the push
   std::optional<std::string> refusal_;
   bool pusher_cleared_ = false;   // the pusher went home to make room for the stacker
   bool grip_retried_ = false;     // the cup came down a little more once
@@ -169,8 +191,10 @@ class Turn {
   Eigen::Isometry3d place_X_WT_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_goal_ = Eigen::Isometry3d::Identity();
   std::optional<Outcome> pending_outcome_;
-  bool stacker_prestarted_ = false;
-  bool pulled_ = false;  // the block has begun to leave the tower  // the stacker set off during the pusher's retract
+  bool stacker_prestarted_ = false;  // the stacker set off during the pusher's retract
+  bool pulled_ = false;  // the block has begun to leave the tower
+  bool waiting_ = false;  // the phase's plan waits for the other arm to come to rest
+  bool stacker_wanted_ = false;  // the next turn waits for the stacker: no way home
 };
 
 }  // namespace jenga::game

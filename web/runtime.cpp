@@ -217,6 +217,7 @@ void GameRuntime::publish() {
   p->state["real_time_factor"] = rtf_.load();
   p->state["session"] = session_id_;
   p->busy = game_->busy();
+  p->queue_open = game_->can_queue();
   p->moving = game_->moving();
   p->over = game_->over();
   p->session_id = session_id_;
@@ -231,6 +232,7 @@ void GameRuntime::publish() {
   }
   for (const BlockState& b : p->snapshot.blocks) p->boxes.push_back({b.id.index, b.X_WB, b.size});
   if (!p->state["turn"].is_null()) p->in_play = p->state["turn"]["block"].get<uint32_t>();
+  if (!p->state["next"].is_null()) p->next_in_play = p->state["next"]["block"].get<uint32_t>();
   std::lock_guard lock(published_mutex_);
   published_ = std::move(p);
 }
@@ -299,10 +301,11 @@ void GameRuntime::sim_loop() {
     game_->step();
 
     // turn results and phase changes as events
-    if (game_->history().size() > turns_seen_) {
-      turns_seen_ = game_->history().size();
-      events_.publish("turn", game::to_json(game_->history().back()).dump());
-    }
+    for (; turns_seen_ < game_->history().size(); ++turns_seen_)
+      events_.publish("turn", game::to_json(game_->history()[turns_seen_]).dump());
+    // a queued block refused when its turn was to start
+    if (const auto refused = game_->take_late_refusal())
+      events_.publish("refused", nlohmann::json({{"code", refused->code}, {"message", refused->message}}).dump());
     const auto phase = game_->phase();
     const std::string phase_name = phase ? game::to_string(*phase) : "idle";
     if (phase_name != last_phase_) {
@@ -402,6 +405,7 @@ SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) co
     in.arms.push_back(arm);
   }
   if (p.in_play) in.highlighted.push_back(*p.in_play);
+  if (p.next_in_play) in.highlighted.push_back(*p.next_in_play);
   add_lab_overlays(p, in);
   in.camera = camera;
   return in;

@@ -53,10 +53,12 @@ struct Published {
   std::vector<BlockBox> boxes;         // the blocks as pick boxes
   std::vector<bool> legal;             // by block id
   std::vector<std::string> why_not;    // by block id, empty when legal
-  bool busy = false;
+  bool busy = false;                   // a turn is under way
+  bool queue_open = false;             // ... and a select now would be queued behind it
   bool moving = false;                 // a lab motion of an arm is under way
   bool over = false;
   std::optional<uint32_t> in_play;
+  std::optional<uint32_t> next_in_play;  // the queued block
   std::string session_id;              // the recording's file name
 };
 

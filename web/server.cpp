@@ -222,10 +222,12 @@ void Server::routes() {
                                       {"maxItems", 2},
                                       {"description", "[x, y] in the live stream's picture"}}}}}})},
        {"responses",
-        {{"202", json_response("the turn starts")},
+        {{"202", json_response("the turn starts, or (during a turn, one player or autoplay) the block is "
+                                "queued: its push starts once the block in play is in the cup")},
          {"400", e400},
          {"404", error_response("no such block")},
-         {"409", error_response("busy (a turn is under way) or the tower has fallen")},
+         {"409", error_response("busy (a turn is under way and a block is already queued, or it is a "
+                                "two-player game) or the tower has fallen")},
          {"422", error_response("the block may not be taken, or no block is under the pixel")}}}},
       [&rt](const httplib::Request& req, httplib::Response& res) {
         json body;
@@ -257,14 +259,19 @@ void Server::routes() {
           return set_error(res, 404, "unknown_block", "no block " + std::to_string(block));
         if (p->over)
           return set_error(res, 409, "tower_fallen", "the tower has fallen: start a new game");
-        if (p->busy) return set_error(res, 409, "busy", "a turn is under way; wait for it to end");
+        if (p->busy && !p->queue_open)
+          return set_error(res, 409, "busy",
+                           p->state["next"].is_null()
+                               ? "a turn is under way; wait for it to end"
+                               : "a turn is under way and block " + std::to_string(p->state["next"]["block"].get<uint32_t>()) +
+                                     " is queued next; wait for one to end");
         if (!p->legal[block])
           return set_error(res, 422, "illegal",
                            p->why_not[block].empty()
                                ? "block " + std::to_string(block) + " may not be taken now"
                                : p->why_not[block]);
         rt.select(block);
-        set_json(res, 202, {{"accepted", true}, {"block", block}});
+        set_json(res, 202, {{"accepted", true}, {"block", block}, {"queued", p->busy}});
       });
 
   r.get(
@@ -287,7 +294,7 @@ void Server::routes() {
         json out = {
             {"block", hit->id},
             {"point", {hit->point_W.x(), hit->point_W.y(), hit->point_W.z()}},
-            {"legal", hit->id < p->legal.size() && p->legal[hit->id] && !p->busy && !p->over}};
+            {"legal", hit->id < p->legal.size() && p->legal[hit->id] && (!p->busy || p->queue_open) && !p->over}};
         for (const auto& b : p->state["tower"])
           if (b["id"] == hit->id) {
             out["level"] = b["level"];
@@ -295,7 +302,7 @@ void Server::routes() {
           }
         if (hit->id < p->why_not.size() && !p->why_not[hit->id].empty())
           out["why_not"] = p->why_not[hit->id];
-        else if (p->busy)
+        else if (p->busy && !p->queue_open)
           out["why_not"] = "a turn is under way";
         set_json(res, 200, out);
       });

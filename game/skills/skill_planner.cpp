@@ -6,6 +6,7 @@
 
 #include "game/planning_scene.h"
 #include "planners/cartesian.h"
+#include "planners/two_arm.h"
 #include "robots/ik.h"
 
 namespace jenga::game {
@@ -56,36 +57,63 @@ double pose_turn(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 ArmId other(ArmId a) { return a == ArmId::kPusher ? ArmId::kStacker : ArmId::kPusher; }
 
 SkillPlanner::SkillPlanner(World& world, const planners::ArmSpheres& pusher_spheres,
-                           const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint64_t seed)
-    : world_(world), pusher_spheres_(pusher_spheres), stacker_spheres_(stacker_spheres), def_(def), seed_(seed) {}
+                           const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint64_t seed,
+                           ArmSchedule* schedule)
+    : world_(world),
+      pusher_spheres_(pusher_spheres),
+      stacker_spheres_(stacker_spheres),
+      def_(def),
+      seed_(seed),
+      schedule_(schedule ? schedule : &own_schedule_) {}
 
 void SkillPlanner::before_step() {
   for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
-    Motion& m = motion_[arm_index(arm)];
-    if (!m.active) continue;
+    const Motion& m = motion(arm);
+    if (!owns(arm) || !m.active) continue;
     const planners::TrajectorySample s = m.trajectory.sample(world_.time() + world_.dt() - m.t0);
     world_.command_arm(arm, s.q, s.qd);
   }
 }
 
-void SkillPlanner::start_motion(ArmId arm, planners::Trajectory trajectory) {
-  Motion& m = motion_[arm_index(arm)];
+bool SkillPlanner::start_motion(ArmId arm, planners::Trajectory trajectory,
+                                std::shared_ptr<const planners::ArmSpheres> spheres) {
+  if (!owns(arm)) throw std::logic_error(std::string("start_motion: the skill does not own the ") + to_string(arm));
+  const Motion& o = motion(other(arm));
+  // (an arm whose motion has ended rests where it stands: the plan was checked against that)
+  if (o.active && world_.time() < o.t0 + o.trajectory.duration()) {
+    const planners::TimedArm mine{spheres ? spheres.get() : &spheres_of(arm), world_.base_pose(arm), &trajectory,
+                                  world_.time()};
+    const planners::TimedArm theirs{o.spheres ? o.spheres.get() : &spheres_of(other(arm)),
+                                    world_.base_pose(other(arm)), &o.trajectory, o.t0};
+    if (planners::first_conflict(mine, theirs)) return false;
+  }
+  Motion& m = motion(arm);
   m.trajectory = std::move(trajectory);
   m.t0 = world_.time();
   m.active = true;
+  m.spheres = std::move(spheres);
+  return true;
 }
 
 bool SkillPlanner::motion_done(ArmId arm) const {
-  const Motion& m = motion_[arm_index(arm)];
+  const Motion& m = motion(arm);
   return !m.active || world_.time() - m.t0 >= m.trajectory.duration() + kMotionSettle;
 }
 
 void SkillPlanner::hold_all() {
   for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
-    motion_[arm_index(arm)].active = false;
+    if (!owns(arm)) continue;
+    motion(arm).active = false;
     const JointState js = world_.joint_state(arm);
     world_.command_arm(arm, js.q_ref, JointVector::Zero());
   }
+}
+
+SkillError SkillPlanner::failure_or_wait(ArmId arm, SkillError error) const {
+  if (other_moving(arm))
+    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
+                                            " (" + error.message + ")"};
+  return error;
 }
 
 const planners::ArmSpheres& SkillPlanner::spheres_of(ArmId arm) const {
@@ -189,6 +217,7 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
 
   std::string last_message = "no IK solution reaches it";
   std::string code = "no_ik";
+  bool met_other = false;
   for (const Candidate& c : candidates) {
     if (!lines_feasible(arm, c.q, goals[c.goal], follow_up, line_skip)) {
       code = "no_line";
@@ -199,16 +228,24 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
     req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
     const planners::PlanResult r = planners::plan(req);
     if (r.ok()) {
-      if (reached) *reached = goals[c.goal];
-      start_motion(arm, r.trajectory);
-      return std::nullopt;
+      if (start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(planners::build_arm_spheres(
+                                              model, req.arm.tool, attached)))) {
+        if (reached) *reached = goals[c.goal];
+        return std::nullopt;
+      }
+      // it would meet the other arm on the way: another candidate, or wait
+      met_other = true;
+      continue;
     }
     if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision)
       return SkillError{planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message};
     code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
     last_message = r.message;
   }
-  return SkillError{code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message};
+  if (met_other)
+    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
+                                            " to " + what};
+  return failure_or_wait(arm, SkillError{code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message});
 }
 
 bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
@@ -231,8 +268,12 @@ std::optional<SkillError> SkillPlanner::plan_home(ArmId arm, const std::vector<C
   req.goal = planners::JointGoal{std::vector<double>(home.data(), home.data() + kNumJoints)};
   req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
   const planners::PlanResult r = planners::plan(req);
-  if (!r.ok()) return SkillError{"no_path", std::string(to_string(arm)) + " cannot return home: " + r.message};
-  start_motion(arm, r.trajectory);
+  if (!r.ok())
+    return failure_or_wait(arm, SkillError{"no_path", std::string(to_string(arm)) + " cannot return home: " + r.message});
+  if (!start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(
+                                           planners::build_arm_spheres(world_.model(), req.arm.tool, attached))))
+    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
+                                            " to return home"};
   return std::nullopt;
 }
 
@@ -248,9 +289,12 @@ std::optional<SkillError> SkillPlanner::plan_line(ArmId arm, const Eigen::Isomet
   const planners::CartesianResult r = planners::plan_cartesian(
       model, world_.base_pose(arm), tool.X_FT, world_.joint_state(arm).q, X_WT, &lc.checker, &lc.motion, opt);
   if (!r.ok())
-    return SkillError{std::string("line_") + planners::to_string(r.status),
-                      std::string(to_string(arm)) + " cannot " + what + " in a straight line: " + r.message};
-  start_motion(arm, r.trajectory);
+    return failure_or_wait(arm, SkillError{std::string("line_") + planners::to_string(r.status),
+                                           std::string(to_string(arm)) + " cannot " + what +
+                                               " in a straight line: " + r.message});
+  if (!start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(lc.spheres)))
+    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
+                                            " to " + what};
   return std::nullopt;
 }
 

@@ -6,6 +6,8 @@
 // counter, and budgets count iterations.
 #pragma once
 
+#include <array>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -37,25 +39,49 @@ std::vector<Eigen::Isometry3d> rolled(const Eigen::Isometry3d& X_WT, int rolls);
 double pose_turn(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b);
 ArmId other(ArmId a);
 
-class SkillPlanner {
- public:
+// the arms' committed motions, shared by every skill that commands them: a
+// turn and the queued push of the next one. Each arm's motion belongs to one
+// skill at a time; every new motion is checked against the other arm's timed
+// one (planners/two_arm.h), so that two skills moving the arms at once never
+// let them meet
+struct ArmSchedule {
   struct Motion {
     planners::Trajectory trajectory;
     double t0 = 0.0;
-    bool active = false;
+    bool active = false;  // after its end the arm rests at the last point
+    // the arm as planned, with what it carries (nullptr: the bare arm)
+    std::shared_ptr<const planners::ArmSpheres> spheres;
   };
+  Motion motion[kNumArms];
+};
 
+// a plan that had to wait: the other arm's motion is in the way (or, while it
+// moves, the plan failed against where it stands now). Plan again once it rests
+inline constexpr const char* kWaitForOtherArm = "wait";
+
+class SkillPlanner {
+ public:
+  using Motion = ArmSchedule::Motion;
+
+  // `schedule`: shared with another skill (nullptr: this planner's own).
+  // The planner commands the arms it owns (by default both)
   SkillPlanner(World& world, const planners::ArmSpheres& pusher_spheres, const planners::ArmSpheres& stacker_spheres,
-               const TurnDef& def, uint64_t seed);
+               const TurnDef& def, uint64_t seed, ArmSchedule* schedule = nullptr);
 
-  // feeds every active motion to its arm's servo for the coming step
+  bool owns(ArmId arm) const { return owns_[arm_index(arm)]; }
+  // hands an arm to or from another skill sharing the schedule
+  void set_owns(ArmId arm, bool owns) { owns_[arm_index(arm)] = owns; }
+
+  // feeds every active motion of the arms it owns to their servos for the coming step
   void before_step();
-  void start_motion(ArmId arm, planners::Trajectory trajectory);
+  // starts the motion unless it would meet the other arm's (then false)
+  bool start_motion(ArmId arm, planners::Trajectory trajectory,
+                    std::shared_ptr<const planners::ArmSpheres> spheres = nullptr);
   // the motion has ended (and the arm had kMotionSettle to come to rest)
   bool motion_done(ArmId arm) const;
-  Motion& motion(ArmId arm) { return motion_[arm_index(arm)]; }
-  const Motion& motion(ArmId arm) const { return motion_[arm_index(arm)]; }
-  // every motion stops; the arms hold their last reference
+  Motion& motion(ArmId arm) { return schedule_->motion[arm_index(arm)]; }
+  const Motion& motion(ArmId arm) const { return schedule_->motion[arm_index(arm)]; }
+  // every motion of the arms it owns stops; they hold their last reference
   void hold_all();
 
   // the blocks the planner sees as obstacles: by default where physics has
@@ -72,7 +98,9 @@ class SkillPlanner {
   // lines that follow the move (`follow_up`: tool displacements in the world,
   // in order, checked against every block but `line_skip`), so the arm never
   // arrives in a configuration from which the next lines would cross a
-  // singularity.
+  // singularity. Every plan (free, home, line) that would meet the other
+  // arm's motion, or fails while the other arm moves, answers with the code
+  // kWaitForOtherArm: nothing was started; plan again once the other arm rests.
   std::optional<SkillError> plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
                                       const std::vector<Eigen::Vector3d>& follow_up,
                                       const std::vector<Capsule>& attached, const std::set<uint32_t>& skip,
@@ -107,6 +135,10 @@ class SkillPlanner {
                       const std::set<uint32_t>& skip, bool other_arm = true) const;
   std::vector<planners::ObstacleBox> obstacles(const std::set<uint32_t>& skip) const;
   planners::ObstacleArm other_arm_obstacle(ArmId arm) const;
+  // the other arm is under way (its motion has not ended)
+  bool other_moving(ArmId arm) const { return !motion_done(other(arm)); }
+  // a failed plan while the other arm moves is a wait (it may be in the way only for now)
+  SkillError failure_or_wait(ArmId arm, SkillError error) const;
   planners::PlanRequest free_move_request(ArmId arm, const std::vector<Capsule>& attached,
                                           const std::set<uint32_t>& skip) const;
 
@@ -116,7 +148,9 @@ class SkillPlanner {
   TurnDef def_;
   uint64_t seed_;
   int plans_ = 0;  // counts plans so each gets its own seed
-  Motion motion_[kNumArms];
+  ArmSchedule own_schedule_;
+  ArmSchedule* schedule_;
+  std::array<bool, kNumArms> owns_ = {true, true};
   std::optional<std::vector<BlockState>> block_view_;
 };
 

@@ -115,11 +115,38 @@ TEST(TowerRules, DiscardedBlockIsOutOfTheGameAndNotJudged) {
   f.rules.take(4);
   f.rules.discard(4);
   EXPECT_EQ(f.rules.legality(4), Refusal::kNotInTower);
-  EXPECT_FALSE(f.rules.in_play().has_value());
+  EXPECT_TRUE(f.rules.in_play().empty());
   auto poses = f.poses();
   poses[4].translation() << 0.3, 0.0, 0.0;  // lying on the table
   EXPECT_FALSE(f.rules.check_fall(poses).fallen);
   EXPECT_THROW(f.rules.discard(5), std::invalid_argument);  // not in play
+}
+
+// a queued push: one block is carried to its reserved slot while the next is
+// pushed out; the second goes to the slot after the reserved one, both are
+// exempt from the referee while in play, and a placement ends the reservation
+TEST(TowerRules, TwoBlocksInPlayWithAReservedSlot) {
+  Fixture f;
+  f.rules.take(4);
+  const LevelSlot first = f.rules.next_placement();
+  EXPECT_EQ(first, (LevelSlot{4, 1}));
+  f.rules.reserve(4, first);
+  EXPECT_EQ(f.rules.next_placement(), (LevelSlot{4, 0}));
+  EXPECT_THROW(f.rules.reserve(4, first), std::invalid_argument);  // the slot is taken (by itself)
+  f.rules.take(1);
+  EXPECT_EQ(f.rules.in_play().size(), 2u);
+  EXPECT_EQ(f.rules.legality(1), Refusal::kInPlay);
+  EXPECT_THROW(f.rules.reserve(7, {4, 2}), std::invalid_argument);  // 7 is not in play
+  EXPECT_THROW(f.rules.place(1, first), std::invalid_argument);     // reserved for block 4
+  auto poses = f.poses();
+  poses[4].translation().z() += 0.2;  // carried over the tower
+  poses[1].translation().x() += 0.03;  // pushed out
+  EXPECT_FALSE(f.rules.check_fall(poses).fallen);
+  f.rules.place(4, first);
+  EXPECT_EQ(f.rules.next_placement(), (LevelSlot{4, 0}));
+  f.rules.place(1, f.rules.next_placement());
+  EXPECT_TRUE(f.rules.in_play().empty());
+  EXPECT_EQ(f.rules.block_at({4, 0}), 1u);
 }
 
 TEST(TowerRules, DescribeSaysWhyInWords) {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "game/game.h"
+#include "planners/arm_spheres.h"
 #include "robots/model_io.h"
 
 namespace jenga::game {
@@ -77,9 +80,85 @@ TEST(Turn, SelectionsAreRefusedWhileBusyOrIllegal) {
   EXPECT_FALSE(game.busy());
   EXPECT_EQ(game.world().state_hash(), hash);  // refusals change nothing
   ASSERT_FALSE(game.select(4).has_value());
+  // during a turn one selection is queued; a second one is busy
+  EXPECT_TRUE(game.can_queue());
+  ASSERT_FALSE(game.select(1).has_value());
+  EXPECT_FALSE(game.can_queue());
+  EXPECT_EQ(game.state_json()["next"]["block"], 1);
+  EXPECT_EQ(game.state_json()["next"]["phase"], "queued");
+  const auto busy = game.select(2);
+  ASSERT_TRUE(busy.has_value());
+  EXPECT_EQ(busy->code, "busy");
+  EXPECT_NE(busy->message.find("block 1 is queued"), std::string::npos) << busy->message;
+  const auto in_play = game.select(4);
+  ASSERT_TRUE(in_play.has_value());
+  EXPECT_EQ(in_play->code, "busy");
+}
+
+TEST(Turn, InATwoPlayerGameNothingIsQueued) {
+  GameOptions o = eight_levels();
+  o.mode = Mode::kTwoPlayer;
+  Game game(default_arm_model(), default_scene_def(), o);
+  ASSERT_FALSE(game.select(4).has_value());
+  EXPECT_FALSE(game.can_queue());
   const auto busy = game.select(1);
   ASSERT_TRUE(busy.has_value());
   EXPECT_EQ(busy->code, "busy");
+  EXPECT_NE(busy->message.find("two-player"), std::string::npos) << busy->message;
+}
+
+// the smallest gap between the two arms' collision spheres (< 0: they overlap)
+double arm_gap(const Game& game, const planners::ArmSpheres& pusher, const planners::ArmSpheres& stacker) {
+  const World& w = game.world();
+  const auto a = planners::world_balls(pusher, w.base_pose(ArmId::kPusher), w.joint_state(ArmId::kPusher).q);
+  const auto b = planners::world_balls(stacker, w.base_pose(ArmId::kStacker), w.joint_state(ArmId::kStacker).q);
+  double gap = std::numeric_limits<double>::infinity();
+  for (const auto& x : a)
+    for (const auto& y : b) gap = std::min(gap, (x.c - y.c).norm() - x.r - y.r);
+  return gap;
+}
+
+// a block selected during a turn is queued; its push starts once the block in
+// play is in the cup, so the pusher pushes while the stacker carries and
+// places, and the arms never meet
+TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
+  Game game(default_arm_model(), default_scene_def(), eight_levels());
+  const uint32_t first = 3 * 3 + 1, second = 4 * 3 + 1;  // levels 3 and 4, middle
+  ASSERT_FALSE(game.select(first).has_value());
+  const auto steps = static_cast<uint64_t>(2 * kTurnLimit / game.world().dt());
+  uint64_t i = 0;
+  for (; i < steps && game.phase() != Phase::kPulling; ++i) game.step();
+  ASSERT_EQ(game.phase(), Phase::kPulling);
+  ASSERT_FALSE(game.select(second).has_value());
+  const planners::ArmSpheres pusher = planners::build_arm_spheres(default_arm_model(), default_scene_def().arms[0].tool);
+  const planners::ArmSpheres stacker = planners::build_arm_spheres(default_arm_model(), default_scene_def().arms[1].tool);
+  double gap = std::numeric_limits<double>::infinity();
+  bool overlapped = false;  // the pusher pushed while the stacker worked on the block before
+  for (; i < steps && game.history().size() < 2; ++i) {
+    game.step();
+    if (i % 10 != 0) continue;
+    gap = std::min(gap, arm_gap(game, pusher, stacker));
+    const nlohmann::json s = game.state_json();
+    if (!s["next"].is_null() && s["next"]["phase"] != "queued" && !s["turn"].is_null() &&
+        s["turn"]["block"] == first && game.activity(ArmId::kPusher).phase.rfind("pushing", 0) == 0)
+      overlapped = true;
+  }
+  ASSERT_EQ(game.history().size(), 2u) << "the turns did not finish";
+  const TurnResult& a = game.history()[0];
+  const TurnResult& b = game.history()[1];
+  EXPECT_EQ(a.block, first);
+  EXPECT_EQ(a.outcome, Outcome::kStanding) << a.reason;
+  EXPECT_EQ(b.block, second);
+  EXPECT_EQ(b.outcome, Outcome::kStanding) << b.reason;
+  EXPECT_TRUE(overlapped) << "the queued push did not run while the stacker carried";
+  EXPECT_LT(b.start_time, a.end_time);
+  EXPECT_GT(gap, 0.0) << "the arms' collision spheres met";
+  // the second block went to the slot after the first
+  ASSERT_TRUE(a.to && b.to);
+  EXPECT_EQ(a.to->level, 8);
+  EXPECT_EQ(a.to->slot, 1);
+  EXPECT_EQ(b.to->level, 8);
+  EXPECT_EQ(b.to->slot, 0);
 }
 
 }  // namespace

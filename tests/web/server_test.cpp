@@ -442,7 +442,7 @@ TEST_F(PausedServerTest, BusyWhileATurnIsUnderWay) {
   std::vector<uint32_t> legal;
   for (const auto& b : s["tower"])
     if (b["legal"]) legal.push_back(b["id"]);
-  ASSERT_GE(legal.size(), 2u);
+  ASSERT_GE(legal.size(), 3u);
   // block 10 (level 3, middle) first: the stacker can take it on this tower
   // (turn_test), not every block of the bottom levels
   const auto ten = std::find(legal.begin(), legal.end(), 10u);
@@ -454,10 +454,22 @@ TEST_F(PausedServerTest, BusyWhileATurnIsUnderWay) {
   for (int i = 0; i < 500 && state()["turn"].is_null(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_FALSE(state()["turn"].is_null());
-  // the world stands still, so the turn is under way for as long as we look
+  // the world stands still, so the turn is under way for as long as we look:
+  // one more block is queued behind it, a third selection is busy
   r = c.Post("/api/select", json({{"block", legal[1]}}).dump(), "application/json");
+  ASSERT_EQ(r->status, 202);
+  EXPECT_EQ(json::parse(r->body)["queued"], true);
+  for (int i = 0; i < 500 && state()["next"].is_null(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  s = state();
+  ASSERT_FALSE(s["next"].is_null());
+  EXPECT_EQ(s["next"]["block"], legal[1]);
+  EXPECT_EQ(s["next"]["phase"], "queued");
+  EXPECT_EQ(s["can_queue"], false);
+  r = c.Post("/api/select", json({{"block", legal[2]}}).dump(), "application/json");
   EXPECT_EQ(r->status, 409);
   EXPECT_EQ(json::parse(r->body)["error"]["code"], "busy");
+  EXPECT_NE(json::parse(r->body)["error"]["message"].get<std::string>().find("queued"), std::string::npos);
   auto hover = c.Get(("/api/pick?x=1&y=1"));
   EXPECT_EQ(hover->status, 200);
 }

@@ -92,7 +92,8 @@ window.addEventListener('mouseup', async (ev) => {
   if (!px) return;
   try {
     const r = await api('POST', '/api/select', { pixel: px });
-    toast(`Block ${r.block}: the robots are on it`, 'info');
+    toast(r.queued ? `Block ${r.block} is next: the pusher starts on it once the stacker has the block in play`
+                   : `Block ${r.block}: the robots are on it`, 'info');
   } catch (e) { toast(e.message); }
 });
 
@@ -167,6 +168,10 @@ function render(s) {
   stream = s.stream || stream;
   $('mode').textContent = modeNames[s.mode] || s.mode;
   $('whose').textContent = s.over ? 'game over' : s.players === 2 ? `Player ${s.current_player + 1}` : (s.turn ? `turn ${s.turns + 1}` : 'your move');
+  if (!s.over && s.turn) {
+    $('whose').textContent += ` · block ${s.turn.block}` +
+      (s.next ? ` · next: block ${s.next.block} (${s.next.phase})` : s.can_queue ? ' · click the next block to queue it' : '');
+  }
   $('score').textContent = s.score.join(' : ');
   $('tower').textContent = `${s.top_level + 1} levels · ${s.tower.filter((b) => b.legal).length} blocks may be taken`;
   $('rtf').textContent = `sim ${s.sim_time.toFixed(1)} s · ${s.real_time_factor.toFixed(2)}× real time`;
