@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <limits>
 
 #include "game/game.h"
+#include "game/replay.h"
 #include "planners/arm_spheres.h"
 #include "robots/model_io.h"
 
@@ -122,7 +124,9 @@ double arm_gap(const Game& game, const planners::ArmSpheres& pusher, const plann
 // play is in the cup, so the pusher pushes while the stacker carries and
 // places, and the arms never meet
 TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
-  Game game(default_arm_model(), default_scene_def(), eight_levels());
+  GameOptions o = eight_levels();
+  o.record_path = (std::filesystem::temp_directory_path() / "jenga_turn_test_queued.jsonl").string();
+  Game game(default_arm_model(), default_scene_def(), o);
   const uint32_t first = 3 * 3 + 1, second = 4 * 3 + 1;  // levels 3 and 4, middle
   ASSERT_FALSE(game.select(first).has_value());
   const auto steps = static_cast<uint64_t>(2 * kTurnLimit / game.world().dt());
@@ -159,6 +163,13 @@ TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
   EXPECT_EQ(a.to->slot, 1);
   EXPECT_EQ(b.to->level, 8);
   EXPECT_EQ(b.to->slot, 0);
+  // the session, with its queued selection, replays bit for bit
+  game.close_session();
+  const ReplayReport replay = replay_session(read_session(o.record_path), default_arm_model(), default_scene_def());
+  EXPECT_TRUE(replay.ok) << replay.message;
+  EXPECT_EQ(replay.commands, 2);
+  EXPECT_EQ(replay.turns.size(), 2u);
+  std::filesystem::remove(o.record_path);
 }
 
 }  // namespace
