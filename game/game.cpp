@@ -361,8 +361,15 @@ void Game::step() {
   world_.step();
   for (auto& m : motions_)
     if (m && m->done(world_)) m.reset();
-  if (turn_) turn_->after_step();
-  if (next_) next_->after_step();
+  // one arm touches the tower at a time (each turn sees the other's phase as it is now)
+  if (turn_) {
+    turn_->set_tower_held(next_ && next_->touches_tower());
+    turn_->after_step();
+  }
+  if (next_) {
+    next_->set_tower_held(turn_ && turn_->touches_tower());
+    next_->after_step();
+  }
   if (turn_ && turn_->done()) end_turn(turn_);
   if (next_ && next_->done()) end_turn(next_);
   if (session_ && world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)

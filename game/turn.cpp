@@ -146,6 +146,11 @@ bool Turn::stacker_free() const {
   return phase_ == Phase::kSettling && owns(ArmId::kStacker) && !waiting_ && motion_done(ArmId::kStacker);
 }
 
+bool Turn::touches_tower() const {
+  return phase_ == Phase::kPushing || phase_ == Phase::kPushingOut || phase_ == Phase::kPlacing ||
+         phase_ == Phase::kReleasing || phase_ == Phase::kStackerRetreat;
+}
+
 void Turn::abort(const std::string& reason) {
   if (phase_ == Phase::kDone) return;
   result_.failure = "game_over";
@@ -459,7 +464,7 @@ void Turn::after_step() {
   const double t = world_.time() - phase_start_;
   switch (phase_) {
     case Phase::kPusherApproach:
-      if (motion_done(ArmId::kPusher)) enter(Phase::kPushing);
+      if (motion_done(ArmId::kPusher) && !tower_held_) enter(Phase::kPushing);
       break;
     case Phase::kPushing:
     case Phase::kPushingOut: {
@@ -532,7 +537,9 @@ void Turn::after_step() {
         fail("dropped", "the block dropped from the cup while " + std::string(to_string(phase_)));
         break;
       }
-      if (motion_done(ArmId::kStacker)) enter(static_cast<Phase>(static_cast<int>(phase_) + 1));
+      // (the block waits over its slot while the other turn pushes)
+      if (motion_done(ArmId::kStacker) && !(phase_ == Phase::kCarrying && tower_held_))
+        enter(static_cast<Phase>(static_cast<int>(phase_) + 1));
       break;
     }
     case Phase::kReleasing:

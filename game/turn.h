@@ -108,6 +108,10 @@ class Turn {
   bool stacker_free() const;
   void release_stacker() { planner_.set_owns(ArmId::kStacker, false); }
   void acquire_stacker() { planner_.set_owns(ArmId::kStacker, true); }
+  // one arm touches the tower at a time: while the other turn pushes or
+  // places (`held`), this one waits before its own push or placement
+  void set_tower_held(bool held) { tower_held_ = held; }
+  bool touches_tower() const;
   // the game is over (the tower fell in the other turn): the turn ends as it stands
   void abort(const std::string& reason);
 
@@ -195,6 +199,7 @@ class Turn {
   bool pulled_ = false;  // the block has begun to leave the tower
   bool waiting_ = false;  // the phase's plan waits for the other arm to come to rest
   bool stacker_wanted_ = false;  // the next turn waits for the stacker: no way home
+  bool tower_held_ = false;      // the other turn pushes or places
 };
 
 }  // namespace jenga::game

@@ -126,3 +126,37 @@ test('clicking a legal block plays a turn: phases go by, the score changes', asy
   assert.ok(shot.length > 10000);
   await page.close();
 });
+
+test('a block clicked during a turn is queued next', async () => {
+  const page = await browser.newPage({ viewport: { width: 1280, height: 760 } });
+  await page.goto(base + '/');
+  await page.waitForFunction(() => document.getElementById('view').naturalWidth > 0, null, { timeout: 20000 });
+  const state = await getJson('/api/state');
+  const centre = async (id) => {
+    const px = await pixelsOf(id, state.stream);
+    assert.ok(px.length > 0, `block ${id} is not visible`);
+    return px.reduce((a, p) => [a[0] + p[0] / px.length, a[1] + p[1] / px.length], [0, 0]);
+  };
+  // levels 4 and 2, the middle blocks
+  const first = await centre(13), second = await centre(7);
+  await clickStreamPixel(page, first, state.stream);
+  const deadline = Date.now() + 20000;
+  let s = state;
+  while (Date.now() < deadline && !s.turn) {
+    await page.waitForTimeout(100);
+    s = await getJson('/api/state');
+  }
+  assert.ok(s.turn, 'the first click did not start a turn');
+  assert.equal(s.turn.block, 13);
+  assert.equal(s.can_queue, true);
+  // the second click, during the turn, queues block 7: the page says so
+  await clickStreamPixel(page, second, state.stream);
+  await page.waitForFunction(() => /next: block 7/.test(document.getElementById('whose').textContent), null,
+    { timeout: 10000 });
+  const toasts = await page.locator('.toast').allTextContents();
+  assert.ok(toasts.some((t) => /Block 7 is next/.test(t)), toasts.join(' | '));
+  const after = await getJson('/api/state');
+  assert.equal(after.next.block, 7);
+  assert.equal(after.can_queue, false);
+  await page.close();
+});
