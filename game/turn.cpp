@@ -4,19 +4,17 @@
 #include <numbers>
 
 #include "game/planning_scene.h"
+#include "game/skills/take.h"
 #include "planners/cartesian.h"
 #include "planners/planner.h"
 #include "planners/two_arm.h"
-#include "robots/ik.h"
 
 namespace jenga::game {
 
 namespace {
 
-constexpr double kCupRadius = 0.0105;     // m, the suction cup's lip (assets/ur3.json)
 constexpr double kReleaseWait = 0.2;      // s with the suction off before retreating
 constexpr int kStickRolls = 8;  // the stick is round: any roll about its axis will do
-constexpr int kCupRolls = 8;    // so is the cup, before it holds a block
 // the stick force is low-passed over this time before it is judged: the
 // first touch is an impact spike that says nothing about how tight a block is
 constexpr double kForceTau = 0.1;  // s
@@ -118,7 +116,7 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
   for (double slide : {0.0, def.push_slide}) {
     Eigen::Isometry3d pushed = b.X_WB;
     pushed.translation() += push_dir_W_ * (def_.push_depth + slide);
-    const TakePlan take = take_plan(pushed, b.size);
+    const TakePlan take = plan_take(world_, rules_, def_, push_dir_W_, pushed, b.size);
     bool any = false;
     for (size_t g = 0; g < take.goals.size() && !any; ++g)
       any = take.tiers[g] == 0 && planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
@@ -228,53 +226,9 @@ bool Turn::plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, con
   return check(planner_.plan_line(arm, X_WT, speed, what, skip, attached));
 }
 
-double Turn::pull_length(const Eigen::Isometry3d& X_WB, double length) const {
-  // until the block's trailing end is beyond the tower's footprint by the clearance
-  const Eigen::Vector3d tower_c(world_.scene().pedestal_center.x(), world_.scene().pedestal_center.y(), 0);
-  const double trailing = (X_WB.translation() - tower_c).dot(push_dir_W_) - 0.5 * length;
-  return std::max(0.5 * world_.tower().length + def_.pull_clearance - trailing, 0.0);
-}
-
-Turn::TakePlan Turn::take_plan(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size) const {
-  TakePlan t;
-  const Eigen::Vector3d end = X_WB.translation() + push_dir_W_ * (0.5 * size.x());
-  const Eigen::Vector3d grip = end - push_dir_W_ * def_.grip_inset + kUp_W * (0.5 * size.z());
-  const Eigen::Vector3d tower_c(world_.scene().pedestal_center.x(), world_.scene().pedestal_center.y(), 0);
-  // the cup must sit wholly beyond the tower's footprint, on the part that sticks out
-  t.cup_out = (grip - tower_c).dot(push_dir_W_) - kCupRadius - 0.5 * world_.tower().length;
-  t.end_out = (end - tower_c).dot(push_dir_W_) - 0.5 * world_.tower().length;
-  t.grip_X_WT = tool_frame(grip + kUp_W * def_.standoff, -kUp_W, push_dir_W_, 0.0);
-  t.lines = {-(kUp_W * def_.hover + push_dir_W_ * def_.approach_out), push_dir_W_ * pull_length(X_WB, size.x()), kUp_W * (def_.hover + def_.lift_extra)};
-  // the cup's roll fixes how the block hangs from the L-shaped tool, and
-  // so where the wrist must be to place it: the rolls from which the next
-  // slot (either way round) has an IK solution come first
-  const Eigen::Isometry3d X_slot = rules_.slot_pose(rules_.next_placement());
-  const AnalyticIk ik(world_.model());
-  const Eigen::Isometry3d X_BW = world_.base_pose(ArmId::kStacker).inverse();
-  const Eigen::Isometry3d X_FT = world_.model().tool(world_.scene().arms[arm_index(ArmId::kStacker)].tool).X_FT;
-  std::vector<Eigen::Isometry3d> fallback;
-  // the cup comes down onto the end from above and outside, away from the
-  // levels above the block
-  const Eigen::Vector3d approach = kUp_W * def_.hover + push_dir_W_ * def_.approach_out;
-  for (const Eigen::Isometry3d& hover : rolled(translated(t.grip_X_WT, approach), kCupRolls)) {
-    const Eigen::Isometry3d X_TB = translated(hover, -approach).inverse() * X_WB;
-    bool placeable = false;
-    for (double turn : {0.0, std::numbers::pi}) {
-      const Eigen::Isometry3d place =
-          X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * X_TB.inverse();
-      placeable = placeable || !ik.solve(X_BW * translated(place, kUp_W * def_.hover), X_FT).solutions.empty();
-    }
-    (placeable ? t.goals : fallback).push_back(hover);
-  }
-  t.tiers.assign(t.goals.size(), 0);
-  t.goals.insert(t.goals.end(), fallback.begin(), fallback.end());
-  t.tiers.resize(t.goals.size(), 1);
-  return t;
-}
-
 std::optional<SkillError> Turn::start_stacker_approach() {
   const BlockState b = world_.block(BlockId{result_.block});
-  const TakePlan t = take_plan(b.X_WB, b.size);
+  const TakePlan t = plan_take(world_, rules_, def_, push_dir_W_, b.X_WB, b.size);
   if (t.cup_out < 0)
     return SkillError{"not_out", "the block sticks out only " + std::to_string(std::lround(t.end_out * 1000)) +
                                      " mm: not enough for the cup"};
@@ -361,7 +315,7 @@ void Turn::enter(Phase p) {
       pulled_ = true;
       Eigen::Isometry3d out = snap.arms[arm_index(ArmId::kStacker)].X_WT;
       const BlockState b = world_.block(BlockId{result_.block});
-      out.translation() += push_dir_W_ * pull_length(b.X_WB, b.size.x());
+      out.translation() += push_dir_W_ * pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
       plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", push_skip_);
       break;
     }

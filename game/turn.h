@@ -147,20 +147,6 @@ class Turn {
   // again once the other arm rests; anything else fails the turn
   bool check(const std::optional<SkillError>& error);
   double tool_force(ArmId arm) const;
-  // how far a block at X_WB must be pulled along the push axis to be clear
-  double pull_length(const Eigen::Isometry3d& X_WB, double length) const;
-  // how the stacker takes a block lying at X_WB (pushed out): the grip pose,
-  // the hover goals over it (tier 0: the next slot is reachable with that
-  // cup roll) and the straight lines after (descend, pull, lift)
-  struct TakePlan {
-    Eigen::Isometry3d grip_X_WT = Eigen::Isometry3d::Identity();
-    std::vector<Eigen::Isometry3d> goals;
-    std::vector<int> tiers;
-    std::vector<Eigen::Vector3d> lines;
-    double cup_out = 0.0;  // m the cup's lip clears the footprint (< 0: the block is not out enough)
-    double end_out = 0.0;  // m the block's end sticks out
-  };
-  TakePlan take_plan(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size) const;
   // plans the stacker to the protruding end (nullopt: it set off)
   std::optional<SkillError> start_stacker_approach();
 

@@ -1,0 +1,65 @@
+#include "game/skills/take.h"
+
+#include <algorithm>
+#include <numbers>
+
+#include "game/skills/skill_planner.h"
+#include "robots/ik.h"
+
+namespace jenga::game {
+
+namespace {
+
+constexpr double kCupRadius = 0.0105;  // m, the suction cup's lip (assets/ur3.json)
+constexpr int kCupRolls = 8;           // the cup is round: before it holds a block any roll will do
+const Eigen::Vector3d kUp_W(0, 0, 1);
+
+}  // namespace
+
+double pull_length(const World& world, const TurnDef& def, const Eigen::Vector3d& push_dir_W,
+                   const Eigen::Isometry3d& X_WB, double length) {
+  // until the block's trailing end is beyond the tower's footprint by the clearance
+  const Eigen::Vector3d tower_c(world.scene().pedestal_center.x(), world.scene().pedestal_center.y(), 0);
+  const double trailing = (X_WB.translation() - tower_c).dot(push_dir_W) - 0.5 * length;
+  return std::max(0.5 * world.tower().length + def.pull_clearance - trailing, 0.0);
+}
+
+TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& def, const Eigen::Vector3d& push_dir_W,
+                   const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size) {
+  TakePlan t;
+  const Eigen::Vector3d end = X_WB.translation() + push_dir_W * (0.5 * size.x());
+  const Eigen::Vector3d grip = end - push_dir_W * def.grip_inset + kUp_W * (0.5 * size.z());
+  const Eigen::Vector3d tower_c(world.scene().pedestal_center.x(), world.scene().pedestal_center.y(), 0);
+  // the cup must sit wholly beyond the tower's footprint, on the part that sticks out
+  t.cup_out = (grip - tower_c).dot(push_dir_W) - kCupRadius - 0.5 * world.tower().length;
+  t.end_out = (end - tower_c).dot(push_dir_W) - 0.5 * world.tower().length;
+  t.grip_X_WT = tool_frame(grip + kUp_W * def.standoff, -kUp_W, push_dir_W, 0.0);
+  t.lines = {-(kUp_W * def.hover + push_dir_W * def.approach_out), push_dir_W * pull_length(world, def, push_dir_W, X_WB, size.x()), kUp_W * (def.hover + def.lift_extra)};
+  // the cup's roll fixes how the block hangs from the L-shaped tool, and
+  // so where the wrist must be to place it: the rolls from which the next
+  // slot (either way round) has an IK solution come first
+  const Eigen::Isometry3d X_slot = rules.slot_pose(rules.next_placement());
+  const AnalyticIk ik(world.model());
+  const Eigen::Isometry3d X_BW = world.base_pose(ArmId::kStacker).inverse();
+  const Eigen::Isometry3d X_FT = world.model().tool(world.scene().arms[arm_index(ArmId::kStacker)].tool).X_FT;
+  std::vector<Eigen::Isometry3d> fallback;
+  // the cup comes down onto the end from above and outside, away from the
+  // levels above the block
+  const Eigen::Vector3d approach = kUp_W * def.hover + push_dir_W * def.approach_out;
+  for (const Eigen::Isometry3d& hover : rolled(translated(t.grip_X_WT, approach), kCupRolls)) {
+    const Eigen::Isometry3d X_TB = translated(hover, -approach).inverse() * X_WB;
+    bool placeable = false;
+    for (double turn : {0.0, std::numbers::pi}) {
+      const Eigen::Isometry3d place =
+          X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * X_TB.inverse();
+      placeable = placeable || !ik.solve(X_BW * translated(place, kUp_W * def.hover), X_FT).solutions.empty();
+    }
+    (placeable ? t.goals : fallback).push_back(hover);
+  }
+  t.tiers.assign(t.goals.size(), 0);
+  t.goals.insert(t.goals.end(), fallback.begin(), fallback.end());
+  t.tiers.resize(t.goals.size(), 1);
+  return t;
+}
+
+}  // namespace jenga::game
