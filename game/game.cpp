@@ -290,7 +290,8 @@ void Game::end_turn(std::unique_ptr<Turn>& turn) {
   }
   if (!turn_ && next_) {
     turn_ = std::move(next_);
-    if (!turn_->owns(ArmId::kStacker)) turn_->acquire_stacker();
+    turn_->acquire_stacker();
+    turn_->set_push_held(false);
   }
 }
 
@@ -346,14 +347,8 @@ void Game::step() {
     }
   }
   start_queued();
-  // the stacker goes from one turn's block to the next's when that one waits
-  if (turn_ && next_) {
-    if (next_->phase() == Phase::kAwaitStacker) turn_->want_stacker();
-    if (next_->phase() == Phase::kAwaitStacker && turn_->stacker_free()) {
-      turn_->release_stacker();
-      next_->acquire_stacker();
-    }
-  }
+  // with a queued push under way the stacker goes from one block to the next
+  if (turn_ && next_) turn_->want_stacker();
   for (const auto& m : motions_)
     if (m) m->before_step(world_);
   if (turn_) turn_->before_step();
@@ -361,13 +356,10 @@ void Game::step() {
   world_.step();
   for (auto& m : motions_)
     if (m && m->done(world_)) m.reset();
-  // one arm touches the tower at a time (each turn sees the other's phase as it is now)
-  if (turn_) {
-    turn_->set_tower_held(next_ && next_->touches_tower());
-    turn_->after_step();
-  }
+  if (turn_) turn_->after_step();
+  // a queued push touches the tower once the turn before is over
   if (next_) {
-    next_->set_tower_held(turn_ && turn_->touches_tower());
+    next_->set_push_held(turn_ != nullptr);
     next_->after_step();
   }
   if (turn_ && turn_->done()) end_turn(turn_);

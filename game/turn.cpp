@@ -37,7 +37,6 @@ const char* to_string(Phase p) {
     case Phase::kPusherApproach: return "approaching";
     case Phase::kPushing: return "pushing";
     case Phase::kPushingOut: return "pushing out";
-    case Phase::kAwaitStacker: return "waiting for the stacker";
     case Phase::kPusherClear: return "clearing";
     case Phase::kPusherRetract: return "retracting";
     case Phase::kStackerApproach: return "approaching";
@@ -117,9 +116,12 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
     Eigen::Isometry3d pushed = b.X_WB;
     pushed.translation() += push_dir_W_ * (def_.push_depth + slide);
     const TakePlan take = plan_take(world_, rules_, def_, push_dir_W_, pushed, b.size);
+    // (the pull and the lift carry the block: checked with it in the cup)
+    const FollowUpGrip grip{1, block, pushed, b.size};
     bool any = false;
     for (size_t g = 0; g < take.goals.size() && !any; ++g)
-      any = take.tiers[g] == 0 && planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false);
+      any = take.tiers[g] == 0 &&
+            planner_.reachable(ArmId::kStacker, take.goals[g], take.lines, push_skip_, false, grip);
     takeable = takeable && any;
     if (!takeable) break;
   }
@@ -138,15 +140,6 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
 bool Turn::takes_queued_push() const {
   const bool carrying = phase_ >= Phase::kCarrying && phase_ <= Phase::kSettling && phase_ != Phase::kRecovering;
   return carrying && owns(ArmId::kPusher) && motion_done(ArmId::kPusher);
-}
-
-bool Turn::stacker_free() const {
-  return phase_ == Phase::kSettling && owns(ArmId::kStacker) && !waiting_ && motion_done(ArmId::kStacker);
-}
-
-bool Turn::touches_tower() const {
-  return phase_ == Phase::kPushing || phase_ == Phase::kPushingOut || phase_ == Phase::kPlacing ||
-         phase_ == Phase::kReleasing || phase_ == Phase::kStackerRetreat;
 }
 
 void Turn::abort(const std::string& reason) {
@@ -241,8 +234,9 @@ std::optional<SkillError> Turn::start_stacker_approach() {
   if (goals.empty()) goals = t.goals;
   // the lines are checked as they will be run: the cup works right beside
   // the levels next to the block (physics has them)
+  // (the pull and the lift carry the block: checked with it in the cup)
   return planner_.plan_free(ArmId::kStacker, goals, "reach the protruding end", t.lines, {}, {}, push_skip_,
-                            &last_goal_);
+                            &last_goal_, {}, FollowUpGrip{1, result_.block, b.X_WB, b.size});
 }
 
 void Turn::enter(Phase p) {
@@ -287,8 +281,6 @@ void Turn::enter(Phase p) {
       stacker_prestarted_ = !start_stacker_approach();
       break;
     }
-    case Phase::kAwaitStacker:
-      break;
     case Phase::kStackerApproach: {
       // first with the pusher where it backed out to; if the stacker cannot
       // take the block so, the pusher goes home and the stacker tries again
@@ -370,8 +362,8 @@ void Turn::enter(Phase p) {
       break;
     }
     case Phase::kSettling:
-      // the stacker goes home while the tower settles, unless the next turn's
-      // block waits for it (it goes there straight from here)
+      // the stacker goes home while the tower settles, unless a queued push
+      // is under way (it goes to that block straight from here)
       if (!stacker_wanted_) plan_home(ArmId::kStacker);
       break;
     case Phase::kRecovering: {
@@ -418,7 +410,7 @@ void Turn::after_step() {
   const double t = world_.time() - phase_start_;
   switch (phase_) {
     case Phase::kPusherApproach:
-      if (motion_done(ArmId::kPusher) && !tower_held_) enter(Phase::kPushing);
+      if (motion_done(ArmId::kPusher) && !push_held_) enter(Phase::kPushing);
       break;
     case Phase::kPushing:
     case Phase::kPushingOut: {
@@ -448,12 +440,9 @@ void Turn::after_step() {
                                       std::to_string(std::lround(result_.peak_push_force * 100) / 100.0).substr(0, 4) +
                                       " N early in the push; choose another");
         } else {
-          enter(owns(ArmId::kStacker) ? Phase::kStackerApproach : Phase::kAwaitStacker);
+          enter(Phase::kStackerApproach);
         }
       }
-      break;
-    case Phase::kAwaitStacker:
-      if (owns(ArmId::kStacker)) enter(Phase::kStackerApproach);
       break;
     case Phase::kPusherClear:
       if (motion_done(ArmId::kPusher)) enter(Phase::kStackerApproach);
@@ -491,9 +480,7 @@ void Turn::after_step() {
         fail("dropped", "the block dropped from the cup while " + std::string(to_string(phase_)));
         break;
       }
-      // (the block waits over its slot while the other turn pushes)
-      if (motion_done(ArmId::kStacker) && !(phase_ == Phase::kCarrying && tower_held_))
-        enter(static_cast<Phase>(static_cast<int>(phase_) + 1));
+      if (motion_done(ArmId::kStacker)) enter(static_cast<Phase>(static_cast<int>(phase_) + 1));
       break;
     }
     case Phase::kReleasing:

@@ -38,7 +38,6 @@ enum class Phase {
   kPushingOut,       // the rest of the push, faster, once the block gave
   kPusherRetract,    // back out along the axis
   kPusherClear,      // home, when the stacker could not take the block with the pusher where it was
-  kAwaitStacker,     // a queued push is done: the stacker is still busy with the turn before
   kStackerApproach,  // free move above the protruding end
   kStackerDescend,   // down onto the top face
   kGripping,         // suction on, waiting for the grip
@@ -97,21 +96,20 @@ class Turn {
 
   // the arms this turn commands
   bool owns(ArmId arm) const { return planner_.owns(arm); }
-  // a queued push may start now: the block is off the tower, in the cup, and
-  // the pusher is this turn's and at rest
+  // a queued push may set off now: the block is off the tower, in the cup,
+  // and the pusher is this turn's and at rest
   bool takes_queued_push() const;
   // the queued push takes the pusher
   void release_pusher() { planner_.set_owns(ArmId::kPusher, false); }
-  // the next turn waits for the stacker: once this one has placed its block it
-  // does not go home, and lets the stacker go (stacker_free) while it settles
+  // a queued push is under way: once this turn's block is placed the stacker
+  // waits over the tower instead of going home (it goes to the next block from there)
   void want_stacker() { stacker_wanted_ = true; }
-  bool stacker_free() const;
-  void release_stacker() { planner_.set_owns(ArmId::kStacker, false); }
+  // the turn before is over: the stacker is this turn's too
   void acquire_stacker() { planner_.set_owns(ArmId::kStacker, true); }
-  // one arm touches the tower at a time: while the other turn pushes or
-  // places (`held`), this one waits before its own push or placement
-  void set_tower_held(bool held) { tower_held_ = held; }
-  bool touches_tower() const;
+  // the push waits while `held`: a queued push touches the tower only once
+  // the turn before is over (its block placed, the tower settled and judged),
+  // so every push meets a tower at rest, as in a game without a queue
+  void set_push_held(bool held) { push_held_ = held; }
   // the game is over (the tower fell in the other turn): the turn ends as it stands
   void abort(const std::string& reason);
 
@@ -185,7 +183,7 @@ class Turn {
   bool pulled_ = false;  // the block has begun to leave the tower
   bool waiting_ = false;  // the phase's plan waits for the other arm to come to rest
   bool stacker_wanted_ = false;  // the next turn waits for the stacker: no way home
-  bool tower_held_ = false;      // the other turn pushes or places
+  bool push_held_ = false;       // the turn before is not over: the push waits
 };
 
 }  // namespace jenga::game

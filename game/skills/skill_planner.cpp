@@ -8,6 +8,7 @@
 #include "planners/cartesian.h"
 #include "planners/two_arm.h"
 #include "robots/ik.h"
+#include "robots/kinematics.h"
 
 namespace jenga::game {
 
@@ -163,14 +164,24 @@ planners::PlanRequest SkillPlanner::free_move_request(ArmId arm, const std::vect
 
 bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT,
                                   const std::vector<Eigen::Vector3d>& follow_up,
-                                  const std::set<uint32_t>& skip, bool other_arm) const {
+                                  const std::set<uint32_t>& skip, bool other_arm,
+                                  const std::optional<FollowUpGrip>& grip) const {
   const ArmModel& model = world_.model();
   const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
-  const LineChecker lc(*this, arm, skip, {}, other_arm);
-  for (const Eigen::Vector3d& d : follow_up) {
-    X_WT.translation() += d;
+  std::optional<LineChecker> lc;
+  lc.emplace(*this, arm, skip, std::vector<Capsule>{}, other_arm);
+  for (size_t k = 0; k < follow_up.size(); ++k) {
+    if (grip && k == grip->from_line) {
+      // the block hangs from the tool from here on, where the tool now is
+      const Eigen::Isometry3d X_WF = world_.base_pose(arm) * fk_flange(model, q);
+      std::set<uint32_t> held_skip = skip;
+      held_skip.insert(grip->block);
+      lc.emplace(*this, arm, held_skip, std::vector<Capsule>{carried_block_capsule(X_WF, grip->X_WB, grip->size)},
+                 other_arm);
+    }
+    X_WT.translation() += follow_up[k];
     const planners::CartesianResult r =
-        planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc.checker, &lc.motion);
+        planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc->checker, &lc->motion);
     if (!r.ok()) return false;
     q = r.path.back();
   }
@@ -183,7 +194,8 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
                                                   const std::vector<Capsule>& attached,
                                                   const std::set<uint32_t>& skip,
                                                   const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached,
-                                                  const std::vector<int>& tiers) {
+                                                  const std::vector<int>& tiers,
+                                                  const std::optional<FollowUpGrip>& grip) {
   if (!tiers.empty() && tiers.size() != goals.size()) throw std::invalid_argument("plan_free: one tier per goal");
   const ArmModel& model = world_.model();
   planners::PlanRequest req = free_move_request(arm, attached, skip);
@@ -219,7 +231,7 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
   std::string code = "no_ik";
   bool met_other = false;
   for (const Candidate& c : candidates) {
-    if (!lines_feasible(arm, c.q, goals[c.goal], follow_up, line_skip)) {
+    if (!lines_feasible(arm, c.q, goals[c.goal], follow_up, line_skip, true, grip)) {
       code = "no_line";
       last_message = "no IK solution from which the following straight moves stay clear of singularities";
       continue;
@@ -249,7 +261,8 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
 }
 
 bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
-                             const std::set<uint32_t>& line_skip, bool other_arm) const {
+                             const std::set<uint32_t>& line_skip, bool other_arm,
+                             const std::optional<FollowUpGrip>& grip) const {
   const ArmModel& model = world_.model();
   const AnalyticIk ik(model);
   const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
@@ -257,7 +270,7 @@ bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std
   if (sols.status != IkStatus::kOk) return false;
   const JointVector q0 = world_.joint_state(arm).q;
   for (const IkSolution& s : sols.solutions)
-    if (!s.singular && lines_feasible(arm, unwrap_near(model, s.q, q0), goal, follow_up, line_skip, other_arm))
+    if (!s.singular && lines_feasible(arm, unwrap_near(model, s.q, q0), goal, follow_up, line_skip, other_arm, grip))
       return true;
   return false;
 }

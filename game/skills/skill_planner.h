@@ -55,6 +55,16 @@ struct ArmSchedule {
   Motion motion[kNumArms];
 };
 
+// the follow-up lines of a move that grips a block on the way: from line
+// `from_line` on, the block (lying at X_WB) hangs from the tool, and those
+// lines are checked with it attached (and itself no obstacle)
+struct FollowUpGrip {
+  size_t from_line = 0;
+  uint32_t block = 0;
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+};
+
 // a plan that had to wait: the other arm's motion is in the way (or, while it
 // moves, the plan failed against where it stands now). Plan again once it rests
 inline constexpr const char* kWaitForOtherArm = "wait";
@@ -105,12 +115,14 @@ class SkillPlanner {
                                       const std::vector<Eigen::Vector3d>& follow_up,
                                       const std::vector<Capsule>& attached, const std::set<uint32_t>& skip,
                                       const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached = nullptr,
-                                      const std::vector<int>& tiers = {});
+                                      const std::vector<int>& tiers = {},
+                                      const std::optional<FollowUpGrip>& grip = std::nullopt);
   // does `goal` have a non-singular IK solution from which the `follow_up`
   // lines are feasible? (no free move is planned). Without `other_arm` the
   // other arm is left out (it will have moved by then)
   bool reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,
-                 const std::set<uint32_t>& line_skip, bool other_arm = true) const;
+                 const std::set<uint32_t>& line_skip, bool other_arm = true,
+                 const std::optional<FollowUpGrip>& grip = std::nullopt) const;
   std::optional<SkillError> plan_home(ArmId arm, const std::vector<Capsule>& attached = {});
   // a straight tool line, checked against every obstacle but the blocks in
   // `skip` (the block the tool touches on purpose), with `attached` capsules
@@ -132,7 +144,8 @@ class SkillPlanner {
     planners::SphereMotionValidator motion;
   };
   bool lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_WT, const std::vector<Eigen::Vector3d>& follow_up,
-                      const std::set<uint32_t>& skip, bool other_arm = true) const;
+                      const std::set<uint32_t>& skip, bool other_arm = true,
+                      const std::optional<FollowUpGrip>& grip = std::nullopt) const;
   std::vector<planners::ObstacleBox> obstacles(const std::set<uint32_t>& skip) const;
   planners::ObstacleArm other_arm_obstacle(ArmId arm) const;
   // the other arm is under way (its motion has not ended)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 
@@ -120,9 +121,9 @@ double arm_gap(const Game& game, const planners::ArmSpheres& pusher, const plann
   return gap;
 }
 
-// a block selected during a turn is queued; its push starts once the block in
-// play is in the cup, so the pusher pushes while the stacker carries and
-// places, and the arms never meet
+// a block selected during a turn is queued; the pusher sets off for it once
+// the block in play is in the cup, while the stacker carries and places it,
+// and pushes once that turn is over (the tower settled); the arms never meet
 TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
   GameOptions o = eight_levels();
   o.record_path = (std::filesystem::temp_directory_path() / "jenga_turn_test_queued.jsonl").string();
@@ -137,14 +138,14 @@ TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
   const planners::ArmSpheres pusher = planners::build_arm_spheres(default_arm_model(), default_scene_def().arms[0].tool);
   const planners::ArmSpheres stacker = planners::build_arm_spheres(default_arm_model(), default_scene_def().arms[1].tool);
   double gap = std::numeric_limits<double>::infinity();
-  bool overlapped = false;  // the pusher pushed while the stacker worked on the block before
+  bool overlapped = false;  // the pusher approached the next block while the stacker worked on the one before
   for (; i < steps && game.history().size() < 2; ++i) {
     game.step();
     if (i % 10 != 0) continue;
     gap = std::min(gap, arm_gap(game, pusher, stacker));
     const nlohmann::json s = game.state_json();
     if (!s["next"].is_null() && s["next"]["phase"] != "queued" && !s["turn"].is_null() &&
-        s["turn"]["block"] == first && game.activity(ArmId::kPusher).phase.rfind("pushing", 0) == 0)
+        s["turn"]["block"] == first && game.activity(ArmId::kPusher).phase == "approaching")
       overlapped = true;
   }
   ASSERT_EQ(game.history().size(), 2u) << "the turns did not finish";
@@ -154,8 +155,12 @@ TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
   EXPECT_EQ(a.outcome, Outcome::kStanding) << a.reason;
   EXPECT_EQ(b.block, second);
   EXPECT_EQ(b.outcome, Outcome::kStanding) << b.reason;
-  EXPECT_TRUE(overlapped) << "the queued push did not run while the stacker carried";
+  EXPECT_TRUE(overlapped) << "the pusher did not set off while the stacker carried";
   EXPECT_LT(b.start_time, a.end_time);
+  // ... and touched the tower only once the turn before was over
+  const auto push = std::find_if(b.phases.begin(), b.phases.end(), [](const auto& p) { return p.first == Phase::kPushing; });
+  ASSERT_NE(push, b.phases.end());
+  EXPECT_GE(push->second, a.end_time);
   EXPECT_GT(gap, 0.0) << "the arms' collision spheres met";
   // the second block went to the slot after the first
   ASSERT_TRUE(a.to && b.to);
