@@ -76,7 +76,7 @@ std::function<int()> setup_render(CLI::App& cmd) {
   cmd.add_option("--out", args->out, "output file, .png or .jpg")->required();
   cmd.add_option("--highlight", args->highlight, "block ids to highlight");
   cmd.add_flag("--stream", args->stream,
-               "the stream's fast settings (post-process AA, 2 PCF taps) instead of a still's");
+               "the stream's fast settings (post-process AA, one bilinear PCF tap) instead of a still's");
   cmd.add_flag("--no-shadows", args->no_shadows, "no shadow map");
   cmd.add_flag(
       "--overlays", args->overlays,

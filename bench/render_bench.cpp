@@ -1,5 +1,5 @@
 // Render + JPEG encode of the full default scene (54 blocks, two arms with
-// tools) on llvmpipe, shaded with the stream's settings (Blinn-Phong, PCF
+// tools) on llvmpipe, shaded with the stream's settings (Blinn-Phong, 1-tap PCF
 // shadow map, procedural wood, post-process AA), still and with an arm
 // moving (the shadow map redrawn every frame), the same scene again (the
 // picture reused), and as the fixed-function

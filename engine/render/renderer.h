@@ -32,11 +32,15 @@ struct RenderOptions {
   int msaa_samples = 0;         // 0 or 1: no multisampling (llvmpipe's MSAA costs more than a frame)
   bool post_aa = true;          // CPU FXAA-style pass on the read-back (post_aa.h)
   bool shadows = true;
-  int pcf_taps = 2;             // 1, 2 or 4 bilinear shadow-map taps a pixel
+  // 1, 2 or 4 bilinear shadow-map taps a pixel. One tap is the hardware
+  // compare's 2x2 bilinear PCF: on llvmpipe each tap costs about a tenth of
+  // the frame, and two taps offset by the softness drew a doubled penumbra
+  // edge, where one draws a single soft one
+  int pcf_taps = 1;
   // texels a side over the shadow casters (arms, tower: about 1.6 mm a texel);
   // llvmpipe's depth pass costs in proportion to the texels the casters cover
   int shadow_map_size = 512;
-  float shadow_softness = 1.5f; // PCF kernel radius in texels: the penumbra width
+  float shadow_softness = 1.5f; // PCF kernel radius in texels (2 and 4 taps): the penumbra width
 
   static RenderOptions still() {
     RenderOptions o;
