@@ -1,6 +1,7 @@
 #include "engine/video/yuv.h"
 
 #include <cstddef>
+#include <cstring>
 
 namespace jenga {
 
@@ -46,11 +47,61 @@ void convert(const uint8_t* pixels, int w, int h, bool bottom_up, const YuvPlane
   }
 }
 
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define JENGA_YUV_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define JENGA_YUV_CLONES
+#endif
+
+// the same for RGBA, in two simple sweeps a row pair that the compiler
+// vectorises (built for AVX2 too, chosen at load time): the lumas of each
+// row a pixel at a time, then the chroma a 2x2 block at a time. The render
+// thread of a video export converts every frame, so this is on its path
+JENGA_YUV_CLONES void convert_rgba(const uint8_t* pixels, int w, int h, bool bottom_up, const YuvPlanes& out) {
+  const ptrdiff_t stride = static_cast<ptrdiff_t>(w) * 4;
+  for (int y = 0; y < h; y += 2) {
+    const uint8_t* r0 = pixels + (bottom_up ? h - 1 - y : y) * stride;
+    const uint8_t* r1 = bottom_up ? r0 - stride : r0 + stride;
+    uint8_t* y0 = out.y + static_cast<ptrdiff_t>(y) * out.y_stride;
+    uint8_t* y1 = y0 + out.y_stride;
+    uint8_t* u = out.u + static_cast<ptrdiff_t>(y / 2) * out.u_stride;
+    uint8_t* v = out.v + static_cast<ptrdiff_t>(y / 2) * out.v_stride;
+    // a pixel read as one little-endian word: r, g, b in its low three bytes
+    for (int x = 0; x < w; ++x) {
+      uint32_t a, b;
+      std::memcpy(&a, r0 + 4 * x, 4);
+      std::memcpy(&b, r1 + 4 * x, 4);
+      y0[x] = static_cast<uint8_t>((kYr * static_cast<int>(a & 0xff) + kYg * static_cast<int>((a >> 8) & 0xff) +
+                                    kYb * static_cast<int>((a >> 16) & 0xff) + kYOffset) >>
+                                   kShift);
+      y1[x] = static_cast<uint8_t>((kYr * static_cast<int>(b & 0xff) + kYg * static_cast<int>((b >> 8) & 0xff) +
+                                    kYb * static_cast<int>((b >> 16) & 0xff) + kYOffset) >>
+                                   kShift);
+    }
+    for (int x = 0; x < w / 2; ++x) {
+      uint32_t a0, a1, b0, b1;
+      std::memcpy(&a0, r0 + 8 * x, 4);
+      std::memcpy(&a1, r0 + 8 * x + 4, 4);
+      std::memcpy(&b0, r1 + 8 * x, 4);
+      std::memcpy(&b1, r1 + 8 * x + 4, 4);
+      auto channel = [&](int shift) {
+        return static_cast<int>(((a0 >> shift) & 0xff) + ((a1 >> shift) & 0xff) + ((b0 >> shift) & 0xff) +
+                                ((b1 >> shift) & 0xff));
+      };
+      const int sr = channel(0), sg = channel(8), sb = channel(16);
+      u[x] = static_cast<uint8_t>((kUr * sr + kUg * sg + kUb * sb + 4 * kCOffset) >> (kShift + 2));
+      v[x] = static_cast<uint8_t>((kVr * sr + kVg * sg + kVb * sb + 4 * kCOffset) >> (kShift + 2));
+    }
+  }
+}
+
 }  // namespace
 
 void rgb_to_yuv420(const uint8_t* pixels, int width, int height, int channels, bool bottom_up,
                    const YuvPlanes& out) {
-  if (channels == 4)
+  if (channels == 4 && width % 2 == 0 && height % 2 == 0)
+    convert_rgba(pixels, width, height, bottom_up, out);
+  else if (channels == 4)
     convert<4>(pixels, width, height, bottom_up, out);
   else
     convert<3>(pixels, width, height, bottom_up, out);

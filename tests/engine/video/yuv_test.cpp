@@ -88,5 +88,31 @@ TEST(Yuv, RgbaBottomUpIsTheSamePictureAsRgbTopDown) {
   EXPECT_EQ(a.v, b.v);
 }
 
+// the RGBA path (vectorised, the renderer's read-back) against the RGB one
+// at widths that leave every remainder after whole vector steps, both row orders
+TEST(Yuv, RgbaMatchesRgbAtAnyWidth) {
+  for (const int w : {2, 14, 30, 64, 70, 1282}) {
+    const int h = 4;
+    for (const bool bottom_up : {false, true}) {
+      std::vector<uint8_t> rgb(static_cast<size_t>(w) * h * 3), rgba(static_cast<size_t>(w) * h * 4);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const int row = bottom_up ? h - 1 - y : y;
+          for (int c = 0; c < 3; ++c) {
+            rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = channel(x, y, c);
+            rgba[(static_cast<size_t>(row) * w + x) * 4 + c] = channel(x, y, c);
+          }
+          rgba[(static_cast<size_t>(row) * w + x) * 4 + 3] = static_cast<uint8_t>(x);  // ignored
+        }
+      Planes a(w, h), b(w, h);
+      rgb_to_yuv420(rgb.data(), w, h, 3, false, a.view());
+      rgb_to_yuv420(rgba.data(), w, h, 4, bottom_up, b.view());
+      EXPECT_EQ(a.y, b.y) << w << (bottom_up ? " bottom-up" : " top-down");
+      EXPECT_EQ(a.u, b.u) << w << (bottom_up ? " bottom-up" : " top-down");
+      EXPECT_EQ(a.v, b.v) << w << (bottom_up ? " bottom-up" : " top-down");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace jenga
