@@ -14,7 +14,10 @@
 //   ompl_hierarchical  OMPL RRTConnect with our hierarchical motion validator
 // Reports success rate, median and 95th percentile planning time, and
 // configuration checks per second, per planner, the configuration check cost
-// on the game scene, and a closing table with the ratios to the anchor.
+// on the game scene on both of ArmChecker's paths (scalar, AVX2: check/*/scalar
+// and check/*/avx2, and check/paths alternating the two block by block, so a
+// change of load on the shared machine hits both alike), and a closing table
+// with the ratios to the anchor.
 // `--benchmark_format=json` works (the machine is in the context). Times are
 // the planning thread's CPU time (the machine is shared).
 #include <benchmark/benchmark.h>
@@ -303,10 +306,13 @@ void print_table(const std::vector<std::string>& planners, const std::string& an
 
 // the configuration check alone on the game scene: configurations drawn from
 // the problems' straight start-goal segments and from uniform samples, fixed seed
-void BM_ConfigurationCheck(benchmark::State& state, bool uniform) {
+void BM_ConfigurationCheck(benchmark::State& state, bool uniform, planners::CheckPath path) {
   const Setup& s = setup();
   std::vector<std::unique_ptr<Instance>> inst;
-  for (const Problem& p : s.problems) inst.push_back(std::make_unique<Instance>(s, p));
+  for (const Problem& p : s.problems) {
+    inst.push_back(std::make_unique<Instance>(s, p));
+    inst.back()->checker.set_path(path);
+  }
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-M_PI, M_PI), unit(0.0, 1.0);
   std::vector<std::pair<int, JointVector>> qs;
@@ -329,6 +335,41 @@ void BM_ConfigurationCheck(benchmark::State& state, bool uniform) {
   state.counters["valid_fraction"] = static_cast<double>(valid) / std::max<size_t>(k, 1);
 }
 
+// both paths in one run, alternating blocks of the segment configurations:
+// per path the median block's CPU time per check, and the ratio
+void BM_CheckPaths(benchmark::State& state) {
+  const Setup& s = setup();
+  std::vector<std::unique_ptr<Instance>> inst;
+  for (const Problem& p : s.problems) inst.push_back(std::make_unique<Instance>(s, p));
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<std::pair<int, JointVector>> qs;
+  for (int k = 0; k < 1024; ++k) {
+    const int i = static_cast<int>(k % s.problems.size());
+    qs.push_back({i, s.problems[i].start + unit(rng) * (s.problems[i].goal - s.problems[i].start)});
+  }
+  const std::vector<planners::CheckPath> paths = planners::cpu_has_avx2()
+                                                     ? std::vector<planners::CheckPath>{planners::CheckPath::kScalar, planners::CheckPath::kAvx2}
+                                                     : std::vector<planners::CheckPath>{planners::CheckPath::kScalar};
+  std::vector<std::vector<double>> ns(paths.size());
+  int valid[2] = {0, 0};
+  for (auto _ : state) {
+    for (size_t p = 0; p < paths.size(); ++p) {
+      for (auto& in : inst) in->checker.set_path(paths[p]);
+      const double t0 = cpu_seconds();
+      for (const auto& [i, q] : qs) valid[p] += inst[i]->checker.is_valid(q);
+      ns[p].push_back(1e9 * (cpu_seconds() - t0) / qs.size());
+    }
+  }
+  for (auto& in : inst) in->checker.set_path(planners::best_check_path());
+  state.counters["scalar_ns"] = percentile(ns[0], 0.5);
+  if (paths.size() > 1) {
+    state.counters["avx2_ns"] = percentile(ns[1], 0.5);
+    state.counters["avx2_over_scalar"] = percentile(ns[1], 0.5) / percentile(ns[0], 0.5);
+    state.counters["same_answers"] = valid[0] == valid[1];
+  }
+}
+
 }  // namespace
 }  // namespace jenga::bench
 
@@ -339,8 +380,14 @@ int main(int argc, char** argv) {
   benchmark::AddCustomContext("machine", machine());
   benchmark::AddCustomContext("problems", std::to_string(setup().problems.size()));
   benchmark::AddCustomContext("motion_margin_m", std::to_string(kMargin));
-  benchmark::RegisterBenchmark("check/segment_configs", BM_ConfigurationCheck, false);
-  benchmark::RegisterBenchmark("check/uniform_configs", BM_ConfigurationCheck, true);
+  // the configuration check on both paths side by side: the scalar one is the anchor
+  for (const bool uniform : {false, true}) {
+    const std::string set = uniform ? "check/uniform_configs" : "check/segment_configs";
+    benchmark::RegisterBenchmark((set + "/scalar").c_str(), BM_ConfigurationCheck, uniform, jenga::planners::CheckPath::kScalar);
+    if (jenga::planners::cpu_has_avx2())
+      benchmark::RegisterBenchmark((set + "/avx2").c_str(), BM_ConfigurationCheck, uniform, jenga::planners::CheckPath::kAvx2);
+  }
+  benchmark::RegisterBenchmark("check/paths", BM_CheckPaths)->Iterations(400);
   const std::vector<std::string> planners = {"ours",          "ours_discrete",    "ours_no_direct",
                                              "ompl_discrete", "ompl_our_samples", "ompl_hierarchical"};
   for (const std::string& planner : planners) {

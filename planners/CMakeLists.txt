@@ -5,6 +5,7 @@ add_library(jenga_planners STATIC
   arm_spheres.cpp
   collision_world.cpp
   arm_checker.cpp
+  arm_checker_avx2.cpp
   motion_validator.cpp
   nearest_neighbors.cpp
   rrt_connect.cpp
@@ -13,6 +14,9 @@ add_library(jenga_planners STATIC
   cartesian.cpp
   two_arm.cpp
   planner.cpp)
+# the SIMD path must round exactly as the scalar one: no contraction into
+# fused multiply-adds (its functions target avx2 alone, never -march)
+set_source_files_properties(arm_checker_avx2.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(jenga_planners PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jenga_planners PUBLIC jenga_robots Eigen3::Eigen)
 

@@ -58,6 +58,7 @@ class CollisionWorld {
   const std::vector<ObstacleArm>& arms() const { return arms_; }
 
  private:
+  friend struct ArmCheckerAvx2;  // the SIMD path reads the flat boxes, tree and arm spheres
   // a box in the form the test wants: world-to-box rotation, centre, half extents
   struct FlatBox {
     Eigen::Matrix3d R_OW;

@@ -1,6 +1,7 @@
 jenga_add_test(arm_spheres_test arm_spheres_test.cpp jenga_planners jenga_robots_io)
 jenga_add_test(collision_world_test collision_world_test.cpp jenga_planners jenga_robots_io)
 jenga_add_test(arm_checker_test arm_checker_test.cpp jenga_planners jenga_robots_io)
+jenga_add_test(arm_checker_avx2_test arm_checker_avx2_test.cpp jenga_planners jenga_robots_io)
 jenga_add_test(motion_validator_test motion_validator_test.cpp jenga_planners jenga_robots_io)
 jenga_add_test(nearest_neighbors_test nearest_neighbors_test.cpp jenga_planners)
 jenga_add_test(rrt_connect_test rrt_connect_test.cpp jenga_planners jenga_robots_io)
