@@ -89,32 +89,36 @@ bool ArmChecker::is_free_swept(const JointVector& q, const JointVector& D) const
 
 bool ArmChecker::collides(const JointVector& q, const Growth& grow, bool limits, const JointVector* swept) const {
   if (path_ == CheckPath::kScalar) return check(q, grow, limits, swept).collision();
-  detail::Posed posed;
   CollisionReport rep;
-  if (!pose(q, grow, limits, swept, posed, rep)) return true;
+  if (limits && outside_limits(q, rep)) return true;
+  const detail::Posed posed = posed_at(q, grow, swept);
   return world_avx2(posed) || self(posed).collision();
 }
 
 CollisionReport ArmChecker::check(const JointVector& q, const Growth& grow, bool limits, const JointVector* swept) const {
-  detail::Posed posed;
   CollisionReport rep;
-  if (!pose(q, grow, limits, swept, posed, rep)) return rep;
+  if (limits && outside_limits(q, rep)) return rep;
+  const detail::Posed posed = posed_at(q, grow, swept);
   rep = world_scalar(posed);
   if (rep.collision()) return rep;
   return self(posed);
 }
 
-bool ArmChecker::pose(const JointVector& q, const Growth& grow_in, bool limits, const JointVector* swept,
-                      detail::Posed& out, CollisionReport& rep) const {
+bool ArmChecker::outside_limits(const JointVector& q, CollisionReport& rep) const {
   const ArmModel& model = *arm_.model;
-  for (int i = 0; limits && i < kNumJoints; ++i) {
+  for (int i = 0; i < kNumJoints; ++i) {
     if (!(q[i] >= model.limits[i].lower && q[i] <= model.limits[i].upper)) {
       rep.kind = CollisionReport::Kind::kJointLimit;
       rep.body = i;
-      return false;
+      return true;
     }
   }
-  out.f = body_frames(arm_, X_WB_, q);
+  return false;
+}
+
+detail::Posed ArmChecker::posed_at(const JointVector& q, const Growth& grow_in, const JointVector* swept) const {
+  // the frames built in place (no copy of their 84 doubles)
+  detail::Posed out{body_frames(arm_, X_WB_, q), {}, {}};
   const BodyFrames& f = out.f;
   const double infl = inflation_;
   Growth& grow = out.grow;
@@ -127,7 +131,7 @@ bool ArmChecker::pose(const JointVector& q, const Growth& grow_in, bool limits, 
     const Body& body = arm_.bodies[b];
     out.bound[b] = {f.apply(body.joints, body.bound.c), body.bound.r + infl + grow[b]};
   }
-  return true;
+  return out;
 }
 
 namespace {

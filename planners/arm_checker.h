@@ -97,10 +97,11 @@ class ArmChecker final : public ValidityChecker {
   CollisionReport check(const JointVector& q, const Growth& grow, bool limits, const JointVector* swept = nullptr) const;
   // the yes/no form of check, by path_
   bool collides(const JointVector& q, const Growth& grow, bool limits, const JointVector* swept = nullptr) const;
-  // the stages of check, shared by both paths: false (and rep set) on a joint
-  // outside its limits; then the world (boxes, other arms), then self
-  bool pose(const JointVector& q, const Growth& grow, bool limits, const JointVector* swept, detail::Posed& out,
-            CollisionReport& rep) const;
+  // the stages of check, shared by both paths: the joint limits (true, and
+  // rep set, on a joint outside them); the arm posed at q; then the world
+  // (boxes, other arms), then self
+  bool outside_limits(const JointVector& q, CollisionReport& rep) const;
+  detail::Posed posed_at(const JointVector& q, const Growth& grow, const JointVector* swept) const;
   CollisionReport world_scalar(const detail::Posed& posed) const;
   CollisionReport self(const detail::Posed& posed) const;
   bool world_avx2(const detail::Posed& posed) const;  // arm_checker_avx2.cpp
