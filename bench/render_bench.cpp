@@ -87,6 +87,25 @@ void BM_ShadedMoving(benchmark::State& state) {
   state.counters["cpu_all_threads_ms"] = (process_cpu_ms() - cpu0) / static_cast<double>(state.iterations());
 }
 
+// the same with the shadow's former two PCF taps: the one-tap default beside
+// it in the same run
+void BM_ShadedTwoTaps(benchmark::State& state) {
+  static Renderer two_taps([] {
+    RenderOptions o;
+    o.pcf_taps = 2;
+    return o;
+  }());
+  const auto scenes = nudged_scenes(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  JpegEncoder jpeg;
+  size_t frame = 0;
+  const double cpu0 = process_cpu_ms();
+  for (auto _ : state) {
+    const FrameView f = two_taps.render_frame(scenes[frame++ % 2]);
+    benchmark::DoNotOptimize(jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).data());
+  }
+  state.counters["cpu_all_threads_ms"] = (process_cpu_ms() - cpu0) / static_cast<double>(state.iterations());
+}
+
 void BM_ShadedRenderOnly(benchmark::State& state) {
   const auto scenes = nudged_scenes(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   size_t frame = 0;
@@ -125,6 +144,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Shaded)->Apply(sizes);
 BENCHMARK(BM_ShadedMoving)->Apply(sizes);
+BENCHMARK(BM_ShadedTwoTaps)->Apply(sizes);
 BENCHMARK(BM_ShadedRenderOnly)->Apply(sizes);
 BENCHMARK(BM_ShadedUnchanged)->Apply(sizes);
 BENCHMARK(BM_Baseline)->Apply(sizes);
