@@ -38,12 +38,15 @@ std::function<int()> setup_play(CLI::App& cmd) {
       ->delimiter(',');
   cmd.add_option("--max-turn-seconds", a->max_turn_seconds, "simulated seconds after which a turn is abandoned")
       ->capture_default_str();
-  cmd.add_option("--tight-force-per-level", a->turn.tight_force_per_level, "N the tight threshold grows per level above the block")
-      ->capture_default_str();
   cmd.add_option("--tight-force", a->turn.tight_force,
                  "N of stick force early in a push that marks a block at the top level tight (it grows by "
                  "--tight-force-per-level for each level above the block)")
       ->capture_default_str();
+  cmd.add_option("--tight-force-per-level", a->turn.tight_force_per_level, "N the tight threshold grows per level above the block")
+      ->capture_default_str();
+  cmd.add_flag("--no-queue", [a](int64_t) { a->turn.autoplay_queue = false; },
+               "autoplay: choose the next block only once the turn is over (by default the pusher sets off for it "
+               "while the stacker carries)");
   return [a] {
     int build_blocks = 24;
     if (a->build) {
