@@ -168,24 +168,21 @@ bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_
                                   const std::optional<FollowUpGrip>& grip) const {
   const ArmModel& model = world_.model();
   const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
-  std::optional<LineChecker> lc;
-  lc.emplace(*this, arm, skip, std::vector<Capsule>{}, other_arm);
+  const LineChecker lc(*this, arm, skip, {}, other_arm);
+  std::optional<Capsule> held;  // the gripped block, in the flange frame
   for (size_t k = 0; k < follow_up.size(); ++k) {
-    if (grip && k == grip->from_line) {
-      // the block hangs from the tool from here on, where the tool now is
-      const Eigen::Isometry3d X_WF = world_.base_pose(arm) * fk_flange(model, q);
-      std::set<uint32_t> held_skip = skip;
-      held_skip.insert(grip->block);
-      lc.emplace(*this, arm, held_skip, std::vector<Capsule>{carried_block_capsule(X_WF, grip->X_WB, grip->size)},
-                 other_arm);
-    }
+    if (grip && k == grip->from_line)
+      held = carried_block_capsule(world_.base_pose(arm) * fk_flange(model, q), grip->X_WB, grip->size);
     X_WT.translation() += follow_up[k];
     const planners::CartesianResult r =
-        planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc->checker, &lc->motion);
+        planners::plan_cartesian(model, world_.base_pose(arm), X_FT, q, X_WT, &lc.checker, &lc.motion);
     if (!r.ok()) return false;
     q = r.path.back();
   }
-  return true;
+  if (!held) return true;
+  std::set<uint32_t> held_skip = skip;
+  held_skip.insert(grip->block);
+  return LineChecker(*this, arm, held_skip, {*held}, other_arm).checker.is_valid(q);
 }
 
 std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals,

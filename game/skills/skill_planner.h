@@ -56,8 +56,10 @@ struct ArmSchedule {
 };
 
 // the follow-up lines of a move that grips a block on the way: from line
-// `from_line` on, the block (lying at X_WB) hangs from the tool, and those
-// lines are checked with it attached (and itself no obstacle)
+// `from_line` on, the block (lying at X_WB) hangs from the tool. The lines
+// are checked as usual (the block slides along its level, physics has it);
+// the configuration they end in, where the carry starts, is checked with the
+// block attached (and itself no obstacle)
 struct FollowUpGrip {
   size_t from_line = 0;
   uint32_t block = 0;

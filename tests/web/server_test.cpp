@@ -565,7 +565,7 @@ TEST(ServerFallTest, SelectionAfterAFallIsRefusedAsTowerFallen) {
     return best;
   };
   json s = state();
-  for (int turn = 0; turn < 8 && !s["over"].get<bool>(); ++turn) {
+  for (int turn = 0; turn < 16 && !s["over"].get<bool>(); ++turn) {
     const auto block = choose(s);
     ASSERT_TRUE(block.has_value()) << "no legal block on a standing tower";
     ASSERT_EQ(c.Post("/api/select", json({{"block", *block}}).dump(), "application/json")->status, 202);
@@ -584,7 +584,7 @@ TEST(ServerFallTest, SelectionAfterAFallIsRefusedAsTowerFallen) {
       }
     }
   }
-  ASSERT_TRUE(s["over"].get<bool>()) << "the tower still stands after 8 turns";
+  ASSERT_TRUE(s["over"].get<bool>()) << "the tower still stands after 16 turns";
   const std::string hash = s["state_hash"];
   for (const auto& b : s["tower"]) EXPECT_FALSE(b["legal"].get<bool>());
   const auto r =
