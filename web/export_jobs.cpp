@@ -146,7 +146,7 @@ std::variant<std::string, JobRefusal> ExportJobs::submit(const std::string& sess
   }
   std::lock_guard lock(mutex_);
   if (stop_) return JobRefusal{503, "stopping", "the server is stopping"};
-  if (static_cast<int>(queue_.size()) + (child_ > 0 ? 1 : 0) >= options_.max_pending)
+  if (static_cast<int>(queue_.size()) + (running_ ? 1 : 0) >= options_.max_pending)
     return JobRefusal{
         429, "too_many_exports",
         "already " + std::to_string(options_.max_pending) + " exports waiting; try again later"};
@@ -181,9 +181,11 @@ void ExportJobs::run() {
       job = queue_.front();
       queue_.pop_front();
       job->status.state = JobState::kRunning;
+      running_ = true;  // counted as pending from here, before its child exists
     }
     run_job(*job);
     std::lock_guard lock(mutex_);
+    running_ = false;
     finished_.push_back(job->status.id);
     while (static_cast<int>(finished_.size()) > options_.max_kept) {
       jobs_.erase(finished_.front());

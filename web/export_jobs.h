@@ -110,6 +110,7 @@ class ExportJobs {
   std::deque<std::string> finished_;  // ids, oldest first (for max_kept)
   uint64_t next_id_ = 1;
   pid_t child_ = 0;  // the running export, 0 when none
+  bool running_ = false;  // a job left the queue and is not finished (its child may not exist yet)
   bool stop_ = false;
   std::thread worker_;
 };
