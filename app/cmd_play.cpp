@@ -44,9 +44,9 @@ std::function<int()> setup_play(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_option("--tight-force-per-level", a->turn.tight_force_per_level, "N the tight threshold grows per level above the block")
       ->capture_default_str();
-  cmd.add_flag("--no-queue", [a](int64_t) { a->turn.autoplay_queue = false; },
-               "autoplay: choose the next block only once the turn is over (by default the pusher sets off for it "
-               "while the stacker carries)");
+  cmd.add_flag("--queue", [a](int64_t) { a->turn.autoplay_queue = true; },
+               "autoplay: queue the next block as soon as the block in play is in the cup (the pusher sets off "
+               "for it while the stacker carries); by default autoplay chooses once the turn is over");
   return [a] {
     int build_blocks = 24;
     if (a->build) {

@@ -61,8 +61,10 @@ struct TurnDef {
   int fall_check_every = 25; // steps between fall checks during the turn
   int plan_iterations = 20000;  // RRT-Connect budget per free move
   // autoplay queues its next push as soon as the block of the turn before is
-  // in the cup, off the tower: the pusher pushes while the stacker carries
-  bool autoplay_queue = true;
+  // in the cup, off the tower (the pusher sets off while the stacker carries).
+  // Off by default: over 10 seeds x 24 turns 7 games fell with it, 2 of 7
+  // without (scripts/autoplay-seeds.sh); a player's queued block always queues
+  bool autoplay_queue = false;
 };
 
 // every number of a turn, recorded in a session's header so that a game
