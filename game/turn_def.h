@@ -62,7 +62,7 @@ struct TurnDef {
   int plan_iterations = 20000;  // RRT-Connect budget per free move
   // autoplay queues its next push as soon as the block of the turn before is
   // in the cup, off the tower (the pusher sets off while the stacker carries).
-  // Off by default: over 10 seeds x 24 turns 7 games fell with it, 2 of 7
+  // Off by default: over 10 seeds x 24 turns 7 games fell with it, 4
   // without (scripts/autoplay-seeds.sh); a player's queued block always queues
   bool autoplay_queue = false;
 };
