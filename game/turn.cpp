@@ -76,8 +76,6 @@ Turn::Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_s
            ArmSchedule* schedule, bool queued)
     : world_(world),
       rules_(rules),
-      pusher_spheres_(pusher_spheres),
-      stacker_spheres_(stacker_spheres),
       def_(def),
       planner_(world, pusher_spheres, stacker_spheres, def, seed, schedule) {
   if (queued) planner_.set_owns(ArmId::kStacker, false);
@@ -313,11 +311,9 @@ void Turn::enter(Phase p) {
     }
     case Phase::kLifting: {
       const ArmSnapshot& st = snap.arms[arm_index(ArmId::kStacker)];
-      const BlockState b = world_.block(BlockId{result_.block});
       // up, higher than the hover: the carry starts with the tool and the
       // block clear of the levels above (they may have been dragged out a few mm)
       const Eigen::Isometry3d up = translated(st.X_WT, kUp_W * (def_.hover + def_.lift_extra));
-      (void)b;
       plan_line(ArmId::kStacker, up, def_.cartesian_speed, "lift the block", push_skip_);
       break;
     }

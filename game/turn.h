@@ -150,8 +150,6 @@ class Turn {
 
   World& world_;
   TowerRules& rules_;
-  const planners::ArmSpheres& pusher_spheres_;
-  const planners::ArmSpheres& stacker_spheres_;
   TurnDef def_;
   SkillPlanner planner_;
   Phase phase_ = Phase::kIdle;

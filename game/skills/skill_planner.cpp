@@ -110,11 +110,12 @@ void SkillPlanner::hold_all() {
   }
 }
 
+SkillError SkillPlanner::wait_error(ArmId arm, const std::string& why) {
+  return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) + " " + why};
+}
+
 SkillError SkillPlanner::failure_or_wait(ArmId arm, SkillError error) const {
-  if (other_moving(arm))
-    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
-                                            " (" + error.message + ")"};
-  return error;
+  return other_moving(arm) ? wait_error(arm, "(" + error.message + ")") : error;
 }
 
 const planners::ArmSpheres& SkillPlanner::spheres_of(ArmId arm) const {
@@ -251,9 +252,7 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
     code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
     last_message = r.message;
   }
-  if (met_other)
-    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
-                                            " to " + what};
+  if (met_other) return wait_error(arm, "to " + what);
   return failure_or_wait(arm, SkillError{code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message});
 }
 
@@ -282,8 +281,7 @@ std::optional<SkillError> SkillPlanner::plan_home(ArmId arm, const std::vector<C
     return failure_or_wait(arm, SkillError{"no_path", std::string(to_string(arm)) + " cannot return home: " + r.message});
   if (!start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(
                                            planners::build_arm_spheres(world_.model(), req.arm.tool, attached))))
-    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
-                                            " to return home"};
+    return wait_error(arm, "to return home");
   return std::nullopt;
 }
 
@@ -303,8 +301,7 @@ std::optional<SkillError> SkillPlanner::plan_line(ArmId arm, const Eigen::Isomet
                                            std::string(to_string(arm)) + " cannot " + what +
                                                " in a straight line: " + r.message});
   if (!start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(lc.spheres)))
-    return SkillError{kWaitForOtherArm, std::string(to_string(arm)) + " waits for the " + to_string(other(arm)) +
-                                            " to " + what};
+    return wait_error(arm, "to " + what);
   return std::nullopt;
 }
 

@@ -154,6 +154,8 @@ class SkillPlanner {
   bool other_moving(ArmId arm) const { return !motion_done(other(arm)); }
   // a failed plan while the other arm moves is a wait (it may be in the way only for now)
   SkillError failure_or_wait(ArmId arm, SkillError error) const;
+  // the kWaitForOtherArm error: "<arm> waits for the <other arm> <why>"
+  static SkillError wait_error(ArmId arm, const std::string& why);
   planners::PlanRequest free_move_request(ArmId arm, const std::vector<Capsule>& attached,
                                           const std::set<uint32_t>& skip) const;
 
