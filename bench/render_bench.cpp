@@ -1,8 +1,9 @@
 // Render + JPEG encode of the full default scene (54 blocks, two arms with
 // tools) on llvmpipe, shaded with the stream's settings (Blinn-Phong, 1-tap PCF
 // shadow map, procedural wood, post-process AA), still and with an arm
-// moving (the shadow map redrawn every frame), the same scene again (the
-// picture reused), and as the fixed-function
+// moving (the shadow map redrawn every frame; the frame drawn whole, and drawn
+// again only where the arm reaches), the same scene again (the picture
+// reused), and as the fixed-function
 // anchor, in the same run. cpu_all_threads_ms is the CPU time of the whole
 // process a frame (llvmpipe's and the AA's threads included): on this shared
 // machine it is steadier than wall time. Targets (issue 5): median
@@ -68,8 +69,10 @@ void BM_Shaded(benchmark::State& state) {
 }
 
 // the same with the first arm swinging: every frame has a new caster pose,
-// so the shadow map is drawn again each time (a static scene reuses it)
-void BM_ShadedMoving(benchmark::State& state) {
+// so the shadow map is drawn again each time (a static scene reuses it).
+// BM_ShadedMoving draws every frame whole; BM_ShadedMovingPartial is the
+// default, which draws again only what the arm and its shadow reach
+void shaded_moving(benchmark::State& state, Renderer& r) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   SceneInput in = default_scene_input(DefaultSceneOptions{}, orbit_camera(OrbitView{}, w, h));
   std::vector<RenderScene> scenes;
@@ -79,13 +82,27 @@ void BM_ShadedMoving(benchmark::State& state) {
   }
   JpegEncoder jpeg;
   size_t frame = 0;
+  double redrawn = 0;
   const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
-    const FrameView f = renderer().render_frame(scenes[frame++ % scenes.size()]);
+    const FrameView f = r.render_frame(scenes[frame++ % scenes.size()]);
+    redrawn += r.last_timings().redrawn;
     benchmark::DoNotOptimize(jpeg.encode_pixels(f.rgba, f.width, f.height, 4, true).data());
   }
   state.counters["cpu_all_threads_ms"] = (process_cpu_ms() - cpu0) / static_cast<double>(state.iterations());
+  state.counters["redrawn"] = redrawn / static_cast<double>(state.iterations());
 }
+
+void BM_ShadedMoving(benchmark::State& state) {
+  static Renderer whole([] {
+    RenderOptions o;
+    o.partial_redraw = false;
+    return o;
+  }());
+  shaded_moving(state, whole);
+}
+
+void BM_ShadedMovingPartial(benchmark::State& state) { shaded_moving(state, renderer()); }
 
 // the same with the shadow's former two PCF taps: the one-tap default beside
 // it in the same run
@@ -144,6 +161,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_Shaded)->Apply(sizes);
 BENCHMARK(BM_ShadedMoving)->Apply(sizes);
+BENCHMARK(BM_ShadedMovingPartial)->Apply(sizes);
 BENCHMARK(BM_ShadedTwoTaps)->Apply(sizes);
 BENCHMARK(BM_ShadedRenderOnly)->Apply(sizes);
 BENCHMARK(BM_ShadedUnchanged)->Apply(sizes);

@@ -223,4 +223,26 @@ void post_aa(uint8_t* rgba, int w, int h, std::vector<uint8_t>& scratch, const P
   upper_half.finish(rgba, w);
 }
 
+void post_aa_region(const uint8_t* raw, uint8_t* out, int w, int h, int x0, int y0, int x1, int y1,
+                    std::vector<uint8_t>& piece_buf, std::vector<uint8_t>& scratch, const PostAaOptions& o) {
+  const int r = post_aa_reach(o);
+  // the pixels written (one reach out) and the piece they are computed on
+  // (two): a pixel one reach from the piece's cut edge reads nothing past it
+  const int wx0 = std::max(0, x0 - r), wy0 = std::max(0, y0 - r), wx1 = std::min(w, x1 + r), wy1 = std::min(h, y1 + r);
+  const int px0 = std::max(0, x0 - 2 * r), py0 = std::max(0, y0 - 2 * r);
+  const int px1 = std::min(w, x1 + 2 * r), py1 = std::min(h, y1 + 2 * r);
+  if (wx0 >= wx1 || wy0 >= wy1) return;
+  const int pw = px1 - px0, ph = py1 - py0;
+  const size_t piece_bytes = static_cast<size_t>(pw) * ph * 4;
+  if (piece_buf.size() < piece_bytes) piece_buf.resize(piece_bytes);
+  uint8_t* piece = piece_buf.data();
+  for (int y = py0; y < py1; ++y)
+    std::memcpy(piece + static_cast<size_t>(y - py0) * pw * 4, raw + (static_cast<size_t>(y) * w + px0) * 4,
+                static_cast<size_t>(pw) * 4);
+  post_aa(piece, pw, ph, scratch, o);
+  for (int y = wy0; y < wy1; ++y)
+    std::memcpy(out + (static_cast<size_t>(y) * w + wx0) * 4,
+                piece + (static_cast<size_t>(y - py0) * pw + (wx0 - px0)) * 4, static_cast<size_t>(wx1 - wx0) * 4);
+}
+
 }  // namespace jenga

@@ -21,4 +21,17 @@ struct PostAaOptions {
 // `scratch` keeps memory between frames
 void post_aa(uint8_t* rgba, int width, int height, std::vector<uint8_t>& scratch, const PostAaOptions& options = {});
 
+// how far a pixel's result reaches: it reads the pixels up to this many rows
+// or columns away (the edge walk, then one across it)
+inline int post_aa_reach(const PostAaOptions& options = {}) { return options.max_search + 1; }
+
+// The pixels of post_aa(copy of `raw`) inside the rectangle [x0, x1) x
+// [y0, y1) and up to post_aa_reach() around it, written into `out` (both
+// width * height * 4 bytes, the same row order); the rest of `out` is left as
+// it is. Exactly what the whole-image pass gives those pixels: it runs on a
+// piece of `raw` two reaches wider, whose cut edges are too far to matter.
+// `piece` and `scratch` keep memory between calls.
+void post_aa_region(const uint8_t* raw, uint8_t* out, int width, int height, int x0, int y0, int x1, int y1,
+                    std::vector<uint8_t>& piece, std::vector<uint8_t>& scratch, const PostAaOptions& options = {});
+
 }  // namespace jenga

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <stdexcept>
 
@@ -41,8 +42,16 @@ Mat4f light_viewproj(const DirectionalLight& light, const Eigen::AlignedBox3d& c
   lo.head<2>().array() -= kMargin;
   hi.head<2>().array() += kMargin;
   lo.z() = std::min(b_L.min().z(), c_L.min().z());
-  if (texel_m != nullptr) *texel_m = std::max(hi.x() - lo.x(), hi.y() - lo.y()) / map_size;
   hi.z() = std::max(b_L.max().z(), c_L.max().z()) + kMargin;
+  // outwards to a 5 cm grid of the light frame: the map stays put while the
+  // casters move inside it, so what did not move shadows the same texels to
+  // the bit (a partial redraw relies on it) and no shadow edge crawls
+  constexpr double kSnap = 0.05;  // m
+  for (int i = 0; i < 3; ++i) {
+    lo[i] = std::floor(lo[i] / kSnap) * kSnap;
+    hi[i] = std::ceil(hi[i] / kSnap) * kSnap;
+  }
+  if (texel_m != nullptr) *texel_m = std::max(hi.x() - lo.x(), hi.y() - lo.y()) / map_size;
   // GL orthographic: eye looks down -z, so near/far are -hi.z / -lo.z
   Eigen::Matrix4d P = Eigen::Matrix4d::Identity();
   P(0, 0) = 2.0 / (hi.x() - lo.x());
@@ -130,18 +139,24 @@ GLuint Renderer::Impl::lit_program(int variant) {
   return p;
 }
 
-void Renderer::Impl::sort_instances(const RenderScene& scene) {
+void Renderer::Impl::sort_instances(const RenderScene& scene, const PixelRect* clip) {
   for (auto& [variant, lists] : opaque)
     for (auto& v : lists) v.clear();
   translucent.clear();
-  for (auto& v : casters) v.clear();
-  caster_bounds.setEmpty();
+  if (clip == nullptr) {
+    for (auto& v : casters) v.clear();
+    caster_bounds.setEmpty();
+    drawn.clear();
+  }
   const int num_lights = std::min<int>(static_cast<int>(scene.lights.size()), gl::shaders::kMaxLights);
   const bool shadows = options.shadows && num_lights > 0 && scene.lights[0].casts_shadow;
   std::map<int, std::array<std::vector<std::pair<double, gl::Instance>>, 3>> back_to_front, front_to_back;
-  auto add = [&](const Drawable& d) {
+  // index: the drawable's place in scene.drawables, -1 for an overlay's piece
+  auto add = [&](const Drawable& d, int index) {
     const int k = static_cast<int>(d.kind);
     const gl::Instance inst = gl::make_instance(d);
+    if (clip == nullptr && index >= 0) drawn.push_back(inst);
+    if (clip != nullptr && index >= 0 && !covers[index].meets(*clip)) return;
     const int variant = d.material.unlit ? kVariantUnlit
                                          : ((d.material.wood ? kVariantWood : 0) | (shadows ? kVariantShadows : 0) |
                                             (num_lights << kVariantLightShift));
@@ -149,14 +164,14 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
       back_to_front[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()), inst);
     else  // keyed by the far side of the bounding sphere: the table, under everything, sorts last
       front_to_back[variant][k].emplace_back(scene.camera.depth(d.X_WS.translation()) + 0.5 * d.size.norm(), inst);
-    if (d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f) {
+    if (clip == nullptr && d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f) {
       casters[k].push_back(inst);
       const double r = 0.5 * d.size.norm();  // bounding sphere
       caster_bounds.extend(d.X_WS.translation() - Eigen::Vector3d::Constant(r));
       caster_bounds.extend(d.X_WS.translation() + Eigen::Vector3d::Constant(r));
     }
   };
-  for (const Drawable& d : scene.drawables) add(d);
+  for (size_t i = 0; i < scene.drawables.size(); ++i) add(scene.drawables[i], static_cast<int>(i));
   // a polyline is a chain of unlit tubes with round joints
   for (const Polyline& line : scene.polylines) {
     Material m;
@@ -170,7 +185,7 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
       joint.size.setConstant(2 * line.radius);
       joint.material = m;
       joint.casts_shadow = false;
-      add(joint);
+      add(joint, -1);
       if (i + 1 == line.points_W.size()) break;
       const Eigen::Vector3d a = line.points_W[i], b = line.points_W[i + 1];
       if ((b - a).norm() <= 0.0) continue;
@@ -181,7 +196,7 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
       seg.size = Eigen::Vector3d(2 * line.radius, 2 * line.radius, (b - a).norm());
       seg.material = m;
       seg.casts_shadow = false;
-      add(seg);
+      add(seg, -1);
     }
   }
   // opaque shapes front to back: llvmpipe tests depth before it shades, so
@@ -202,6 +217,93 @@ void Renderer::Impl::sort_instances(const RenderScene& scene) {
 
 static bool same_instances(const std::vector<gl::Instance>& a, const std::vector<gl::Instance>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(gl::Instance)) == 0);
+}
+
+void Renderer::Impl::measure_reach(const RenderScene& scene, double texel_m) {
+  const Camera& cam = scene.camera;
+  const int w = cam.width, h = cam.height;
+  const PixelRect whole{0, 0, w, h};
+  const bool shadows = options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow;
+  const Eigen::Vector3d L = shadows ? scene.lights[0].towards_light_W.normalized() : Eigen::Vector3d::UnitZ();
+  // a shadow falls along -L onto whatever is below the caster, down to the
+  // floor of the shadow bounds (what lies under the table is in the table's
+  // shadow either way); it is blurred and looked up off the surface by a few
+  // texels (PCF, the normal offset)
+  const double z_floor = scene.shadow_bounds_W.min().z();
+  const double shadow_pad = (3.0 + options.shadow_softness) * texel_m + 0.002;
+  // the pixels whose centres the box c +- half (swept down along -L) can
+  // cover, with two pixels to spare; all of them when a corner is behind the eye
+  auto rect_of = [&](const Eigen::Vector3d& c, const Eigen::Vector3d& half, bool sweep) {
+    double u0 = std::numeric_limits<double>::infinity(), v0 = u0, u1 = -u0, v1 = -u0;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d p = c + Eigen::Vector3d(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
+                                                    k & 4 ? half.z() : -half.z());
+      for (int s = 0; s < (sweep ? 2 : 1); ++s) {
+        const Eigen::Vector3d q = s == 0 ? p : Eigen::Vector3d(p - L * (std::max(0.0, p.z() - z_floor) / L.z()));
+        const auto uv = cam.project(q);
+        if (!uv) return whole;
+        u0 = std::min(u0, uv->x());
+        u1 = std::max(u1, uv->x());
+        v0 = std::min(v0, uv->y());
+        v1 = std::max(v1, uv->y());
+      }
+    }
+    // image rows (v, down) to GL's window rows (up); far off-screen clamps first
+    const double big = 4.0 * (w + h);
+    auto at = [&](double x) { return static_cast<int>(std::clamp(x, -big, big)); };
+    PixelRect r{at(std::floor(u0)) - 2, at(std::floor(h - v1)) - 2, at(std::ceil(u1)) + 2, at(std::ceil(h - v0)) + 2};
+    r = {std::max(r.x0, 0), std::max(r.y0, 0), std::min(r.x1, w), std::min(r.y1, h)};
+    return r.empty() ? PixelRect{} : r;
+  };
+  const size_t n = scene.drawables.size();
+  covers.resize(n);
+  reach.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Drawable& d = scene.drawables[i];
+    const Eigen::Vector3d c = d.X_WS.translation();
+    const Eigen::Vector3d half = d.X_WS.linear().cwiseAbs() * (0.5 * d.size);
+    covers[i] = rect_of(c, half + Eigen::Vector3d::Constant(1e-4), false);
+    const bool casts = shadows && d.casts_shadow && !d.material.unlit && d.material.alpha >= 1.0f;
+    if (!casts)
+      reach[i] = covers[i];
+    else if (L.z() < 0.1)  // a grazing light throws shadows across everything
+      reach[i] = whole;
+    else
+      reach[i] = rect_of(c, half + Eigen::Vector3d::Constant(shadow_pad), true);
+  }
+}
+
+std::vector<PixelRect> Renderer::Impl::changed_rects() const {
+  std::vector<PixelRect> parts;
+  for (size_t i = 0; i < drawn.size(); ++i)
+    if (std::memcmp(&drawn[i], &last_drawn[i], sizeof(gl::Instance)) != 0)
+      for (const PixelRect& r : {reach[i], last_reach[i]})
+        if (!r.empty()) parts.push_back(r);
+  if (parts.empty()) return {};
+  PixelRect all;
+  for (const PixelRect& r : parts) all = all.joined(r);
+  // two rectangles where that draws clearly fewer pixels (two arms apart):
+  // the best cut of the parts ordered by their centres across or up
+  std::vector<PixelRect> best{all};
+  long best_area = all.area() * 3 / 4;
+  for (int axis = 0; axis < 2; ++axis) {
+    std::vector<PixelRect> order = parts;
+    std::sort(order.begin(), order.end(), [&](const PixelRect& a, const PixelRect& b) {
+      return axis == 0 ? a.x0 + a.x1 < b.x0 + b.x1 : a.y0 + a.y1 < b.y0 + b.y1;
+    });
+    std::vector<PixelRect> tail(order.size());
+    for (size_t k = order.size(); k-- > 0;) tail[k] = k + 1 < order.size() ? order[k].joined(tail[k + 1]) : order[k];
+    PixelRect head;
+    for (size_t k = 0; k + 1 < order.size(); ++k) {
+      head = head.joined(order[k]);
+      const long area = head.area() + tail[k + 1].area();
+          if (area < best_area) {
+        best_area = area;
+        best = {head, tail[k + 1]};
+      }
+    }
+  }
+  return best;
 }
 
 void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
@@ -330,14 +432,22 @@ void Renderer::Impl::make_frame_key(const RenderScene& scene) {
   put(scene.background.bottom);
   put(scene.shadow_bounds_W.min());
   put(scene.shadow_bounds_W.max());
-  for (const auto* lists : {&opaque, &translucent})
-    for (const auto& [variant, by_kind] : *lists)
-      for (int k = 0; k < 3; ++k) {
-        if (by_kind[k].empty()) continue;
-        frame_key.push_back(static_cast<float>(variant * 3 + k));  // where one list ends
-        const float* f = reinterpret_cast<const float*>(by_kind[k].data());
-        frame_key.insert(frame_key.end(), f, f + by_kind[k].size() * sizeof(gl::Instance) / sizeof(float));
-      }
+  for (const Polyline& line : scene.polylines) {
+    frame_key.push_back(static_cast<float>(line.points_W.size()));
+    for (const Eigen::Vector3d& p : line.points_W) put(p);
+    frame_key.push_back(static_cast<float>(line.radius));
+    put(line.color);
+    frame_key.push_back(line.alpha);
+  }
+}
+
+void Renderer::Impl::read_back_rect(GLuint fbo, int w, const PixelRect& r) {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glPixelStorei(GL_PACK_ROW_LENGTH, w);
+  glReadPixels(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0, GL_RGBA, GL_UNSIGNED_BYTE,
+               raw.data() + 4 * (static_cast<size_t>(r.y0) * w + r.x0));
+  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
 }
 
 void Renderer::Impl::read_back(GLuint fbo, int w, int h) {
@@ -356,22 +466,47 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   const int w = scene.camera.width, h = scene.camera.height;
   m.targets.ensure_size(w, h, m.options.msaa_samples);
   m.sort_instances(scene);
-  // the same scene as the picture in hand: nothing to draw
   m.make_frame_key(scene);
-  if (m.frame_valid && m.frame_key == m.last_frame_key) {
+  // the view of the picture in hand, and the same drawables: nothing to draw
+  const bool same_view = m.frame_valid && m.frame_key == m.last_frame_key && m.drawn.size() == m.last_drawn.size();
+  if (same_view && same_instances(m.drawn, m.last_drawn)) {
     m.timings = RenderTimings{};
     m.timings.reused = true;
+    m.timings.redrawn = 0.0;
     return {w, h, m.pixels.data()};
   }
-  m.frame_valid = false;
   Mat4f light_vp = Mat4f::Identity();
   if (m.caster_bounds.isEmpty()) m.caster_bounds.extend(scene.shadow_bounds_W.center());  // nothing casts: an empty map
   if (!scene.lights.empty())
     light_vp = light_viewproj(scene.lights[0], m.caster_bounds, scene.shadow_bounds_W, m.options.shadow_map_size,
                               &m.shadow_texel_m);
-  if (m.options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow)
+  m.measure_reach(scene, m.shadow_texel_m);
+  // the same view and shadow map frame: only the pixels the changes reach
+  const PixelRect whole{0, 0, w, h};
+  std::vector<PixelRect> rects{whole};
+  const bool partial = m.options.partial_redraw && same_view && light_vp == m.frame_light_vp &&
+                       m.targets.color_fbo == m.targets.resolve_fbo;
+  if (partial) {
+    rects = m.changed_rects();
+    long area = 0;
+    for (const PixelRect& r : rects) area += r.area();
+    if (area > whole.area() * 4 / 5) rects = {whole};  // cheaper in one go
+  }
+  const bool whole_frame = rects.size() == 1 && rects[0].area() == whole.area();
+  m.frame_valid = false;
+  if (!rects.empty() && m.options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow)
     m.shadow_pass(scene, light_vp);
-  m.shaded_pass(scene, light_vp);
+  if (whole_frame) {
+    m.shaded_pass(scene, light_vp);
+  } else {
+    glEnable(GL_SCISSOR_TEST);
+    for (const PixelRect& r : rects) {
+      m.sort_instances(scene, &r);
+      glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+      m.shaded_pass(scene, light_vp);
+    }
+    glDisable(GL_SCISSOR_TEST);
+  }
   // resolve the samples into the single-sample target and read it
   if (m.targets.color_fbo != m.targets.resolve_fbo) {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.targets.color_fbo);
@@ -379,16 +514,39 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   const auto t_submit = std::chrono::steady_clock::now();
-  m.read_back(m.targets.resolve_fbo, w, h);
+  const size_t bytes = static_cast<size_t>(w) * h * 4;
+  m.raw.resize(bytes);
+  for (const PixelRect& r : rects) m.read_back_rect(m.targets.resolve_fbo, w, r);
   gl::check("render_frame");
   const auto t_read = std::chrono::steady_clock::now();
-  if (m.options.post_aa) post_aa(m.pixels.data(), w, h, m.aa_scratch);
+  if (whole_frame) {
+    m.pixels.assign(m.raw.begin(), m.raw.end());
+    if (m.options.post_aa) post_aa(m.pixels.data(), w, h, m.aa_scratch);
+  } else {
+    for (const PixelRect& r : rects) {
+      if (m.options.post_aa) {
+        post_aa_region(m.raw.data(), m.pixels.data(), w, h, r.x0, r.y0, r.x1, r.y1, m.aa_piece, m.aa_scratch);
+      } else {
+        for (int y = r.y0; y < r.y1; ++y) {
+          const size_t at = 4 * (static_cast<size_t>(y) * w + r.x0);
+          std::memcpy(m.pixels.data() + at, m.raw.data() + at, 4 * static_cast<size_t>(r.x1 - r.x0));
+        }
+      }
+    }
+  }
   const auto t_end = std::chrono::steady_clock::now();
   m.timings.submit_ms = std::chrono::duration<double, std::milli>(t_submit - t_start).count();
   m.timings.execute_ms = std::chrono::duration<double, std::milli>(t_read - t_submit).count();
   m.timings.post_aa_ms = std::chrono::duration<double, std::milli>(t_end - t_read).count();
   m.timings.reused = false;
+  m.timings.regions = static_cast<int>(rects.size());
+  long area = 0;
+  for (const PixelRect& r : rects) area += r.area();
+  m.timings.redrawn = static_cast<double>(area) / static_cast<double>(whole.area());
   std::swap(m.last_frame_key, m.frame_key);
+  std::swap(m.last_drawn, m.drawn);
+  std::swap(m.last_reach, m.reach);
+  m.frame_light_vp = light_vp;
   m.frame_valid = true;
   return {w, h, m.pixels.data()};
 }

@@ -12,7 +12,9 @@
 // depth before it shades, so hidden pixels cost little) and the background
 // fills only what is left; the shadow map is kept while no caster moves; a
 // scene equal to the last one (camera, lights, every instance) returns the
-// picture in hand (RenderTimings.reused).
+// picture in hand (RenderTimings.reused); a scene seen by the same camera
+// draws again only the rectangles its changed shapes reach
+// (RenderOptions.partial_redraw).
 #pragma once
 
 #include <cstdint>
@@ -41,6 +43,11 @@ struct RenderOptions {
   // llvmpipe's depth pass costs in proportion to the texels the casters cover
   int shadow_map_size = 512;
   float shadow_softness = 1.5f; // PCF kernel radius in texels (2 and 4 taps): the penumbra width
+  // a frame whose camera, lights and overlays are the last frame's draws
+  // again only the pixels its changed shapes can reach (their shapes and
+  // their shadows, then or now), at most two rectangles, and keeps the rest:
+  // the same pixels as drawing it all (tests compare them). Without MSAA only
+  bool partial_redraw = true;
 
   static RenderOptions still() {
     RenderOptions o;
@@ -75,6 +82,8 @@ struct RenderTimings {
   double execute_ms = 0;  // llvmpipe rasterising, waited for by the read-back
   double post_aa_ms = 0;  // the CPU anti-aliasing pass
   bool reused = false;    // the scene was the last one: its picture handed back
+  int regions = 0;        // rectangles drawn again (the whole frame is one)
+  double redrawn = 1.0;   // the fraction of the frame's pixels drawn again
 };
 
 class Renderer {

@@ -111,5 +111,48 @@ TEST(PostAa, TinyImagesUntouched) {
   }
 }
 
+// A region's pass gives exactly the whole-image pass's pixels inside the
+// rectangle and one reach around it, and leaves the rest of `out` alone:
+// rectangles inside the image, on its edges and in its corners, on a picture
+// of many edges (discs and a ramp, in colour)
+TEST(PostAa, RegionMatchesTheWholeImagePass) {
+  const int w = 160, h = 120;
+  std::vector<uint8_t> raw(static_cast<size_t>(w) * h * 4);
+  std::mt19937 rng(7);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      uint8_t* p = &raw[(static_cast<size_t>(y) * w + x) * 4];
+      const bool disc = std::hypot((x % 40) - 20.0, (y % 30) - 15.0) < 11.0;
+      p[0] = disc ? 230 : static_cast<uint8_t>(2 * y);
+      p[1] = disc ? 40 : static_cast<uint8_t>(x);
+      p[2] = static_cast<uint8_t>(disc ? 90 : rng() % 24);
+      p[3] = 255;
+    }
+  std::vector<uint8_t> whole = raw, scratch, piece;
+  post_aa(whole.data(), w, h, scratch);
+  const int r = post_aa_reach();
+  struct Rect { int x0, y0, x1, y1; };
+  for (const Rect& q : {Rect{50, 40, 90, 70}, Rect{0, 0, 30, 25}, Rect{140, 100, 160, 120}, Rect{0, 55, 160, 60},
+                        Rect{77, 0, 78, 120}, Rect{10, 10, 150, 110}}) {
+    std::vector<uint8_t> out(raw.size(), 7);  // a stale picture: must be left where not written
+    post_aa_region(raw.data(), out.data(), w, h, q.x0, q.y0, q.x1, q.y1, piece, scratch);
+    int written = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t i = (static_cast<size_t>(y) * w + x) * 4;
+        const bool inside = x >= q.x0 - r && x < q.x1 + r && y >= q.y0 - r && y < q.y1 + r;
+        for (int c = 0; c < 4; ++c) {
+          if (inside)
+            ASSERT_EQ(out[i + c], whole[i + c]) << "rect " << q.x0 << "," << q.y0 << " pixel " << x << "," << y;
+          else
+            ASSERT_EQ(out[i + c], 7) << "rect " << q.x0 << "," << q.y0 << " pixel " << x << "," << y;
+        }
+        written += inside;
+      }
+    EXPECT_GT(written, 0);
+  }
+  EXPECT_NE(whole, raw);  // the picture has edges the pass blends
+}
+
 }  // namespace
 }  // namespace jenga

@@ -180,6 +180,68 @@ TEST(Renderer, UnchangedSceneGivesTheSamePicture) {
   EXPECT_EQ(r.render(scene).rgb, first.rgb);
 }
 
+// A partial redraw (the same camera, some shapes changed) must give the very
+// pixels of drawing the whole frame: an arm's wrist turning, a block
+// highlighted, a block pushed out, both arms moving apart (two rectangles),
+// an arm swinging far (the shadow map's frame moves: the whole frame), a
+// path overlay (a new view key: the whole frame), then small moves again
+TEST(Renderer, PartialRedrawGivesTheWholeFramesPixels) {
+  SceneInput in = default_input(480, 360);
+  ASSERT_GE(in.arms.size(), 2u);
+  ASSERT_FALSE(in.blocks.empty());
+  // two collision-sphere overlays far apart (translucent, casting nothing)
+  for (const double u : {40.0, 440.0}) {  // over the table, near the bottom corners of the picture
+    const Ray ray = in.camera.pixel_to_ray(u, 340.0);
+    const double t = (0.05 - ray.origin_W.z()) / ray.direction_W.z();
+    in.spheres.push_back(SphereOverlay{ray.origin_W + t * ray.direction_W, 0.02});
+  }
+  std::vector<std::pair<std::string, SceneInput>> steps;
+  steps.emplace_back("start", in);
+  in.arms[0].q[4] += 0.3;
+  steps.emplace_back("wrist", in);
+  in.highlighted.push_back(in.blocks[10].id);
+  steps.emplace_back("highlight", in);
+  in.blocks[10].X_WB.translation().x() += 0.02;
+  steps.emplace_back("push", in);
+  in.arms[0].q[3] += 0.1;
+  in.arms[1].q[3] -= 0.1;
+  steps.emplace_back("both arms", in);
+  in.spheres[0].center_W.z() += 0.01;
+  in.spheres[1].center_W.z() += 0.01;
+  steps.emplace_back("spheres apart", in);
+  in.arms[1].q[0] += 0.8;
+  steps.emplace_back("swing", in);
+  in.paths.push_back(Polyline{{Eigen::Vector3d(0.1, 0.1, 0.3), Eigen::Vector3d(0.2, 0.0, 0.4)}});
+  steps.emplace_back("path", in);
+  in.arms[0].q[3] += 0.1;
+  steps.emplace_back("wrist again", in);
+  in.blocks[20].X_WB.translation().y() -= 0.01;
+  steps.emplace_back("block again", in);
+
+  Renderer partial;
+  RenderOptions whole_options;
+  whole_options.partial_redraw = false;
+  Renderer whole(whole_options);
+  int two_rects = 0, small = 0;
+  for (const auto& [name, input] : steps) {
+    const RenderScene scene = build_scene(input);
+    const FrameView p = partial.render_frame(scene);
+    const std::vector<uint8_t> got(p.rgba, p.rgba + static_cast<size_t>(p.width) * p.height * 4);
+    const RenderTimings t = partial.last_timings();
+    const FrameView f = whole.render_frame(scene);
+    const std::vector<uint8_t> want(f.rgba, f.rgba + static_cast<size_t>(f.width) * f.height * 4);
+    EXPECT_EQ(got, want) << name << ": " << t.regions << " rectangles, " << t.redrawn << " of the frame";
+    EXPECT_EQ(whole.last_timings().redrawn, 1.0) << name;
+    two_rects += t.regions == 2;
+    small += t.redrawn < 0.5;
+    if (name == "start" || name == "path") {
+      EXPECT_EQ(t.redrawn, 1.0) << name;
+    }
+  }
+  EXPECT_GE(two_rects, 1);  // the test saw both kinds of partial frame
+  EXPECT_GE(small, 3);
+}
+
 TEST(Renderer, RejectsBadOptions) {
   RenderOptions o;
   o.pcf_taps = 3;
