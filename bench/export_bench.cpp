@@ -158,6 +158,9 @@ int main(int argc, char** argv) {
   std::vector<std::vector<uint8_t>> kept;  // RGB top-down
   const int64_t keep_every = std::max<int64_t>(1, n / 90);
   int64_t reused = 0;  // frames whose scene was the one before: not drawn again
+  RenderTimings sum;  // where the frames' render time went, summed
+  double redrawn = 0.0;
+  int64_t whole = 0;  // frames drawn whole (the view or the shadow map's frame changed)
   const Row render = timed("replay + render (no encode)", n, [&] {
     Renderer renderer(o.render);
     const Camera camera = orbit_camera(o.view, kWidth, kHeight);
@@ -167,14 +170,25 @@ int main(int argc, char** argv) {
         const FrameView f =
             renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
         if (next % keep_every == 0 && kept.size() < 90) kept.push_back(to_image(f).rgb);
-        reused += renderer.last_timings().reused ? 1 : 0;
+        const RenderTimings& t = renderer.last_timings();
+        reused += t.reused ? 1 : 0;
+        sum.submit_ms += t.submit_ms;
+        sum.execute_ms += t.execute_ms;
+        sum.post_aa_ms += t.post_aa_ms;
+        redrawn += t.redrawn;
+        whole += !t.reused && t.redrawn == 1.0 ? 1 : 0;
         ++next;
       }
     });
   });
-  std::printf("%-46s %8.1f ms a frame, %lld of %lld frames unchanged (reused)\n\n", "  replay + render, per frame",
+  std::printf("%-46s %8.1f ms a frame, %lld of %lld frames unchanged (reused)\n", "  replay + render, per frame",
               1e3 * render.wall / static_cast<double>(n), static_cast<long long>(reused),
               static_cast<long long>(n));
+  const double nf = static_cast<double>(n);
+  std::printf("%-46s %8.2f ms submit, %.2f ms raster + read-back, %.2f ms AA; %.0f %% of the pixels drawn again, "
+              "%lld frames whole\n\n",
+              "  render, per frame", sum.submit_ms / nf, sum.execute_ms / nf, sum.post_aa_ms / nf, 100.0 * redrawn / nf,
+              static_cast<long long>(whole));
 
   // 3. encode only, the same frames cycled to the same count
   timed("encode only: Mp4Writer (libavcodec libx264)", n, [&] {

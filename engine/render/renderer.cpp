@@ -310,11 +310,51 @@ void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
   bool unchanged = map_valid && light_vp == map_light_vp;
   for (int k = 0; k < 3 && unchanged; ++k) unchanged = same_instances(casters[k], map_casters[k]);
   if (unchanged) return;
+  // the same light frame and casters, some moved: only the texels the moved
+  // ones cover, then or now, are drawn again (partial_redraw), the rest of
+  // the map is what the casters that stayed put drew there
+  const int size = options.shadow_map_size;
+  PixelRect texels{0, 0, size, size};
+  bool same_casters = options.partial_redraw && map_valid && light_vp == map_light_vp;
+  for (int k = 0; k < 3 && same_casters; ++k) same_casters = casters[k].size() == map_casters[k].size();
+  if (same_casters) {
+    // a caster's box, from its instance, in map texels (two to spare)
+    auto texels_of = [&](const gl::Instance& in) {
+      const Eigen::Map<const Mat4f> X(in.pose);
+      const Eigen::Vector3f half =
+          X.topLeftCorner<3, 3>().cwiseAbs() * (0.5f * Eigen::Vector3f(in.scale[0], in.scale[1], in.scale[2]));
+      float x0 = 1e9f, y0 = 1e9f, x1 = -1e9f, y1 = -1e9f;
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3f p = X.block<3, 1>(0, 3) + Eigen::Vector3f(c & 1 ? half.x() : -half.x(),
+                                                                         c & 2 ? half.y() : -half.y(),
+                                                                         c & 4 ? half.z() : -half.z());
+        const Eigen::Vector4f ndc = light_vp * p.homogeneous();  // orthographic: w = 1
+        x0 = std::min(x0, ndc.x());
+        x1 = std::max(x1, ndc.x());
+        y0 = std::min(y0, ndc.y());
+        y1 = std::max(y1, ndc.y());
+      }
+      auto at = [&](float v) { return static_cast<int>(std::clamp((v + 1.0f) * 0.5f * size, -1.0f, size + 1.0f)); };
+      PixelRect r{at(x0) - 2, at(y0) - 2, at(x1) + 3, at(y1) + 3};
+      return PixelRect{std::max(r.x0, 0), std::max(r.y0, 0), std::min(r.x1, size), std::min(r.y1, size)};
+    };
+    texels = {};
+    for (int k = 0; k < 3; ++k)
+      for (size_t i = 0; i < casters[k].size(); ++i)
+        if (std::memcmp(&casters[k][i], &map_casters[k][i], sizeof(gl::Instance)) != 0)
+          texels = texels.joined(texels_of(casters[k][i])).joined(texels_of(map_casters[k][i]));
+  }
   map_casters = casters;
   map_light_vp = light_vp;
   map_valid = true;
+  if (texels.empty()) return;  // what moved covers no texel of the map
   glBindFramebuffer(GL_FRAMEBUFFER, targets.shadow_fbo);
-  glViewport(0, 0, options.shadow_map_size, options.shadow_map_size);
+  glViewport(0, 0, size, size);
+  const bool scissor = texels.area() < static_cast<long>(size) * size;
+  if (scissor) {
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(texels.x0, texels.y0, texels.x1 - texels.x0, texels.y1 - texels.y0);
+  }
   glClear(GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   // both faces: the closed shapes cast from their back faces too, which keeps
@@ -323,6 +363,7 @@ void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
   glUseProgram(depth);
   set_mat4(depth, "u_viewproj", light_vp);
   for (int k = 0; k < 3; ++k) gl::draw_instanced(shadow_meshes[k], casters[k]);
+  if (scissor) glDisable(GL_SCISSOR_TEST);
 }
 
 void Renderer::Impl::set_lit_uniforms(GLuint prog, const RenderScene& scene, const Mat4f& light_vp) {
