@@ -6,13 +6,14 @@
 //   export_bench [SECONDS]   (default 30; a shorter run for a quick look)
 //
 // Runs, in one process on the same session:
+//   0. first, in the fresh process as a user's `jenga export` runs: export_session
+//      (replay, render and encode each on a thread of its own)
 //   1. replay only: the physics and hash checks, no pictures
 //   2. replay + render: the renderer's share (stream settings)
 //   3. encode only: 90 rendered frames cycled to the length, through our
 //      Mp4Writer and through `ffmpeg -f rawvideo ... -i -` from a pipe
-//   4. end to end: export_session (replay, render and encode each on a
-//      thread of its own), the same with the encoder on the render thread,
-//      and replay + render piped into ffmpeg
+//   4. end to end: export_session with the encoder on the render thread,
+//      and replay + render piped into ffmpeg (the anchor)
 // CPU seconds count every thread (and ffmpeg's, as a child): with 2 cores
 // the best wall time is about half of them.
 // Wall times on a shared machine: the load average is printed beside them.
@@ -148,6 +149,13 @@ int main(int argc, char** argv) {
   const web::ExportPlan plan = web::plan_export(session, scene, o);
   const int64_t n = plan.frames;
 
+  // 0. end to end, as a user runs it (later in the process the heap holds
+  // the frames kept below, and the same export ran 10-15 % slower)
+  const std::string out = (dir / "export.mp4").string();
+  timed("jenga export (3 threads: replay, render, encode)", n,
+        [&] { web::export_session(session, model, scene, out, o); });
+  const VideoInfo info = probe_video(out);
+
   // 1. the replay alone
   timed("replay only (physics, hashes)", n, [&] {
     const auto r = game::replay_session(session, model, scene);
@@ -211,11 +219,6 @@ int main(int argc, char** argv) {
   });
   std::printf("\n");
 
-  // 4. end to end
-  const std::string out = (dir / "export.mp4").string();
-  timed("jenga export (3 threads: replay, render, encode)", n,
-        [&] { web::export_session(session, model, scene, out, o); });
-  const VideoInfo info = probe_video(out);
   web::ExportOptions one = o;
   one.threaded_encoder = false;
   timed("jenga export (encode on the render thread)", n,

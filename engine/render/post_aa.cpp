@@ -189,8 +189,9 @@ struct Half {
   }
 };
 
-// lumas of pixels [begin, end)
-JENGA_AA_CLONES void luma_range(const uint8_t* rgba, uint8_t* lum, size_t begin, size_t end) {
+// lumas of pixels [begin, end), and a copy of them into `copy` when given
+JENGA_AA_CLONES void luma_range(const uint8_t* rgba, uint8_t* lum, size_t begin, size_t end, uint8_t* copy) {
+  if (copy != nullptr) std::memcpy(copy + 4 * begin, rgba + 4 * begin, 4 * (end - begin));
   for (size_t i = begin; i < end; ++i) {
     uint32_t p;
     std::memcpy(&p, rgba + 4 * i, 4);
@@ -200,8 +201,11 @@ JENGA_AA_CLONES void luma_range(const uint8_t* rgba, uint8_t* lum, size_t begin,
 
 }  // namespace
 
-void post_aa(uint8_t* rgba, int w, int h, std::vector<uint8_t>& scratch, const PostAaOptions& o) {
-  if (w < 3 || h < 3) return;
+void post_aa(uint8_t* rgba, int w, int h, std::vector<uint8_t>& scratch, const PostAaOptions& o, uint8_t* before) {
+  if (w < 3 || h < 3) {
+    if (before != nullptr) std::memcpy(before, rgba, static_cast<size_t>(w) * h * 4);
+    return;
+  }
   const size_t n = static_cast<size_t>(w) * h;
   // scratch: the lumas. The colours are read in place: blends are held back
   // until nothing reads their pixels' originals (Half), so no copy is made
@@ -212,8 +216,8 @@ void post_aa(uint8_t* rgba, int w, int h, std::vector<uint8_t>& scratch, const P
   // edge walk reads lumas across the middle), the edge pass
   const int mid = h / 2;
   const size_t split = static_cast<size_t>(mid) * w;
-  std::thread lower([&] { luma_range(rgba, lum, 0, split); });
-  luma_range(rgba, lum, split, n);
+  std::thread lower([&] { luma_range(rgba, lum, 0, split, before); });
+  luma_range(rgba, lum, split, n, before);
   lower.join();
   Half lower_half, upper_half;
   lower = std::thread([&] { lower_half.run(rgba, lum, w, h, 0, mid, o); });

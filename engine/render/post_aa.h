@@ -18,8 +18,10 @@ struct PostAaOptions {
 };
 
 // anti-aliases `rgba` (width * height * 4 bytes, any row order) in place;
-// `scratch` keeps memory between frames
-void post_aa(uint8_t* rgba, int width, int height, std::vector<uint8_t>& scratch, const PostAaOptions& options = {});
+// `scratch` keeps memory between frames; `before`, when given (as many
+// bytes), gets the pixels as they were (copied on the pass's threads)
+void post_aa(uint8_t* rgba, int width, int height, std::vector<uint8_t>& scratch, const PostAaOptions& options = {},
+             uint8_t* before = nullptr);
 
 // how far a pixel's result reaches: it reads the pixels up to this many rows
 // or columns away (the edge walk, then one across it)

@@ -482,12 +482,12 @@ void Renderer::Impl::make_frame_key(const RenderScene& scene) {
   }
 }
 
-void Renderer::Impl::read_back_rect(GLuint fbo, int w, const PixelRect& r) {
+void Renderer::Impl::read_back_rect(GLuint fbo, int w, const PixelRect& r, std::vector<uint8_t>& into) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glPixelStorei(GL_PACK_ROW_LENGTH, w);
   glReadPixels(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0, GL_RGBA, GL_UNSIGNED_BYTE,
-               raw.data() + 4 * (static_cast<size_t>(r.y0) * w + r.x0));
+               into.data() + 4 * (static_cast<size_t>(r.y0) * w + r.x0));
   glPixelStorei(GL_PACK_ROW_LENGTH, 0);
 }
 
@@ -557,12 +557,18 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   const auto t_submit = std::chrono::steady_clock::now();
   const size_t bytes = static_cast<size_t>(w) * h * 4;
   m.raw.resize(bytes);
-  for (const PixelRect& r : rects) m.read_back_rect(m.targets.resolve_fbo, w, r);
+  m.pixels.resize(bytes);
+  // a whole frame is read into `pixels` and anti-aliased there, `raw` getting
+  // a copy on the way; a partial one is read into `raw`, its rectangles then
+  // anti-aliased into `pixels`
+  for (const PixelRect& r : rects) m.read_back_rect(m.targets.resolve_fbo, w, r, whole_frame ? m.pixels : m.raw);
   gl::check("render_frame");
   const auto t_read = std::chrono::steady_clock::now();
   if (whole_frame) {
-    m.pixels.assign(m.raw.begin(), m.raw.end());
-    if (m.options.post_aa) post_aa(m.pixels.data(), w, h, m.aa_scratch);
+    if (m.options.post_aa)
+      post_aa(m.pixels.data(), w, h, m.aa_scratch, {}, m.raw.data());
+    else
+      m.raw.assign(m.pixels.begin(), m.pixels.end());
   } else {
     for (const PixelRect& r : rects) {
       if (m.options.post_aa) {

@@ -96,7 +96,7 @@ struct Renderer::Impl {
   void shadow_pass(const RenderScene& scene, const Mat4f& light_vp);
   void shaded_pass(const RenderScene& scene, const Mat4f& light_vp);
   void read_back(GLuint fbo, int w, int h);
-  void read_back_rect(GLuint fbo, int w, const PixelRect& r);
+  void read_back_rect(GLuint fbo, int w, const PixelRect& r, std::vector<uint8_t>& into);
   void make_frame_key(const RenderScene& scene);
 };
 
