@@ -70,14 +70,23 @@ void BM_Shaded(benchmark::State& state) {
 
 // the same with the first arm swinging: every frame has a new caster pose,
 // so the shadow map is drawn again each time (a static scene reuses it).
-// BM_ShadedMoving draws every frame whole; BM_ShadedMovingPartial is the
-// default, which draws again only what the arm and its shadow reach
-void shaded_moving(benchmark::State& state, Renderer& r) {
+// BM_ShadedMoving draws every frame and shadow map whole (partial_redraw
+// off); BM_ShadedMovingPartial is the default, which draws again only what
+// the arm and its shadow reach; BM_ShadedMovingOrbit the default with the
+// camera turning too (whole frames, the shadow map's moved texels only)
+// (orbit: the camera turns a hair each frame as well, so every frame is drawn
+// whole: a user orbiting the view while the arms move)
+void shaded_moving(benchmark::State& state, Renderer& r, bool orbit = false) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
-  SceneInput in = default_scene_input(DefaultSceneOptions{}, orbit_camera(OrbitView{}, w, h));
+  OrbitView view;
+  SceneInput in = default_scene_input(DefaultSceneOptions{}, orbit_camera(view, w, h));
   std::vector<RenderScene> scenes;
   for (int k = 0; k < 8; ++k) {
     in.arms[0].q[0] += 0.02;
+    if (orbit) {
+      view.azimuth += 1e-4;
+      in.camera = orbit_camera(view, w, h);
+    }
     scenes.push_back(build_scene(in));
   }
   JpegEncoder jpeg;
@@ -103,6 +112,7 @@ void BM_ShadedMoving(benchmark::State& state) {
 }
 
 void BM_ShadedMovingPartial(benchmark::State& state) { shaded_moving(state, renderer()); }
+void BM_ShadedMovingOrbit(benchmark::State& state) { shaded_moving(state, renderer(), true); }
 
 // the same with the shadow's former two PCF taps: the one-tap default beside
 // it in the same run
@@ -162,6 +172,7 @@ void sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Shaded)->Apply(sizes);
 BENCHMARK(BM_ShadedMoving)->Apply(sizes);
 BENCHMARK(BM_ShadedMovingPartial)->Apply(sizes);
+BENCHMARK(BM_ShadedMovingOrbit)->Apply(sizes);
 BENCHMARK(BM_ShadedTwoTaps)->Apply(sizes);
 BENCHMARK(BM_ShadedRenderOnly)->Apply(sizes);
 BENCHMARK(BM_ShadedUnchanged)->Apply(sizes);

@@ -263,6 +263,10 @@ ExportResult export_session(const game::Session& session, const ArmModel& model,
     vo.fps = o.fps;
     vo.crf = o.crf;
     vo.threaded = o.threaded_encoder;
+    // one x264 thread: the replay and the render stage keep the other core
+    // busy, and x264's frame threads cost more CPU than they win here (on 2
+    // cores a 30 s export took 13.3 s with one, 14.6 s with its own choice)
+    vo.threads = 1;
     try {
       writer = std::make_unique<Mp4Writer>(part, vo);
     } catch (const VideoError& e) {
