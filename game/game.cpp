@@ -258,6 +258,11 @@ std::optional<uint32_t> Game::autoplay_choice() {
   return ranked.front().id;
 }
 
+std::optional<uint32_t> Game::block_in_play() const {
+  if (!turn_) return std::nullopt;
+  return turn_->result().block;
+}
+
 void Game::end_turn(std::unique_ptr<Turn>& turn) {
   const TurnResult r = turn->result();
   turn.reset();

@@ -71,6 +71,8 @@ class Game {
   void run_turn(uint64_t max_steps);
 
   bool busy() const { return turn_ != nullptr; }
+  // the block of the turn under way (state_json's turn.block), if any
+  std::optional<uint32_t> block_in_play() const;
   // lab mode (issue 9): moves `arm` through its servos along `waypoints`
   // (joint configurations; the first is the arm's measured one within
   // kMoveStartTolerance), timed by the planners' time parameterization.

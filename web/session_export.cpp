@@ -229,10 +229,7 @@ SceneInput export_scene_input(const game::Game& game, const SceneDef& scene, con
     arm.frames_W = frames;
     in.arms.push_back(arm);
   }
-  if (game.busy()) {
-    const nlohmann::json state = game.state_json();
-    if (state["turn"].is_object()) in.highlighted.push_back(state["turn"]["block"].get<uint32_t>());
-  }
+  if (const auto block = game.block_in_play()) in.highlighted.push_back(*block);
   in.camera = camera;
   return in;
 }

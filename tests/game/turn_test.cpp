@@ -81,8 +81,11 @@ TEST(Turn, SelectionsAreRefusedWhileBusyOrIllegal) {
   EXPECT_EQ(unknown->code, "unknown_block");
   const uint64_t hash = game.world().state_hash();
   EXPECT_FALSE(game.busy());
+  EXPECT_FALSE(game.block_in_play().has_value());
   EXPECT_EQ(game.world().state_hash(), hash);  // refusals change nothing
   ASSERT_FALSE(game.select(4).has_value());
+  EXPECT_EQ(game.block_in_play(), std::optional<uint32_t>(4));
+  EXPECT_EQ(game.state_json()["turn"]["block"], 4);
   // during a turn one selection is queued; a second one is busy
   EXPECT_TRUE(game.can_queue());
   ASSERT_FALSE(game.select(1).has_value());
