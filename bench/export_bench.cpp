@@ -7,21 +7,23 @@
 //
 // Runs, in one process on the same session:
 //   0. first, in the fresh process as a user's `jenga export` runs: export_session
-//      (replay, render and encode each on a thread of its own)
+//      (replay, render and encode each on a thread of its own), and the anchor,
+//      replay + render piped into ffmpeg
 //   1. replay only: the physics and hash checks, no pictures
 //   2. replay + render: the renderer's share (stream settings)
 //   3. encode only: 90 rendered frames cycled to the length, through our
 //      Mp4Writer and through `ffmpeg -f rawvideo ... -i -` from a pipe
-//   4. end to end: export_session with the encoder on the render thread,
-//      and replay + render piped into ffmpeg (the anchor)
+//   4. export_session with the encoder on the render thread
 // CPU seconds count every thread (and ffmpeg's, as a child): with 2 cores
 // the best wall time is about half of them.
 // Wall times on a shared machine: the load average is printed beside them.
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -136,7 +138,22 @@ int main(int argc, char** argv) {
   std::printf("machine: %s\nload average before: %s\n\n", bench::machine_description().c_str(),
               load_average().c_str());
 
-  const std::string session_path = record_session((dir / "s.jsonl").string(), seconds);
+  // recorded in a child process: the exports below start in a process that
+  // has run nothing else yet, as `jenga export` does (after playing the
+  // session in-process the same export ran 15-20 % slower)
+  const std::string session_path = (dir / "s.jsonl").string();
+  std::fflush(stdout);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    record_session(session_path, seconds);
+    std::_Exit(0);
+  }
+  int child_status = 0;
+  if (child < 0 || ::waitpid(child, &child_status, 0) != child || !WIFEXITED(child_status) ||
+      WEXITSTATUS(child_status) != 0) {
+    std::fprintf(stderr, "export_bench: recording the session failed\n");
+    return 1;
+  }
   const game::Session session = game::read_session(session_path);
   const SceneDef scene = default_scene_def();
   const ArmModel& model = default_arm_model();
@@ -150,10 +167,27 @@ int main(int argc, char** argv) {
   const int64_t n = plan.frames;
 
   // 0. end to end, as a user runs it (later in the process the heap holds
-  // the frames kept below, and the same export ran 10-15 % slower)
+  // the frames kept below)
   const std::string out = (dir / "export.mp4").string();
   timed("jenga export (3 threads: replay, render, encode)", n,
         [&] { web::export_session(session, model, scene, out, o); });
+  // and the anchor beside it, in the same state of the process
+  timed("replay + render | ffmpeg pipe (anchor)", n, [&] {
+    FILE* p = open_ffmpeg((dir / "pipe.mp4").string());
+    Renderer renderer(o.render);
+    const Camera camera = orbit_camera(o.view, kWidth, kHeight);
+    int64_t next = 0;
+    game::replay_session(session, model, scene, [&](const game::Game& g) {
+      while (next < n && plan.step_of(next) == g.world().step_count()) {
+        const FrameView f =
+            renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
+        const Image img = to_image(f);
+        fwrite(img.rgb.data(), 1, img.rgb.size(), p);
+        ++next;
+      }
+    });
+    close_ffmpeg(p);
+  });
   const VideoInfo info = probe_video(out);
 
   // 1. the replay alone
@@ -223,22 +257,6 @@ int main(int argc, char** argv) {
   one.threaded_encoder = false;
   timed("jenga export (encode on the render thread)", n,
         [&] { web::export_session(session, model, scene, (dir / "export1.mp4").string(), one); });
-  timed("replay + render | ffmpeg pipe (anchor)", n, [&] {
-    FILE* p = open_ffmpeg((dir / "pipe.mp4").string());
-    Renderer renderer(o.render);
-    const Camera camera = orbit_camera(o.view, kWidth, kHeight);
-    int64_t next = 0;
-    game::replay_session(session, model, scene, [&](const game::Game& g) {
-      while (next < n && plan.step_of(next) == g.world().step_count()) {
-        const FrameView f =
-            renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
-        const Image img = to_image(f);
-        fwrite(img.rgb.data(), 1, img.rgb.size(), p);
-        ++next;
-      }
-    });
-    close_ffmpeg(p);
-  });
   std::printf("\nexported: %s %dx%d, %lld frames, %.3f s, %llu KB\n", info.codec.c_str(),
               info.width, info.height, static_cast<long long>(info.frames), info.duration_s,
               static_cast<unsigned long long>(fs::file_size(out) / 1024));
