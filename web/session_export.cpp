@@ -10,8 +10,10 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <system_error>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "engine/imaging/png_codec.h"
@@ -62,45 +64,53 @@ std::string frame_name(int64_t k) {
   return buf;
 }
 
-// The render stage of an MP4 export on a thread of its own: the replay (the
-// caller's thread) builds each frame's scene and hands it over, this thread
-// renders it and gives the pixels to the writer, whose own thread encodes.
-// The three stages overlap; a bounded queue keeps the replay at most `depth`
-// frames ahead. The renderer (an OSMesa context) lives on this thread.
+// The render stage of an MP4 export: the replay (the caller's thread) builds
+// each frame's scene and hands it over; `workers` threads, each with a
+// renderer of its own (an OSMesa context), take the scenes in turn, render
+// them and give the pixels to the writer in frame order, whose own thread
+// encodes. With two workers one anti-aliases and converts its frame while
+// the other's frame rasterises on llvmpipe's threads. Every frame is the
+// exact picture of its scene (a renderer's partial redraw gives the pixels of
+// drawing it whole), so the video does not depend on which worker drew what.
+// A bounded queue keeps the replay at most `depth` frames ahead.
 class RenderStage {
  public:
-  RenderStage(const RenderOptions& options, Mp4Writer& writer, size_t depth)
-      : options_(options), writer_(writer), depth_(depth), thread_([this] { run(); }) {}
+  RenderStage(const RenderOptions& options, Mp4Writer& writer, size_t depth, int workers)
+      : options_(options), writer_(writer), depth_(depth) {
+    for (int k = 0; k < workers; ++k) threads_.emplace_back([this] { run(); });
+  }
   ~RenderStage() {  // without finish(): the frames still queued are dropped
     {
       std::lock_guard lock(mutex_);
       queue_.clear();
       closing_ = true;
+      abandoned_ = true;
     }
     cv_.notify_all();
-    if (thread_.joinable()) thread_.join();
+    for (std::thread& t : threads_)
+      if (t.joinable()) t.join();
   }
   RenderStage(const RenderStage&) = delete;
   RenderStage& operator=(const RenderStage&) = delete;
 
-  // queues a scene, waiting while the queue is full; rethrows what the
-  // render thread met (a renderer or encoder error)
+  // queues a scene, waiting while the queue is full; rethrows what a render
+  // thread met (a renderer or encoder error)
   void push(RenderScene scene) {
     std::unique_lock lock(mutex_);
     cv_.wait(lock, [&] { return error_ || queue_.size() < depth_; });
     if (error_) std::rethrow_exception(error_);
-    queue_.push_back(std::move(scene));
+    queue_.emplace_back(pushed_++, std::move(scene));
     lock.unlock();
     cv_.notify_all();
   }
-  // renders and writes everything queued, then stops the thread; rethrows
+  // renders and writes everything queued, then stops the threads; rethrows
   void finish() {
     {
       std::lock_guard lock(mutex_);
       closing_ = true;
     }
     cv_.notify_all();
-    thread_.join();
+    for (std::thread& t : threads_) t.join();
     if (error_) std::rethrow_exception(error_);
   }
 
@@ -113,22 +123,41 @@ class RenderStage {
       fail();
     }
     for (;;) {
+      uint64_t frame = 0;
       RenderScene scene;
       {
         std::unique_lock lock(mutex_);
         cv_.wait(lock, [&] { return closing_ || !queue_.empty(); });
         if (queue_.empty()) return;  // closing, nothing left
-        scene = std::move(queue_.front());
+        frame = queue_.front().first;
+        scene = std::move(queue_.front().second);
         queue_.pop_front();
       }
       cv_.notify_all();
-      if (!renderer || error_) continue;  // after an error: drain, the caller throws
-      try {
-        const FrameView fv = renderer->render_frame(scene);
-        writer_.write(fv.rgba, PixelLayout::kRgbaBottomUp);
-      } catch (...) {
-        fail();
+      std::optional<FrameView> fv;
+      if (renderer && !error_) {
+        try {
+          fv = renderer->render_frame(scene);
+        } catch (...) {
+          fail();
+        }
       }
+      // the writer takes the frames in order: wait for this one's turn
+      std::unique_lock lock(mutex_);
+      cv_.wait(lock, [&] { return abandoned_ || written_ == frame; });
+      if (abandoned_) return;
+      if (fv && !error_) {
+        lock.unlock();
+        try {
+          writer_.write(fv->rgba, PixelLayout::kRgbaBottomUp);
+        } catch (...) {
+          fail();
+        }
+        lock.lock();
+      }
+      ++written_;  // after an error too: the frames behind it drain, the caller throws
+      lock.unlock();
+      cv_.notify_all();
     }
   }
   void fail() {
@@ -144,14 +173,15 @@ class RenderStage {
   const size_t depth_;
   std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<RenderScene> queue_;
-  bool closing_ = false;
+  std::deque<std::pair<uint64_t, RenderScene>> queue_;  // (frame number, scene)
+  uint64_t pushed_ = 0, written_ = 0;
+  bool closing_ = false, abandoned_ = false;
   std::exception_ptr error_;
-  std::thread thread_;  // last: started once the members above exist
+  std::vector<std::thread> threads_;  // last: started once the members above exist
 };
 
 // scenes the replay may build ahead of the renderer
-constexpr size_t kRenderQueueDepth = 2;
+constexpr size_t kRenderQueueDepth = 4;
 
 }  // namespace
 
@@ -182,6 +212,7 @@ ExportPlan plan_export(const game::Session& session, const SceneDef& scene,
     bad(std::string("camera: ") + e.what());
   }
   if (o.crf < 0 || o.crf > 51) bad("crf: must be 0..51");
+  if (o.render_workers < 1 || o.render_workers > 4) bad("render_workers: must be 1..4");
   p.dt = scene.physics.dt;
   p.fps = o.fps;
   for (const game::SessionEntry& e : session.entries) p.end_step = std::max(p.end_step, e.step);
@@ -284,7 +315,7 @@ ExportResult export_session(const game::Session& session, const ArmModel& model,
   std::unique_ptr<RenderStage> stage;
   std::unique_ptr<Renderer> renderer;
   if (mp4)
-    stage = std::make_unique<RenderStage>(o.render, *writer, kRenderQueueDepth);
+    stage = std::make_unique<RenderStage>(o.render, *writer, kRenderQueueDepth, o.render_workers);
   else
     renderer = std::make_unique<Renderer>(o.render);
   const Camera camera = orbit_camera(o.view, o.width, o.height);

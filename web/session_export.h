@@ -37,6 +37,9 @@ struct ExportOptions {
   RenderOptions render;          // the stream's settings (fast, post-AA)
   int crf = 23;                  // x264 quality
   bool threaded_encoder = true;  // encode on another thread while rendering (MP4 renders on its own thread too)
+  // MP4: render threads, each with its own renderer, taking the frames in
+  // turn (two: one anti-aliases and converts while the other rasterises)
+  int render_workers = 2;
 };
 
 // what went wrong, machine-readable: bad options or paths (a user's error),

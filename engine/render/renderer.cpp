@@ -147,6 +147,7 @@ void Renderer::Impl::sort_instances(const RenderScene& scene, const PixelRect* c
     for (auto& v : casters) v.clear();
     caster_bounds.setEmpty();
     drawn.clear();
+    drawn_kinds.clear();
   }
   const int num_lights = std::min<int>(static_cast<int>(scene.lights.size()), gl::shaders::kMaxLights);
   const bool shadows = options.shadows && num_lights > 0 && scene.lights[0].casts_shadow;
@@ -155,7 +156,10 @@ void Renderer::Impl::sort_instances(const RenderScene& scene, const PixelRect* c
   auto add = [&](const Drawable& d, int index) {
     const int k = static_cast<int>(d.kind);
     const gl::Instance inst = gl::make_instance(d);
-    if (clip == nullptr && index >= 0) drawn.push_back(inst);
+    if (clip == nullptr && index >= 0) {
+      drawn.push_back(inst);
+      drawn_kinds.push_back(static_cast<uint8_t>(k | (d.casts_shadow ? 4 : 0)));  // what the instance leaves out
+    }
     if (clip != nullptr && index >= 0 && !covers[index].meets(*clip)) return;
     const int variant = d.material.unlit ? kVariantUnlit
                                          : ((d.material.wood ? kVariantWood : 0) | (shadows ? kVariantShadows : 0) |
@@ -226,9 +230,9 @@ void Renderer::Impl::measure_reach(const RenderScene& scene, double texel_m) {
   const bool shadows = options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow;
   const Eigen::Vector3d L = shadows ? scene.lights[0].towards_light_W.normalized() : Eigen::Vector3d::UnitZ();
   // a shadow falls along -L onto whatever is below the caster, down to the
-  // floor of the shadow bounds (what lies under the table is in the table's
-  // shadow either way); it is blurred and looked up off the surface by a few
-  // texels (PCF, the normal offset)
+  // floor of the shadow bounds (below it the shader keeps the key light out:
+  // the table top, which casts no shadow of its own, shades the legs); it is
+  // blurred and looked up off the surface by a few texels (PCF, the normal offset)
   const double z_floor = scene.shadow_bounds_W.min().z();
   const double shadow_pad = (3.0 + options.shadow_softness) * texel_m + 0.002;
   // the pixels whose centres the box c +- half (swept down along -L) can
@@ -351,6 +355,9 @@ void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
   glBindFramebuffer(GL_FRAMEBUFFER, targets.shadow_fbo);
   glViewport(0, 0, size, size);
   const bool scissor = texels.area() < static_cast<long>(size) * size;
+  struct ScissorOff {  // also when a draw throws
+    ~ScissorOff() { glDisable(GL_SCISSOR_TEST); }
+  } scissor_off;
   if (scissor) {
     glEnable(GL_SCISSOR_TEST);
     glScissor(texels.x0, texels.y0, texels.x1 - texels.x0, texels.y1 - texels.y0);
@@ -363,7 +370,6 @@ void Renderer::Impl::shadow_pass(const RenderScene&, const Mat4f& light_vp) {
   glUseProgram(depth);
   set_mat4(depth, "u_viewproj", light_vp);
   for (int k = 0; k < 3; ++k) gl::draw_instanced(shadow_meshes[k], casters[k]);
-  if (scissor) glDisable(GL_SCISSOR_TEST);
 }
 
 void Renderer::Impl::set_lit_uniforms(GLuint prog, const RenderScene& scene, const Mat4f& light_vp) {
@@ -389,6 +395,7 @@ void Renderer::Impl::set_lit_uniforms(GLuint prog, const RenderScene& scene, con
   glUniform3fv(glGetUniformLocation(prog, "u_ambient_sky"), 1, scene.ambient_sky.data());
   glUniform3fv(glGetUniformLocation(prog, "u_ambient_ground"), 1, scene.ambient_ground.data());
   glUniform1f(glGetUniformLocation(prog, "u_normal_offset"), 1.5f * shadow_texel_m);
+  glUniform1f(glGetUniformLocation(prog, "u_shadow_floor_z"), static_cast<float>(scene.shadow_bounds_W.min().z()));
   glUniform1f(glGetUniformLocation(prog, "u_shadow_radius"),
               options.shadow_softness / static_cast<float>(options.shadow_map_size));
   const Eigen::Vector3f hl(srgb_to_linear(1.0f), srgb_to_linear(0.78f), srgb_to_linear(0.25f));
@@ -509,7 +516,7 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   m.sort_instances(scene);
   m.make_frame_key(scene);
   // the view of the picture in hand, and the same drawables: nothing to draw
-  const bool same_view = m.frame_valid && m.frame_key == m.last_frame_key && m.drawn.size() == m.last_drawn.size();
+  const bool same_view = m.frame_valid && m.frame_key == m.last_frame_key && m.drawn_kinds == m.last_drawn_kinds;
   if (same_view && same_instances(m.drawn, m.last_drawn)) {
     m.timings = RenderTimings{};
     m.timings.reused = true;
@@ -540,13 +547,15 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   if (whole_frame) {
     m.shaded_pass(scene, light_vp);
   } else {
+    struct ScissorOff {  // also when a pass throws: later frames draw whole
+      ~ScissorOff() { glDisable(GL_SCISSOR_TEST); }
+    } scissor_off;
     glEnable(GL_SCISSOR_TEST);
     for (const PixelRect& r : rects) {
       m.sort_instances(scene, &r);
       glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
       m.shaded_pass(scene, light_vp);
     }
-    glDisable(GL_SCISSOR_TEST);
   }
   // resolve the samples into the single-sample target and read it
   if (m.targets.color_fbo != m.targets.resolve_fbo) {
@@ -592,6 +601,7 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   m.timings.redrawn = static_cast<double>(area) / static_cast<double>(whole.area());
   std::swap(m.last_frame_key, m.frame_key);
   std::swap(m.last_drawn, m.drawn);
+  std::swap(m.last_drawn_kinds, m.drawn_kinds);
   std::swap(m.last_reach, m.reach);
   m.frame_light_vp = light_vp;
   m.frame_valid = true;

@@ -67,6 +67,7 @@ struct Renderer::Impl {
   // pixels those can reach (partial_redraw)
   std::vector<float> frame_key, last_frame_key;
   std::vector<gl::Instance> drawn, last_drawn;
+  std::vector<uint8_t> drawn_kinds, last_drawn_kinds;  // shape kind | 4 if it casts
   // per drawable, in scene order: the pixels its shape covers, and those it
   // can change (the shape, and its shadow down to the shadow bounds' floor)
   std::vector<PixelRect> covers, reach, last_reach;

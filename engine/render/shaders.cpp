@@ -73,6 +73,7 @@ uniform vec3 u_light_dir[4];   // towards the light, unit
 uniform vec3 u_light_color[4]; // linear, times intensity
 uniform sampler2DShadow u_shadow_map;
 uniform float u_shadow_radius;  // PCF kernel radius in shadow-map texture units
+uniform float u_shadow_floor_z; // m: below the shadow bounds (under the table top) the key light is blocked
 uniform vec3 u_highlight;       // linear colour of the highlight tint
 out vec4 frag;
 
@@ -193,7 +194,7 @@ void main() {
     float spec = v_mat.x * (v_mat.y + 8.0) / 64.0 * spec_power(dot(n, normalize(l + v)), v_mat.y);
     float vis = 1.0;
 #if SHADOWS
-    vis = shadow_factor(n, l);
+    vis = v_pos_W.z < u_shadow_floor_z ? 0.0 : shadow_factor(n, l);
 #endif
     color += vis * u_light_color[0] * ((albedo + spec) * ndl);
   }

@@ -228,47 +228,53 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
   std::string last_message = "no IK solution reaches it";
   std::string code = "no_ik";
   bool met_other = false;
-  // Every candidate first gets a tenth of the budget: a goal walled off from
-  // the start (by the tower, say) spends the whole budget, most of a second,
-  // before the next candidate is tried, and a move the planner can make at
-  // all it makes in a few hundred iterations. The whole budget goes to the
-  // candidates that ran out, in the same order, only when none got through.
+  // Within a tier every candidate first gets a tenth of the budget: a goal
+  // walled off from the start (by the tower, say) spends the whole budget,
+  // most of a second, before the next candidate is tried, and a move the
+  // planner can make at all it makes in a few hundred iterations. The whole
+  // budget goes to the tier's candidates that ran out, in the same order,
+  // only when none of the tier got through; then the next tier.
   const int full_budget = req.options.max_iterations;
-  const int first_budget = std::max(1, full_budget / 10);
-  std::vector<size_t> order(candidates.size()), ran_out;
-  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  for (int round = 0; round < 2; ++round) {
-    if (round == 1) {
-      if (ran_out.empty() || first_budget >= full_budget) break;
-      order = ran_out;
-    }
-    req.options.max_iterations = round == 0 ? first_budget : full_budget;
-    for (const size_t ci : order) {
-      const Candidate& c = candidates[ci];
-      if (round == 0 && !lines_feasible(arm, c.q, goals[c.goal], follow_up, line_skip, true, grip)) {
-        code = "no_line";
-        last_message = "no IK solution from which the following straight moves stay clear of singularities";
-        continue;
+  const int first_budget = std::min(full_budget, std::max(1, full_budget / 10));
+  for (size_t tier_begin = 0; tier_begin < candidates.size();) {
+    size_t tier_end = tier_begin;
+    while (tier_end < candidates.size() && candidates[tier_end].tier == candidates[tier_begin].tier) ++tier_end;
+    std::vector<size_t> order, ran_out;
+    for (size_t i = tier_begin; i < tier_end; ++i) order.push_back(i);
+    for (int round = 0; round < 2; ++round) {
+      if (round == 1) {
+        if (ran_out.empty() || first_budget >= full_budget) break;
+        order = ran_out;
       }
-      req.goal = planners::JointGoal{std::vector<double>(c.q.data(), c.q.data() + kNumJoints)};
-      req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
-      const planners::PlanResult r = planners::plan(req);
-      if (r.ok()) {
-        if (start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(planners::build_arm_spheres(
-                                                model, req.arm.tool, attached)))) {
-          if (reached) *reached = goals[c.goal];
-          return std::nullopt;
+      req.options.max_iterations = round == 0 ? first_budget : full_budget;
+      for (const size_t ci : order) {
+        const Candidate& c = candidates[ci];
+        if (round == 0 && !lines_feasible(arm, c.q, goals[c.goal], follow_up, line_skip, true, grip)) {
+          code = "no_line";
+          last_message = "no IK solution from which the following straight moves stay clear of singularities";
+          continue;
         }
-        // it would meet the other arm on the way: another candidate, or wait
-        met_other = true;
-        continue;
+        req.goal = planners::JointGoal{std::vector<double>(c.q.data(), c.q.data() + kNumJoints)};
+        req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
+        const planners::PlanResult r = planners::plan(req);
+        if (r.ok()) {
+          if (start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(planners::build_arm_spheres(
+                                                  model, req.arm.tool, attached)))) {
+            if (reached) *reached = goals[c.goal];
+            return std::nullopt;
+          }
+          // it would meet the other arm on the way: another candidate, or wait
+          met_other = true;
+          continue;
+        }
+        if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision)
+          return SkillError{planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message};
+        code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
+        last_message = r.message;
+        if (round == 0 && r.status == planners::PlanStatus::kNoPath) ran_out.push_back(ci);
       }
-      if (r.status == planners::PlanStatus::kInvalidInput || r.status == planners::PlanStatus::kStartInCollision)
-        return SkillError{planners::to_string(r.status), std::string(to_string(arm)) + " cannot " + what + ": " + r.message};
-      code = r.status == planners::PlanStatus::kNoPath ? "no_path" : "goal_in_collision";
-      last_message = r.message;
-      if (round == 0 && r.status == planners::PlanStatus::kNoPath) ran_out.push_back(ci);
     }
+    tier_begin = tier_end;
   }
   if (met_other) return wait_error(arm, "to " + what);
   return failure_or_wait(arm, SkillError{code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message});

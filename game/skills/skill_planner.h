@@ -106,7 +106,9 @@ class SkillPlanner {
   // are tried by tier (`tiers[i]` of goal i, lower first; none given: one
   // tier), then by the time a straight joint move there would take at the
   // joint speed limits, so that of equivalent goals (e.g. the rolls of a
-  // round tool) the quickest to reach is taken. A candidate must also carry the straight
+  // round tool) the quickest to reach is tried first (within a tier each
+  // candidate first gets a tenth of the RRT budget, the whole budget only
+  // when none of the tier got through). A candidate must also carry the straight
   // lines that follow the move (`follow_up`: tool displacements in the world,
   // in order, checked against every block but `line_skip`), so the arm never
   // arrives in a configuration from which the next lines would cross a

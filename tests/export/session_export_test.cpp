@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <vector>
 
 #include "engine/imaging/png_codec.h"
 #include "engine/video/video_reader.h"
@@ -111,6 +114,36 @@ TEST_F(SessionExport, FromAndToCutTheVideo) {
   EXPECT_NEAR(info.duration_s, 0.6, 1e-9);
 }
 
+// two render workers take the frames in turn; each frame is the exact
+// picture of its step whichever worker drew it, and the writer gets them in
+// order: every decoded frame matches the one-worker export's, far closer than
+// neighbouring frames match each other (a frame out of order would show).
+// Not byte for byte: two MP4 exports in one process differ by a level here
+// and there (up to 0.5 levels on average, PNG frames are exact), not yet
+// understood
+constexpr double kSameFrameTolerance = 1.0;
+TEST_F(SessionExport, TwoRenderWorkersWriteTheOneWorkerFramesInOrder) {
+  TempDir out;
+  ExportOptions o = small();
+  o.render_workers = 1;
+  export_session(*session_, default_arm_model(), default_scene_def(), out.file("one.mp4"), o);
+  o.render_workers = 2;
+  const ExportResult r =
+      export_session(*session_, default_arm_model(), default_scene_def(), out.file("two.mp4"), o);
+  ASSERT_GT(r.frames, 10);
+  ASSERT_EQ(probe_video(out.file("two.mp4")).frames, r.frames);
+  double moved = 0.0;  // the largest change from one frame to the next
+  Image previous;
+  for (int64_t k = 0; k < r.frames; ++k) {
+    const Image one = decode_video_frame(out.file("one.mp4"), k);
+    const Image two = decode_video_frame(out.file("two.mp4"), k);
+    EXPECT_LE(test::mean_abs_diff(one, two), kSameFrameTolerance) << "frame " << k;
+    if (k > 0) moved = std::max(moved, test::mean_abs_diff(one, previous));
+    previous = one;
+  }
+  EXPECT_GT(moved, 2.0 * kSameFrameTolerance);  // the arms move: a swapped frame would be caught
+}
+
 TEST_F(SessionExport, PngFramesAreTheRendererPixelsOfEachStep) {
   TempDir out;
   ExportOptions o = small();
@@ -154,6 +187,9 @@ TEST_F(SessionExport, ImpossibleOptionsAreRefusedNamingTheOption) {
   o = small();
   o.fps = 0;
   refused(o, "fps");
+  o = small();
+  o.render_workers = 0;
+  refused(o, "render_workers");
   o = small();
   o.fps = 1000;
   refused(o, "fps");
