@@ -85,6 +85,22 @@ std::string record_session(const std::string& path, double seconds) {
   return path;
 }
 
+// replays the session and renders its export frames as the export does,
+// handing each to `on_frame` with the renderer that drew it
+void replay_and_render(const game::Session& session, const ArmModel& model, const SceneDef& scene,
+                       const web::ExportOptions& o, const web::ExportPlan& plan,
+                       const std::function<void(const FrameView&, const Renderer&)>& on_frame) {
+  Renderer renderer(o.render);
+  const Camera camera = orbit_camera(o.view, o.width, o.height);
+  int64_t next = 0;
+  game::replay_session(session, model, scene, [&](const game::Game& g) {
+    while (next < plan.frames && plan.step_of(next) == g.world().step_count()) {
+      on_frame(renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera))), renderer);
+      ++next;
+    }
+  });
+}
+
 struct Row {
   std::string name;
   double wall = 0, cpu = 0;
@@ -174,17 +190,9 @@ int main(int argc, char** argv) {
   // and the anchor beside it, in the same state of the process
   timed("replay + render | ffmpeg pipe (anchor)", n, [&] {
     FILE* p = open_ffmpeg((dir / "pipe.mp4").string());
-    Renderer renderer(o.render);
-    const Camera camera = orbit_camera(o.view, kWidth, kHeight);
-    int64_t next = 0;
-    game::replay_session(session, model, scene, [&](const game::Game& g) {
-      while (next < n && plan.step_of(next) == g.world().step_count()) {
-        const FrameView f =
-            renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
-        const Image img = to_image(f);
-        fwrite(img.rgb.data(), 1, img.rgb.size(), p);
-        ++next;
-      }
+    replay_and_render(session, model, scene, o, plan, [&](const FrameView& f, const Renderer&) {
+      const Image img = to_image(f);
+      fwrite(img.rgb.data(), 1, img.rgb.size(), p);
     });
     close_ffmpeg(p);
   });
@@ -204,23 +212,16 @@ int main(int argc, char** argv) {
   double redrawn = 0.0;
   int64_t whole = 0;  // frames drawn whole (the view or the shadow map's frame changed)
   const Row render = timed("replay + render (no encode)", n, [&] {
-    Renderer renderer(o.render);
-    const Camera camera = orbit_camera(o.view, kWidth, kHeight);
-    int64_t next = 0;
-    game::replay_session(session, model, scene, [&](const game::Game& g) {
-      while (next < n && plan.step_of(next) == g.world().step_count()) {
-        const FrameView f =
-            renderer.render_frame(build_scene(web::export_scene_input(g, scene, model, camera)));
-        if (next % keep_every == 0 && kept.size() < 90) kept.push_back(to_image(f).rgb);
-        const RenderTimings& t = renderer.last_timings();
-        reused += t.reused ? 1 : 0;
-        sum.submit_ms += t.submit_ms;
-        sum.execute_ms += t.execute_ms;
-        sum.post_aa_ms += t.post_aa_ms;
-        redrawn += t.redrawn;
-        whole += !t.reused && t.redrawn == 1.0 ? 1 : 0;
-        ++next;
-      }
+    int64_t frame = 0;
+    replay_and_render(session, model, scene, o, plan, [&](const FrameView& f, const Renderer& renderer) {
+      if (frame++ % keep_every == 0 && kept.size() < 90) kept.push_back(to_image(f).rgb);
+      const RenderTimings& t = renderer.last_timings();
+      reused += t.reused ? 1 : 0;
+      sum.submit_ms += t.submit_ms;
+      sum.execute_ms += t.execute_ms;
+      sum.post_aa_ms += t.post_aa_ms;
+      redrawn += t.redrawn;
+      whole += !t.reused && t.redrawn == 1.0 ? 1 : 0;
     });
   });
   std::printf("%-46s %8.1f ms a frame, %lld of %lld frames unchanged (reused)\n", "  replay + render, per frame",
