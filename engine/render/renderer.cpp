@@ -534,11 +534,14 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   std::vector<PixelRect> rects{whole};
   const bool partial = m.options.partial_redraw && same_view && light_vp == m.frame_light_vp &&
                        m.targets.color_fbo == m.targets.resolve_fbo;
+  auto area_of = [](const std::vector<PixelRect>& rs) {
+    long area = 0;
+    for (const PixelRect& r : rs) area += r.area();
+    return area;
+  };
   if (partial) {
     rects = m.changed_rects();
-    long area = 0;
-    for (const PixelRect& r : rects) area += r.area();
-    if (area > whole.area() * 4 / 5) rects = {whole};  // cheaper in one go
+    if (area_of(rects) > whole.area() * 4 / 5) rects = {whole};  // cheaper in one go
   }
   const bool whole_frame = rects.size() == 1 && rects[0].area() == whole.area();
   m.frame_valid = false;
@@ -596,9 +599,7 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   m.timings.post_aa_ms = std::chrono::duration<double, std::milli>(t_end - t_read).count();
   m.timings.reused = false;
   m.timings.regions = static_cast<int>(rects.size());
-  long area = 0;
-  for (const PixelRect& r : rects) area += r.area();
-  m.timings.redrawn = static_cast<double>(area) / static_cast<double>(whole.area());
+  m.timings.redrawn = static_cast<double>(area_of(rects)) / static_cast<double>(whole.area());
   std::swap(m.last_frame_key, m.frame_key);
   std::swap(m.last_drawn, m.drawn);
   std::swap(m.last_drawn_kinds, m.drawn_kinds);

@@ -20,17 +20,30 @@ constexpr int kVr = fix((1.0 - kKr) * kCrScale), kVg = fix(-kKg * kCrScale), kVb
 constexpr int kYOffset = (16 << kShift) + (1 << (kShift - 1));    // +16, rounded
 constexpr int kCOffset = (128 << kShift) + (1 << (kShift - 1));  // +128, rounded
 
+// picture rows y and y + 1 (top-down) in the source's order, and the output
+// rows they become: two luma rows, one row of each chroma plane
+struct RowPair {
+  const uint8_t* r0;
+  const uint8_t* r1;
+  uint8_t *y0, *y1, *u, *v;
+};
+
+inline RowPair row_pair(const uint8_t* pixels, int h, ptrdiff_t stride, bool bottom_up, const YuvPlanes& out, int y) {
+  RowPair p;
+  p.r0 = pixels + (bottom_up ? h - 1 - y : y) * stride;
+  p.r1 = bottom_up ? p.r0 - stride : p.r0 + stride;
+  p.y0 = out.y + static_cast<ptrdiff_t>(y) * out.y_stride;
+  p.y1 = p.y0 + out.y_stride;
+  p.u = out.u + static_cast<ptrdiff_t>(y / 2) * out.u_stride;
+  p.v = out.v + static_cast<ptrdiff_t>(y / 2) * out.v_stride;
+  return p;
+}
+
 template <int C>
 void convert(const uint8_t* pixels, int w, int h, bool bottom_up, const YuvPlanes& out) {
   const ptrdiff_t stride = static_cast<ptrdiff_t>(w) * C;
   for (int y = 0; y < h; y += 2) {
-    // picture rows y and y + 1 (top-down) in the source's order
-    const uint8_t* r0 = pixels + (bottom_up ? h - 1 - y : y) * stride;
-    const uint8_t* r1 = bottom_up ? r0 - stride : r0 + stride;
-    uint8_t* y0 = out.y + static_cast<ptrdiff_t>(y) * out.y_stride;
-    uint8_t* y1 = y0 + out.y_stride;
-    uint8_t* u = out.u + static_cast<ptrdiff_t>(y / 2) * out.u_stride;
-    uint8_t* v = out.v + static_cast<ptrdiff_t>(y / 2) * out.v_stride;
+    const auto [r0, r1, y0, y1, u, v] = row_pair(pixels, h, stride, bottom_up, out, y);
     for (int x = 0; x < w; x += 2) {
       const uint8_t* a = r0 + x * C;
       const uint8_t* b = r1 + x * C;
@@ -60,12 +73,7 @@ void convert(const uint8_t* pixels, int w, int h, bool bottom_up, const YuvPlane
 JENGA_YUV_CLONES void convert_rgba(const uint8_t* pixels, int w, int h, bool bottom_up, const YuvPlanes& out) {
   const ptrdiff_t stride = static_cast<ptrdiff_t>(w) * 4;
   for (int y = 0; y < h; y += 2) {
-    const uint8_t* r0 = pixels + (bottom_up ? h - 1 - y : y) * stride;
-    const uint8_t* r1 = bottom_up ? r0 - stride : r0 + stride;
-    uint8_t* y0 = out.y + static_cast<ptrdiff_t>(y) * out.y_stride;
-    uint8_t* y1 = y0 + out.y_stride;
-    uint8_t* u = out.u + static_cast<ptrdiff_t>(y / 2) * out.u_stride;
-    uint8_t* v = out.v + static_cast<ptrdiff_t>(y / 2) * out.v_stride;
+    const auto [r0, r1, y0, y1, u, v] = row_pair(pixels, h, stride, bottom_up, out, y);
     // a pixel read as one little-endian word: r, g, b in its low three bytes
     for (int x = 0; x < w; ++x) {
       uint32_t a, b;

@@ -19,14 +19,8 @@
 namespace jenga::planners {
 namespace {
 
-struct Arms {
-  const ArmModel& model = default_arm_model();
-  ArmSpheres pusher = build_arm_spheres(model, "stick");
-  ArmSpheres stacker = build_arm_spheres(model, "suction");
-};
-
-const Arms& arms() {
-  static const Arms a;
+const bench::GameArms& arms() {
+  static const bench::GameArms a(default_arm_model());
   return a;
 }
 

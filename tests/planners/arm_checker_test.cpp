@@ -5,6 +5,7 @@
 #include <chrono>
 #include <random>
 
+#include "bench/planning_problems.h"
 #include "fine_check.h"
 #include "planners/scene_boxes.h"
 #include "robots/model_io.h"
@@ -12,10 +13,8 @@
 namespace jenga::planners {
 namespace {
 
-struct Game {
-  const ArmModel& model = default_arm_model();
-  ArmSpheres pusher = build_arm_spheres(model, "stick");
-  ArmSpheres stacker = build_arm_spheres(model, "suction");
+struct Game : bench::GameArms {
+  Game() : GameArms(default_arm_model()) {}
   std::vector<ObstacleBox> boxes = scene_boxes();
   CollisionWorld world{boxes, {}};
 };

@@ -2,17 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/planning_problems.h"
 #include "planners/scene_boxes.h"
 #include "robots/model_io.h"
 
 namespace jenga::planners {
 namespace {
 
-struct Arms {
-  const ArmModel& model = default_arm_model();
-  ArmSpheres pusher = build_arm_spheres(model, "stick");
-  ArmSpheres stacker = build_arm_spheres(model, "suction");
-};
+using Arms = bench::GameArms;
 
 // both arms leaning 46 deg toward the tower's axis (joint 1 by -90 deg turns
 // the arm toward -x_B) reach 0.1 m past it: they meet above the middle
@@ -34,7 +31,7 @@ bool overlap_at(const Arms& a, const TimedArm& p, const TimedArm& s, double t) {
 }
 
 TEST(TwoArm, MeetingInTheMiddleIsFoundAndADelayAvoidsIt) {
-  Arms a;
+  const Arms a(default_arm_model());
   // the stacker leans back from over the middle, slowly, while the pusher
   // turns from beside it to leaning over the middle
   JointVector away = toward_centre(), beside = JointVector::Zero();
@@ -59,7 +56,7 @@ TEST(TwoArm, MeetingInTheMiddleIsFoundAndADelayAvoidsIt) {
 }
 
 TEST(TwoArm, ApartArmsNeverMeet) {
-  Arms a;
+  const Arms a(default_arm_model());
   JointVector up = JointVector::Zero(), side = JointVector::Zero();
   side[0] = M_PI / 2;  // turned away from the tower
   const Trajectory p = time_parameterize({up, side}, a.model);
@@ -68,7 +65,7 @@ TEST(TwoArm, ApartArmsNeverMeet) {
 }
 
 TEST(TwoArm, BothAtRestInTheMiddleNeverClear) {
-  Arms a;
+  const Arms a(default_arm_model());
   const Trajectory still = time_parameterize({toward_centre()}, a.model);
   const Trajectory move = time_parameterize({JointVector::Zero(), toward_centre()}, a.model);
   EXPECT_FALSE(earliest_safe_delay({&a.pusher, pusher_base(), &move, 0.0}, {&a.stacker, stacker_base(), &still, 0.0}, 0.5, 2.0));
