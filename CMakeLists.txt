@@ -19,8 +19,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 
 # where the data lives; the binary also looks next to itself and in $JENGA_ASSETS
+# (defined for the one file that reads it, so that the other files' compile
+# lines do not depend on where the checkout lies)
 set(JENGA_ASSETS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/assets")
-add_compile_definitions(JENGA_ASSETS_DIR="${JENGA_ASSETS_DIR}")
 
 # layers: dependencies point down only (see README)
 add_subdirectory(robots)

@@ -6,3 +6,4 @@ target_link_libraries(jenga_robots PUBLIC Eigen3::Eigen)
 # loading ur3.json (header-only JSON parser) kept apart so jenga_robots stays Eigen-only
 add_library(jenga_robots_io STATIC model_io.cpp)
 target_link_libraries(jenga_robots_io PUBLIC jenga_robots PRIVATE nlohmann_json::nlohmann_json)
+set_source_files_properties(model_io.cpp PROPERTIES COMPILE_DEFINITIONS JENGA_ASSETS_DIR="${JENGA_ASSETS_DIR}")
