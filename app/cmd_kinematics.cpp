@@ -6,6 +6,7 @@
 
 #include "app/command.h"
 #include "app/json_util.h"
+#include "web/codec.h"
 #include "robots/ik.h"
 #include "robots/kinematics.h"
 #include "robots/lie.h"
@@ -34,12 +35,6 @@ const ToolDef& tool_from(const ArmModel& model, const std::string& name) {
   }
 }
 
-nlohmann::json pose_json(const Eigen::Isometry3d& X) {
-  return {{"matrix", to_json(X)},
-          {"position", to_json_vector(Eigen::Vector3d(X.translation()))},
-          {"rpy", to_json_vector(matrix_to_rpy(X.linear()))}};
-}
-
 struct FkArgs {
   std::vector<double> q;
   std::string tool = "seed";
@@ -60,7 +55,7 @@ std::function<int()> setup_fk(CLI::App& cmd) {
     out["tool"] = tool.name;
     out["q"] = to_json_vector(q);
     out["X_WT"] = to_json(links.X_BF * tool.X_FT);
-    out["tool_pose"] = pose_json(links.X_BF * tool.X_FT);
+    out["tool_pose"] = web::pose_json(links.X_BF * tool.X_FT);
     out["X_WF"] = to_json(links.X_BF);
     nlohmann::json link_frames = nlohmann::json::array();
     for (int i = 0; i <= kNumJoints; ++i)

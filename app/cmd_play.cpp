@@ -6,6 +6,7 @@
 #include "app/command.h"
 #include "game/game.h"
 #include "game/replay.h"
+#include "web/codec.h"
 #include "robots/model_io.h"
 
 namespace jenga::app {
@@ -97,7 +98,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
     const auto report = [&] {
       for (; printed < g->history().size() && played < a->turns; ++printed) {
         const auto& r = g->history()[printed];
-        nlohmann::json line = game::to_json(r);
+        nlohmann::json line = web::turn_json(r);
         const auto now = std::chrono::steady_clock::now();
         line["wall_seconds"] = std::chrono::duration<double>(now - t0).count();
         t0 = now;

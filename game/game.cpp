@@ -2,32 +2,12 @@
 
 #include <algorithm>
 
-#include "robots/lie.h"
+#include "game/session.h"
+#include "game/session_codec.h"
 
 namespace jenga::game {
 
 namespace {
-
-nlohmann::json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-
-nlohmann::json pose_json(const Eigen::Isometry3d& X) {
-  const Eigen::Quaterniond q(X.linear());
-  return {{"position", vec_json(X.translation())},
-          {"quaternion", {q.w(), q.x(), q.y(), q.z()}},
-          {"rpy", vec_json(matrix_to_rpy(X.linear()))}};
-}
-
-nlohmann::json tower_def_json(const TowerDef& t) {
-  return {{"levels", t.levels},
-          {"length", t.length},
-          {"width", t.width},
-          {"height", t.height},
-          {"mass", t.mass},
-          {"height_tolerance", t.height_tolerance},
-          {"width_tolerance", t.width_tolerance},
-          {"lateral_gap", t.lateral_gap},
-          {"seed", t.seed}};
-}
 
 TowerDef tower_for(const SceneDef& scene, const GameOptions& o) {
   TowerDef t = scene.tower;
@@ -65,24 +45,6 @@ std::optional<Mode> mode_from_string(const std::string& s) {
   for (Mode m : {Mode::kOnePlayer, Mode::kTwoPlayer, Mode::kAutoplay, Mode::kBuild})
     if (s == to_string(m)) return m;
   return std::nullopt;
-}
-
-nlohmann::json to_json(const TurnResult& r) {
-  nlohmann::json j = {{"block", r.block},
-                      {"from", {{"level", r.from.level}, {"slot", r.from.slot}}},
-                      {"outcome", to_string(r.outcome)},
-                      {"reason", r.reason},
-                      {"start_time", r.start_time},
-                      {"end_time", r.end_time},
-                      {"sim_seconds", r.end_time - r.start_time},
-                      {"peak_push_force", r.peak_push_force},
-                      {"push_distance", r.push_distance}};
-  if (r.to) j["to"] = {{"level", r.to->level}, {"slot", r.to->slot}};
-  if (!r.failure.empty()) j["failure"] = r.failure;
-  nlohmann::json phases = nlohmann::json::array();
-  for (const auto& [phase, start] : r.phases) phases.push_back({{"phase", to_string(phase)}, {"arm", jenga::to_string(phase_arm(phase))}, {"start", start}});
-  j["phases"] = phases;
-  return j;
 }
 
 Game::Game(const ArmModel& model, const SceneDef& scene, const GameOptions& options)
@@ -125,8 +87,8 @@ void Game::close_session() {
   }
 }
 
-void Game::record_command(const nlohmann::json& command) {
-  if (session_) session_->command(world_.step_count(), command);
+void Game::record_select(uint32_t block, const std::string& source) {
+  if (session_) session_->command(world_.step_count(), select_command_json(block, source));
 }
 
 bool Game::can_queue() const { return turn_ && !next_ && !queued_ && players() == 1 && !over_; }
@@ -137,42 +99,50 @@ std::optional<CommandRefusal> Game::take_late_refusal() {
   return r;
 }
 
-std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& source) {
+std::optional<CommandRefusal> Game::selection_refusal(uint32_t block) const {
+  const game::Refusal why = rules_.legality(block);
+  if (why == game::Refusal::kUnknownBlock) return CommandRefusal{"unknown_block", describe(why, block)};
   if (over_) return CommandRefusal{"tower_fallen", "the tower has fallen: the game is over; start a new game"};
   if (turn_ && !can_queue()) {
-    std::string why = "a turn is under way (block " + std::to_string(turn_->result().block) + ")";
+    std::string why_busy = "a turn is under way (block " + std::to_string(turn_->result().block) + ")";
     if (next_ || queued_)
-      why += " and block " + std::to_string(next_ ? next_->result().block : *queued_) + " is queued next";
+      why_busy += " and block " + std::to_string(next_ ? next_->result().block : *queued_) + " is queued next";
     else if (players() == 2)
-      why += ": in a two-player game the next player chooses once it is over";
-    return CommandRefusal{"busy", why};
+      why_busy += ": in a two-player game the next player chooses once it is over";
+    return CommandRefusal{"busy", why_busy};
   }
   for (ArmId arm : {ArmId::kPusher, ArmId::kStacker})
     if (moving(arm)) return CommandRefusal{"busy", std::string("the ") + jenga::to_string(arm) + " is moving (lab mode)"};
   if (building())
-    return CommandRefusal{"busy", "the tower is being built (" + std::to_string(build_->progress().placed) + " of " +
+    return CommandRefusal{"busy", "block " + std::to_string(block) + ": the tower is being built (" +
+                                      std::to_string(build_->progress().placed) + " of " +
                                       std::to_string(build_->progress().total) + " blocks placed)"};
   if (build_ && !build_->progress().ok)
     return CommandRefusal{"build_failed", "the build failed, there is no tower to play: " + build_->progress().reason};
-  const game::Refusal why = rules_.legality(block);
-  if (why != game::Refusal::kNone) {
-    const std::string code = why == game::Refusal::kUnknownBlock ? "unknown_block" : "illegal";
-    return CommandRefusal{code, describe(why, block)};
-  }
+  if (why != game::Refusal::kNone) return CommandRefusal{"illegal", describe(why, block)};
+  if (tight_.count(block))
+    return CommandRefusal{"tight", "block " + std::to_string(block) + " is tight: it resisted the push; choose another"};
+  if (untakeable_.count(block))
+    return CommandRefusal{"cannot_take", "block " + std::to_string(block) +
+                                             ": the stacker could not take it once pushed out (until the tower changes)"};
+  return std::nullopt;
+}
+
+std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& source) {
+  if (auto refused = selection_refusal(block)) return refused;
   if (turn_) {
     // queued: recorded now, started when the turn under way lets the pusher go
-    record_command({{"op", "select"}, {"block", block}, {"source", source}});
+    record_select(block, source);
     queued_ = block;
     start_queued();
     return std::nullopt;
   }
   // the turn plans the take before anything moves: a block the stacker could
   // not take is refused, and the game is as it was (nothing recorded)
-  const nlohmann::json command = {{"op", "select"}, {"block", block}, {"source", source}};
-  return start_turn(block, false, &command);
+  return start_turn(block, false, &source);
 }
 
-std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, const nlohmann::json* command) {
+std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, const std::string* record_source) {
   const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_);
   auto turn = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed,
                                      &schedule_, queued);
@@ -180,7 +150,7 @@ std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, cons
     untakeable_.insert(block);
     return CommandRefusal{"cannot_take", *turn->refusal()};
   }
-  if (command) record_command(*command);
+  if (record_source) record_select(block, *record_source);
   ++turns_started_;
   if (queued) {
     turn_->release_pusher();
@@ -210,9 +180,7 @@ std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointV
   if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
   if (building()) return CommandRefusal{"busy", "the tower is being built"};
   if (const auto why = check_move(model_, world_.joint_state(arm).q, waypoints)) return CommandRefusal{"bad_move", *why};
-  nlohmann::json wps = nlohmann::json::array();
-  for (const JointVector& q : waypoints) wps.push_back(std::vector<double>(q.data(), q.data() + kNumJoints));
-  record_command({{"op", "move_arm"}, {"arm", jenga::to_string(arm)}, {"waypoints", wps}, {"source", source}});
+  if (session_) session_->command(world_.step_count(), move_arm_command_json(arm, waypoints, source));
   planners::TimingOptions timing;
   timing.velocity_scale = options_.turn.velocity_scale;
   timing.acceleration_scale = options_.turn.acceleration_scale;
@@ -263,11 +231,21 @@ std::optional<uint32_t> Game::block_in_play() const {
   return turn_->result().block;
 }
 
+std::vector<uint32_t> Game::highlighted() const {
+  std::vector<uint32_t> out;
+  if (turn_) out.push_back(turn_->result().block);
+  if (next_) out.push_back(next_->result().block);
+  else if (queued_) out.push_back(*queued_);
+  return out;
+}
+
 void Game::end_turn(std::unique_ptr<Turn>& turn) {
   const TurnResult r = turn->result();
   turn.reset();
   last_pushed_level_ = r.from.level;  // the pusher waits at that level's end face
-  history_.push_back(r);
+  auto history = std::make_shared<std::vector<TurnResult>>(*history_);
+  history->push_back(r);
+  history_ = std::move(history);
   switch (r.outcome) {
     case Outcome::kStanding:
       ++score_[player_];
@@ -285,7 +263,7 @@ void Game::end_turn(std::unique_ptr<Turn>& turn) {
     case Outcome::kFailed:
       break;
   }
-  if (session_) session_->turn(world_.step_count(), to_json(r));
+  if (session_) session_->turn(world_.step_count(), turn_result_json(r));
   // the other turn under way ends with the game; else a queued push takes
   // over as the turn under way, with both arms once the stacker is free
   for (std::unique_ptr<Turn>* t : {&turn_, &next_}) {
@@ -316,10 +294,7 @@ void Game::end_build() {
     rules_ = TowerRules(build_tower_def(world_.scene().tower, options_.build), world_.scene(), build_->built_layout());
   }
   if (session_) {
-    nlohmann::json j = {{"build", true}, {"ok", p.ok}, {"placed", p.placed}, {"total", p.total},
-                        {"reason", p.reason}, {"sim_seconds", p.end_time - p.start_time}};
-    if (!p.failure.empty()) j["failure"] = p.failure;
-    session_->turn(world_.step_count(), j);
+    session_->turn(world_.step_count(), build_result_json(p));
   }
 }
 
@@ -335,7 +310,7 @@ void Game::step() {
   }
   if (autoplays() && !turn_ && !over_ && !(build_ && !build_->progress().ok)) {
     // a failed turn leaves the block in play: don't choose it again at once
-    if (!history_.empty() && history_.back().outcome == Outcome::kFailed) tight_.insert(history_.back().block);
+    if (!history_->empty() && history_->back().outcome == Outcome::kFailed) tight_.insert(history_->back().block);
     // a refused choice (the stacker could not take it) is not chosen again
     // until the tower changes: choose another, until one starts or none is left
     while (!turn_ && !over_) {
@@ -392,99 +367,46 @@ std::optional<Phase> Game::phase() const {
   return turn_->phase();
 }
 
-nlohmann::json Game::state_json() const { return state_json(world_.snapshot()); }
-
-nlohmann::json Game::state_json(const WorldSnapshot& snap) const {
-  nlohmann::json blocks = nlohmann::json::array();
+GameSnapshot Game::snapshot(const WorldSnapshot& snap) const {
+  GameSnapshot g;
+  g.step = snap.step;
+  g.time = snap.time;
+  g.state_hash = snap.state_hash;
+  g.mode = options_.mode;
+  g.levels = options_.levels;
+  g.seed = options_.seed;
+  size_t n = 0;
+  for (const BlockState& b : snap.blocks) n = std::max<size_t>(n, b.id.index + 1);
+  g.blocks.resize(n);
+  for (uint32_t id = 0; id < n; ++id) g.blocks[id].id = id;
   for (const BlockState& b : snap.blocks) {
-    nlohmann::json j = {{"id", b.id.index}, {"pose", pose_json(b.X_WB)}, {"size", vec_json(b.size)},
-                        {"awake", b.awake}};
-    if (const auto place = rules_.slot_of(b.id.index)) {
-      j["level"] = place->level;
-      j["slot"] = place->slot;
-    } else {
-      j["level"] = nullptr;
-      j["slot"] = nullptr;
-    }
-    const game::Refusal why = over_ ? game::Refusal::kTowerFallen : rules_.legality(b.id.index);
-    const bool untakeable = untakeable_.count(b.id.index) > 0;
-    j["legal"] = why == game::Refusal::kNone && (!turn_ || can_queue()) && !tight_.count(b.id.index) && !untakeable;
-    if (building()) j["why_not"] = "block " + std::to_string(b.id.index) + ": the tower is being built";
-    else if (why != game::Refusal::kNone) j["why_not"] = describe(why, b.id.index);
-    else if (untakeable)
-      j["why_not"] = "block " + std::to_string(b.id.index) +
-                     ": the stacker could not take it once pushed out (until the tower changes)";
-    j["tight"] = tight_.count(b.id.index) > 0;
-    blocks.push_back(j);
+    BlockView& v = g.blocks[b.id.index];
+    v.slot = rules_.slot_of(b.id.index);
+    v.refusal = selection_refusal(b.id.index);
+    v.tight = tight_.count(b.id.index) > 0;
   }
-  nlohmann::json arms = nlohmann::json::array();
+  const auto view = [&](const Turn& t) {
+    return TurnView{t.result().block, t.phase(), t.result().start_time, world_.time() - t.result().start_time};
+  };
+  if (turn_) g.turn = view(*turn_);
+  if (next_) g.next = view(*next_);
+  else if (queued_) g.next = TurnView{*queued_, std::nullopt, 0.0, 0.0};
+  g.can_queue = can_queue();
   for (ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
-    const ArmSnapshot& a = snap.arms[arm_index(arm)];
-    const ArmActivity act = activity(arm);
-    nlohmann::json q = nlohmann::json::array(), qd = nlohmann::json::array(), tau = nlohmann::json::array();
-    for (int i = 0; i < kNumJoints; ++i) {
-      q.push_back(a.joints.q[i]);
-      qd.push_back(a.joints.qd[i]);
-      tau.push_back(a.joints.tau[i]);
-    }
-    nlohmann::json j = {{"name", a.name}, {"tool", a.tool}, {"joints", q}, {"joint_velocities", qd},
-                        {"joint_torques", tau}, {"tool_pose", pose_json(a.X_WT)}, {"phase", act.phase},
-                        {"force", act.force}, {"suction", a.suction_on}};
-    j["held"] = a.held ? nlohmann::json(a.held->index) : nlohmann::json(nullptr);
-    arms.push_back(j);
+    g.arms[arm_index(arm)] = activity(arm);
+    g.lab_moving[arm_index(arm)] = moving(arm);
   }
-  nlohmann::json turn = nullptr;
-  if (turn_) {
-    turn = {{"block", turn_->result().block},
-            {"phase", to_string(turn_->phase())},
-            {"elapsed", world_.time() - turn_->result().start_time}};
-  }
-  // the queued push: selected (phase "queued") or under way
-  nlohmann::json next = nullptr;
-  if (next_) {
-    next = {{"block", next_->result().block},
-            {"phase", to_string(next_->phase())},
-            {"elapsed", world_.time() - next_->result().start_time}};
-  } else if (queued_) {
-    next = {{"block", *queued_}, {"phase", "queued"}, {"elapsed", 0.0}};
-  }
-  nlohmann::json scores = nlohmann::json::array();
-  for (int p = 0; p < players(); ++p) scores.push_back(score_[p]);
-  nlohmann::json j = {{"mode", to_string(options_.mode)},
-                      {"levels", options_.levels},
-                      {"seed", options_.seed},
-                      {"tower", blocks},
-                      {"arms", arms},
-                      {"turn", turn},
-                      {"next", next},
-                      {"can_queue", can_queue()},
-                      {"turns", history_.size()},
-                      {"score", scores},
-                      {"players", players()},
-                      {"current_player", player_},
-                      {"over", over_},
-                      {"top_level", rules_.top_level()},
-                      {"highest_complete_level", rules_.highest_complete_level()},
-                      {"sim_time", snap.time},
-                      {"step", snap.step},
-                      {"state_hash", hash_to_hex(snap.state_hash)}};
-  j["loser"] = loser_ ? nlohmann::json(*loser_) : nlohmann::json(nullptr);
-  if (build_) {
-    const BuildProgress& p = build_->progress();
-    j["build"] = {{"placed", p.placed}, {"total", p.total}, {"detected", p.detected}, {"looks", p.looks},
-                  {"phase", p.phase}, {"done", p.done}, {"ok", p.ok}, {"reason", p.reason},
-                  {"sim_seconds", (p.done ? p.end_time : snap.time) - p.start_time}};
-    if (!p.failure.empty()) j["build"]["failure"] = p.failure;
-  }
-  j["last_outcome"] = history_.empty() ? nlohmann::json(nullptr) : to_json(history_.back());
-  // the latest turns, oldest first, so a page opened mid-game can draw its log
-  constexpr size_t kHistoryInState = 50;
-  nlohmann::json recent = nlohmann::json::array();
-  for (size_t i = history_.size() > kHistoryInState ? history_.size() - kHistoryInState : 0;
-       i < history_.size(); ++i)
-    recent.push_back(to_json(history_[i]));
-  j["history"] = recent;
-  return j;
+  g.building = building();
+  g.players = players();
+  g.current_player = player_;
+  g.score = {score_[0], score_[1]};
+  g.over = over_;
+  g.loser = loser_;
+  g.top_level = rules_.top_level();
+  g.highest_complete_level = rules_.highest_complete_level();
+  g.build = build_progress();
+  g.history = history_;
+  return g;
 }
 
 }  // namespace jenga::game

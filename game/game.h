@@ -7,7 +7,6 @@
 
 #include <array>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
 #include <set>
@@ -16,18 +15,15 @@
 
 #include "engine/physics/world.h"
 #include "game/arm_motion.h"
-#include "game/session.h"
+#include "game/game_snapshot.h"
 #include "game/skills/build.h"
 #include "game/tower_rules.h"
 #include "game/turn.h"
 
 namespace jenga::game {
 
-// kBuild: the seed's build mode (game/skills/build.h): the stacker first builds
-// the tower from blocks scattered on the table, then the game is played on it
-enum class Mode { kOnePlayer, kTwoPlayer, kAutoplay, kBuild };
-const char* to_string(Mode m);
-std::optional<Mode> mode_from_string(const std::string& s);
+struct SessionHeader;
+class SessionWriter;
 
 struct GameOptions {
   int levels = 18;
@@ -40,18 +36,16 @@ struct GameOptions {
   bool autoplay_after_build = false;  // build mode: the robots play the built tower
 };
 
-// a refused command: a machine-readable code and words for the player
-struct CommandRefusal {
-  std::string code;     // "illegal", "busy", "tower_fallen", "unknown_block", ...
-  std::string message;
-};
-
 class Game {
  public:
   // builds the world (SceneError / std::invalid_argument naming the field on bad input)
   Game(const ArmModel& model, const SceneDef& scene, const GameOptions& options);
   ~Game();
 
+  // the selection policy, the one place it is decided: why a select of
+  // `block` now would be refused (nullopt: it would be accepted). select()
+  // applies exactly this, and snapshot() records it for every block
+  std::optional<CommandRefusal> selection_refusal(uint32_t block) const;
   // starts a turn on `block`, or refuses; the game is unchanged when refused.
   // `source` is recorded ("player", "autoplay"). During a turn (one player
   // and autoplay) the block is queued: its push starts as soon as the block
@@ -71,8 +65,11 @@ class Game {
   void run_turn(uint64_t max_steps);
 
   bool busy() const { return turn_ != nullptr; }
-  // the block of the turn under way (state_json's turn.block), if any
+  // the block of the turn under way (the snapshot's turn), if any
   std::optional<uint32_t> block_in_play() const;
+  // the blocks the picture highlights: in play, then queued next (cheap:
+  // the export asks every frame)
+  std::vector<uint32_t> highlighted() const;
   // lab mode (issue 9): moves `arm` through its servos along `waypoints`
   // (joint configurations; the first is the arm's measured one within
   // kMoveStartTolerance), timed by the planners' time parameterization.
@@ -93,7 +90,7 @@ class Game {
   int current_player() const { return player_; }
   int players() const { return options_.mode == Mode::kTwoPlayer ? 2 : 1; }
   std::optional<int> loser() const { return loser_; }
-  const std::vector<TurnResult>& history() const { return history_; }
+  const std::vector<TurnResult>& history() const { return *history_; }
   const std::set<uint32_t>& tight_blocks() const { return tight_; }
   const GameOptions& options() const { return options_; }
   const World& world() const { return world_; }
@@ -105,10 +102,12 @@ class Game {
   // autoplay's choice for the next turn (deterministic from the seed)
   std::optional<uint32_t> autoplay_choice();
 
-  // the whole state as JSON (tower, arms, turn, score, ...), for REST and the CLI
-  nlohmann::json state_json() const;
-  // the same, from a snapshot the caller already took (one snapshot per publish)
-  nlohmann::json state_json(const WorldSnapshot& snap) const;
+  // the game's state now, typed and immutable (game/game_snapshot.h); the
+  // world's snapshot `snap` is the one taken at this step (one per publish)
+  GameSnapshot snapshot(const WorldSnapshot& snap) const;
+  GameSnapshot snapshot() const { return snapshot(world_.snapshot()); }
+  // every turn so far, shared with the snapshots
+  const std::shared_ptr<const std::vector<TurnResult>>& shared_history() const { return history_; }
 
   // the session: the header this game records, closing the file cleanly
   SessionHeader session_header() const;
@@ -118,13 +117,14 @@ class Game {
   // starts the turn of a selected block (after the turn before, or during it
   // as a queued push); a refusal leaves the game as it was. `command` is
   // recorded once the turn starts (a queued one was recorded when queued)
-  std::optional<CommandRefusal> start_turn(uint32_t block, bool queued, const nlohmann::json* command = nullptr);
+  // `source` is recorded with the command ("player", "autoplay")
+  std::optional<CommandRefusal> start_turn(uint32_t block, bool queued, const std::string* record_source = nullptr);
   // the queued block's turn, if its time has come
   void start_queued();
   void end_turn(std::unique_ptr<Turn>& turn);
   void end_build();
   bool autoplays() const;
-  void record_command(const nlohmann::json& command);
+  void record_select(uint32_t block, const std::string& source);
 
   const ArmModel& model_;
   GameOptions options_;
@@ -139,7 +139,8 @@ class Game {
   std::optional<CommandRefusal> late_refusal_;
   std::array<std::optional<ArmMotion>, kNumArms> motions_;  // lab motions (move_arm)
   std::unique_ptr<Build> build_;
-  std::vector<TurnResult> history_;
+  // copied on write when a turn ends, so a snapshot shares it for free
+  std::shared_ptr<const std::vector<TurnResult>> history_ = std::make_shared<const std::vector<TurnResult>>();
   std::set<uint32_t> tight_;
   std::set<uint32_t> untakeable_;  // refused since the last standing turn: the stacker could not take them
   std::optional<int> last_pushed_level_;  // the level of the last block the pusher went for
@@ -152,7 +153,5 @@ class Game {
   std::unique_ptr<SessionWriter> session_;
   uint64_t ode_seed_ = 0;  // ODE's random seed when the world was built
 };
-
-nlohmann::json to_json(const TurnResult& r);
 
 }  // namespace jenga::game

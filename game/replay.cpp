@@ -1,5 +1,7 @@
 #include "game/replay.h"
 
+#include "game/session_codec.h"
+
 namespace jenga::game {
 
 GameOptions options_from_header(const SessionHeader& h) {

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "game/game.h"
+#include "game/session.h"
 
 namespace jenga::game {
 

@@ -84,21 +84,6 @@ std::string failure_words(const planners::PlanResult& r) {
 
 }  // namespace
 
-nlohmann::json joints_json(const JointVector& q) {
-  return std::vector<double>(q.data(), q.data() + kNumJoints);
-}
-
-nlohmann::json pose_json(const Eigen::Isometry3d& X) {
-  const Eigen::Vector3d p = X.translation(), rpy = matrix_to_rpy(X.linear());
-  json m = json::array();
-  for (int r = 0; r < 4; ++r) {
-    json row = json::array();
-    for (int c = 0; c < 4; ++c) row.push_back(X.matrix()(r, c));
-    m.push_back(row);
-  }
-  return {{"position", {p.x(), p.y(), p.z()}}, {"rpy", {rpy.x(), rpy.y(), rpy.z()}}, {"matrix", m}};
-}
-
 ArmScene::ArmScene(const SceneDef& scene, const WorldSnapshot& snap, ArmId arm,
                    const planners::ArmSpheres& self, const planners::ArmSpheres& other_spheres,
                    double margin)

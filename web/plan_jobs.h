@@ -21,6 +21,7 @@
 #include <variant>
 #include <vector>
 
+#include "web/codec.h"  // pose_json, joints_json (the lab routes use them too)
 #include "engine/physics/scene_def.h"
 #include "engine/physics/world_types.h"
 #include "planners/arm_checker.h"
@@ -118,9 +119,5 @@ class PlanJobs {
   bool stop_ = false;
   std::thread thread_;
 };
-
-// JSON helpers shared by the lab routes
-nlohmann::json joints_json(const JointVector& q);
-nlohmann::json pose_json(const Eigen::Isometry3d& X);  // position, rpy, matrix (4x4 rows)
 
 }  // namespace jenga::web

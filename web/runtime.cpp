@@ -8,6 +8,8 @@
 #include "engine/render/renderer.h"
 #include "engine/render/scene_builder.h"
 #include "robots/kinematics.h"
+#include "web/codec.h"
+#include "web/scene_input.h"
 
 namespace jenga::web {
 
@@ -31,6 +33,15 @@ std::string timestamp() {
 }
 
 }  // namespace
+
+const nlohmann::json& Published::state_json() const {
+  std::call_once(state_once_, [this] {
+    state_ = web::state_json(game, snapshot);
+    state_["real_time_factor"] = real_time_factor;
+    state_["session"] = session_id;
+  });
+  return state_;
+}
 
 GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options)
     : model_(model), scene_(scene), options_(options) {
@@ -67,6 +78,17 @@ void GameRuntime::stop() {
   events_.close();
   if (sim_thread_.joinable()) sim_thread_.join();
   if (render_thread_.joinable()) render_thread_.join();
+  refuse_queued("the server is shutting down");
+}
+
+void GameRuntime::refuse_queued(const std::string& why) {
+  std::deque<Command> left;
+  {
+    std::lock_guard lock(command_mutex_);
+    left.swap(commands_);
+  }
+  for (Command& c : left)
+    if (c.pending && c.pending->take()) c.pending->answer.set_value({game::CommandRefusal{"shutting_down", why}, {}});
 }
 
 std::shared_ptr<const Published> GameRuntime::published() const {
@@ -74,15 +96,24 @@ std::shared_ptr<const Published> GameRuntime::published() const {
   return published_;
 }
 
-void GameRuntime::select(uint32_t block) {
-  {
-    std::lock_guard lock(command_mutex_);
-    Command c;
-    c.kind = Command::Kind::kSelect;
-    c.block = block;
-    commands_.push_back(std::move(c));
-  }
-  command_cv_.notify_all();
+std::optional<CommandAnswer> GameRuntime::ask(Command c, std::chrono::milliseconds wait) {
+  auto pending = std::make_shared<Pending>();
+  std::future<CommandAnswer> answer = pending->answer.get_future();
+  c.pending = pending;
+  if (stop_) return CommandAnswer{game::CommandRefusal{"shutting_down", "the server is shutting down"}, {}};
+  push_command(std::move(c));
+  if (answer.wait_for(wait) == std::future_status::ready) return answer.get();
+  // not taken in time: give up, and the sim thread drops it unapplied; if it
+  // took it meanwhile, its decision is coming (planning counts iterations)
+  if (!pending->take()) return answer.get();
+  return std::nullopt;
+}
+
+std::optional<CommandAnswer> GameRuntime::select(uint32_t block, std::chrono::milliseconds wait) {
+  Command c;
+  c.kind = Command::Kind::kSelect;
+  c.block = block;
+  return ask(std::move(c), wait);
 }
 
 void GameRuntime::push_command(Command c) {
@@ -127,11 +158,14 @@ ArmScene GameRuntime::arm_scene(ArmId arm, const WorldSnapshot& snap) const {
   return ArmScene(scene_, snap, arm, *spheres_[arm_index(arm)], *spheres_[1 - arm_index(arm)]);
 }
 
-void GameRuntime::apply_lab(const Command& c) {
+CommandAnswer GameRuntime::apply_lab(const Command& c) {
   const char* arm = to_string(c.arm);
   auto refuse = [&](const std::string& code, const std::string& message) {
-    events_.publish("refused", nlohmann::json({{"arm", arm}, {"code", code}, {"message", message}}).dump());
+    // a plan's execution reports through the plan; otherwise whoever watches hears it
+    if (!c.pending)
+      events_.publish("refused", nlohmann::json({{"arm", arm}, {"code", code}, {"message", message}}).dump());
     if (c.plan_id) plans_->set_execution(c.plan_id, "refused", message);
+    return CommandAnswer{game::CommandRefusal{code, message}, {}};
   };
   std::vector<JointVector> waypoints = c.waypoints;
   if (c.kind == Command::Kind::kJog) {
@@ -146,17 +180,39 @@ void GameRuntime::apply_lab(const Command& c) {
     return refuse(refused->code, refused->message);
   if (c.plan_id) plans_->set_execution(c.plan_id, "started", "");
   events_.publish("move", nlohmann::json({{"arm", arm}, {"waypoints", waypoints.size()}, {"plan", c.plan_id}}).dump());
+  return {};
 }
 
-void GameRuntime::new_game(const NewGameRequest& request) {
-  {
-    std::lock_guard lock(command_mutex_);
-    Command c;
-    c.kind = Command::Kind::kNewGame;
-    c.game = request;
-    commands_.push_back(std::move(c));
+CommandAnswer GameRuntime::apply(const Command& c) {
+  switch (c.kind) {
+    case Command::Kind::kMoveArm:
+    case Command::Kind::kJog:
+      return apply_lab(c);
+    case Command::Kind::kSelect: {
+      // queued when a turn is under way (Game::select decides, with the policy the snapshot shows)
+      const bool queued = game_->busy();
+      if (auto refused = game_->select(c.block)) {
+        if (!c.pending)
+          events_.publish("refused", nlohmann::json({{"block", c.block}, {"code", refused->code},
+                                                     {"message", refused->message}}).dump());
+        return {std::move(refused), {}};
+      }
+      return {std::nullopt, game::Selection{c.block, queued}};
+    }
+    case Command::Kind::kNewGame:
+      make_game(c.game);
+      events_.publish("game", nlohmann::json({{"levels", c.game.levels}, {"seed", c.game.seed},
+                                              {"mode", game::to_string(c.game.mode)}}).dump());
+      return {};
   }
-  command_cv_.notify_all();
+  return {};
+}
+
+std::optional<CommandAnswer> GameRuntime::new_game(const NewGameRequest& request, std::chrono::milliseconds wait) {
+  Command c;
+  c.kind = Command::Kind::kNewGame;
+  c.game = request;
+  return ask(std::move(c), wait);
 }
 
 OrbitView GameRuntime::view() const {
@@ -194,15 +250,18 @@ std::future<Image> GameRuntime::render_once(const OrbitView& view, int width, in
 }
 
 void GameRuntime::make_game(const NewGameRequest& r) {
-  if (game_) game_->close_session();
   game::GameOptions o;
   o.levels = r.levels;
   o.seed = r.seed;
   o.mode = r.mode;
-  session_id_ = timestamp() + "-" + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) + "-g" +
-                std::to_string(game_id_ + 1) + ".jsonl";
-  o.record_path = (std::filesystem::path(options_.sessions_dir) / session_id_).string();
-  game_ = std::make_unique<game::Game>(model_, scene_, o);
+  const std::string id = timestamp() + "-" + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) + "-g" +
+                         std::to_string(game_id_ + 1) + ".jsonl";
+  o.record_path = (std::filesystem::path(options_.sessions_dir) / id).string();
+  // the new game first: if it cannot be made, the game under way goes on as it was
+  auto next = std::make_unique<game::Game>(model_, scene_, o);
+  if (game_) game_->close_session();
+  game_ = std::move(next);
+  session_id_ = id;
   ++game_id_;
   turns_seen_ = 0;
   last_phase_.clear();
@@ -213,26 +272,12 @@ void GameRuntime::publish() {
   p->seq = ++publish_seq_;
   p->game_id = game_id_;
   p->snapshot = game_->world().snapshot();
-  p->state = game_->state_json(p->snapshot);
-  p->state["real_time_factor"] = rtf_.load();
-  p->state["session"] = session_id_;
-  p->busy = game_->busy();
-  p->queue_open = game_->can_queue();
-  p->moving = game_->moving();
-  p->over = game_->over();
+  p->game = game_->snapshot(p->snapshot);
+  p->busy = p->game.busy();
+  p->moving = p->game.lab_moving[0] || p->game.lab_moving[1];
+  p->real_time_factor = rtf_.load();
   p->session_id = session_id_;
-  size_t n = 0;
-  for (const BlockState& b : p->snapshot.blocks) n = std::max<size_t>(n, b.id.index + 1);
-  p->legal.assign(n, false);
-  p->why_not.assign(n, "");
-  for (const auto& b : p->state["tower"]) {
-    const uint32_t id = b["id"];
-    p->legal[id] = b["legal"];
-    if (b.contains("why_not")) p->why_not[id] = b["why_not"];
-  }
   for (const BlockState& b : p->snapshot.blocks) p->boxes.push_back({b.id.index, b.X_WB, b.size});
-  if (!p->state["turn"].is_null()) p->in_play = p->state["turn"]["block"].get<uint32_t>();
-  if (!p->state["next"].is_null()) p->next_in_play = p->state["next"]["block"].get<uint32_t>();
   std::lock_guard lock(published_mutex_);
   published_ = std::move(p);
 }
@@ -251,28 +296,22 @@ void GameRuntime::sim_loop() {
       batch.swap(commands_);
     }
     for (const Command& c : batch) {
-      if (c.kind == Command::Kind::kMoveArm || c.kind == Command::Kind::kJog) {
-        try {
-          apply_lab(c);
-        } catch (const std::exception& e) {
-          events_.publish("error", nlohmann::json({{"message", e.what()}}).dump());
-        }
-      } else if (c.kind == Command::Kind::kSelect) {
-        if (const auto refused = game_->select(c.block))
-          events_.publish("refused", nlohmann::json({{"block", c.block}, {"code", refused->code},
-                                                     {"message", refused->message}}).dump());
-      } else {
-        try {
-          make_game(c.game);
-          wall0 = Clock::now();
-          sim0 = game_->world().time();
-          events_.publish("game", nlohmann::json({{"levels", c.game.levels}, {"seed", c.game.seed},
-                                                  {"mode", game::to_string(c.game.mode)}}).dump());
-        } catch (const std::exception& e) {
-          events_.publish("error", nlohmann::json({{"message", e.what()}}).dump());
-        }
+      // a command whose waiter gave up is dropped: its client was told nothing changed
+      if (c.pending && !c.pending->take()) continue;
+      CommandAnswer answer;
+      try {
+        answer = apply(c);
+      } catch (const std::exception& e) {
+        if (!c.pending) events_.publish("error", nlohmann::json({{"message", e.what()}}).dump());
+        answer.refusal = game::CommandRefusal{c.kind == Command::Kind::kNewGame ? "bad_game" : "error", e.what()};
       }
+      if (c.kind == Command::Kind::kNewGame && !answer.refusal) {
+        wall0 = Clock::now();
+        sim0 = game_->world().time();
+      }
+      // the state the answer speaks of is published before the answer goes out
       publish();
+      if (c.pending) c.pending->answer.set_value(std::move(answer));
     }
 
     if (options_.paused) {
@@ -302,7 +341,7 @@ void GameRuntime::sim_loop() {
 
     // turn results and phase changes as events
     for (; turns_seen_ < game_->history().size(); ++turns_seen_)
-      events_.publish("turn", game::to_json(game_->history()[turns_seen_]).dump());
+      events_.publish("turn", turn_json(game_->history()[turns_seen_]).dump());
     // a queued block refused when its turn was to start
     if (const auto refused = game_->take_late_refusal())
       events_.publish("refused", nlohmann::json({{"code", refused->code}, {"message", refused->message}}).dump());
@@ -384,30 +423,8 @@ void GameRuntime::add_lab_overlays(const Published& p, SceneInput& in) const {
 }
 
 SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) const {
-  SceneInput in;
-  in.table_size = scene_.table_size;
-  in.table_top_z = scene_.table_top_z;
-  in.pedestal_size = scene_.pedestal_size;
-  in.pedestal_center = scene_.pedestal_center;
-  in.model = &model_;
-  for (const BlockState& b : p.snapshot.blocks) in.blocks.push_back({b.id.index, b.X_WB, b.size});
-  for (int a = 0; a < kNumArms; ++a) {
-    ArmInput arm;
-    arm.name = p.snapshot.arms[a].name;
-    arm.tool = p.snapshot.arms[a].tool;
-    arm.q = p.snapshot.arms[a].joints.q;
-    arm.X_WB = scene_.arms[a].X_WB;
-    // draw the simulated bodies where they are, not fk(q)
-    std::array<Eigen::Isometry3d, kNumJoints + 2> frames;
-    for (int i = 0; i <= kNumJoints; ++i) frames[i] = p.snapshot.arms[a].X_WL[i];
-    frames[kNumJoints + 1] = p.snapshot.arms[a].X_WF;
-    arm.frames_W = frames;
-    in.arms.push_back(arm);
-  }
-  if (p.in_play) in.highlighted.push_back(*p.in_play);
-  if (p.next_in_play) in.highlighted.push_back(*p.next_in_play);
+  SceneInput in = snapshot_scene_input(p.snapshot, scene_, model_, p.game.highlighted(), camera);
   add_lab_overlays(p, in);
-  in.camera = camera;
   return in;
 }
 

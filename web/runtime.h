@@ -4,8 +4,11 @@
 //    and publishes an immutable snapshot after every few steps;
 //  - the render thread renders the latest snapshot at the stream rate, only
 //    while someone watches, encodes one JPEG and hands it to every viewer;
-//  - HTTP threads read snapshots and enqueue commands, and never wait for
-//    planning or physics.
+//  - HTTP threads read snapshots and enqueue commands. A command that a
+//    client waits on (a select, a new game, a jog) is decided by the sim
+//    thread at its next step boundary and the answer goes back to that
+//    client: 202 means the game acts on it. The wait is bounded: a command
+//    the sim thread has not taken by then is dropped, never applied.
 #pragma once
 
 #include <atomic>
@@ -47,20 +50,33 @@ struct RuntimeOptions {
 // what HTTP threads read: the state after some step, never changed once made
 struct Published {
   uint64_t seq = 0;
-  uint64_t game_id = 0;                // changes with every new game
-  nlohmann::json state;                // Game::state_json() plus runtime fields
-  WorldSnapshot snapshot;              // poses for the renderer and picking
-  std::vector<BlockBox> boxes;         // the blocks as pick boxes
-  std::vector<bool> legal;             // by block id
-  std::vector<std::string> why_not;    // by block id, empty when legal
-  bool busy = false;                   // a turn is under way
-  bool queue_open = false;             // ... and a select now would be queued behind it
-  bool moving = false;                 // a lab motion of an arm is under way
-  bool over = false;
-  std::optional<uint32_t> in_play;
-  std::optional<uint32_t> next_in_play;  // the queued block
-  std::string session_id;              // the recording's file name
+  uint64_t game_id = 0;         // changes with every new game
+  WorldSnapshot snapshot;       // poses for the renderer and picking
+  game::GameSnapshot game;      // the game's state (the selection policy's answers included)
+  std::vector<BlockBox> boxes;  // the blocks as pick boxes
+  std::string session_id;       // the recording's file name
+  bool busy = false;            // a turn is under way (game.busy())
+  bool moving = false;          // a lab motion of an arm is under way (game.lab_moving)
+  double real_time_factor = 0.0;
+
+  // the state as REST JSON (web/codec.h), made on the first reader's thread
+  // and kept: the sim thread never builds it
+  const nlohmann::json& state_json() const;
+
+ private:
+  mutable std::once_flag state_once_;
+  mutable nlohmann::json state_;
 };
+
+// the sim thread's answer to a command a client waits on
+struct CommandAnswer {
+  std::optional<game::CommandRefusal> refusal;  // nullopt: accepted, the game acts on it
+  std::optional<game::Selection> selection;     // a select: the block taken, started or queued
+};
+
+// how long a client waits for the sim thread to take its command (it takes
+// commands at every step boundary; a step that plans may take most of a second)
+inline constexpr std::chrono::milliseconds kDecisionWait{2000};
 
 struct NewGameRequest {
   int levels = 18;
@@ -95,9 +111,11 @@ class GameRuntime {
 
   std::shared_ptr<const Published> published() const;
 
-  // commands, applied by the sim thread at the next step boundary
-  void select(uint32_t block);
-  void new_game(const NewGameRequest& request);
+  // commands, decided by the sim thread at the next step boundary. nullopt:
+  // the sim thread did not take it within `wait`; it was dropped, nothing changed
+  std::optional<CommandAnswer> select(uint32_t block, std::chrono::milliseconds wait = kDecisionWait);
+  std::optional<CommandAnswer> new_game(const NewGameRequest& request,
+                                        std::chrono::milliseconds wait = kDecisionWait);
   // lab mode: moves `arm` along `waypoints` (Game::move_arm; refusals come as
   // "refused" events, and for a plan as its execution state)
   void move_arm(ArmId arm, std::vector<JointVector> waypoints, uint64_t plan_id = 0);
@@ -133,6 +151,18 @@ class GameRuntime {
   double real_time_factor() const { return rtf_.load(); }
 
  private:
+  // a command someone waits on: the sim thread takes it (or the waiter gives
+  // up first, and it is dropped), then answers
+  struct Pending {
+    enum State { kWaiting, kTaken, kAbandoned };
+    std::atomic<int> state{kWaiting};
+    std::promise<CommandAnswer> answer;
+    // the sim thread's claim; false when the waiter has given up
+    bool take() {
+      int expected = kWaiting;
+      return state.compare_exchange_strong(expected, kTaken);
+    }
+  };
   struct Command {
     enum class Kind { kSelect, kNewGame, kMoveArm, kJog } kind = Kind::kSelect;
     uint32_t block = 0;
@@ -140,6 +170,7 @@ class GameRuntime {
     ArmId arm = ArmId::kPusher;
     std::vector<JointVector> waypoints;  // kMoveArm; kJog: the target alone
     uint64_t plan_id = 0;
+    std::shared_ptr<Pending> pending;  // nullptr: nobody waits for the answer
   };
   struct RenderJob {
     OrbitView view;
@@ -151,8 +182,14 @@ class GameRuntime {
   void render_loop();
   void make_game(const NewGameRequest& request);
   void publish();
-  void apply_lab(const Command& c);
+  // the sim thread's decision on one command
+  CommandAnswer apply(const Command& c);
+  CommandAnswer apply_lab(const Command& c);
   void push_command(Command c);
+  // enqueues `c` and waits for its answer (see select)
+  std::optional<CommandAnswer> ask(Command c, std::chrono::milliseconds wait);
+  // answers every command still queued (the sim thread has stopped)
+  void refuse_queued(const std::string& why);
   SceneInput scene_input(const Published& p, const Camera& camera) const;
   void add_lab_overlays(const Published& p, SceneInput& in) const;
 

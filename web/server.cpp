@@ -11,6 +11,7 @@
 #include "engine/imaging/png_codec.h"
 #include "web/api.h"
 #include "web/export_routes.h"
+#include "web/game_routes.h"
 #include "web/http_transport.h"
 #include "web/lab_routes.h"
 
@@ -23,25 +24,6 @@ using nlohmann::json;
 
 constexpr auto kStreamPoll = std::chrono::milliseconds(100);  // streams notice stop() this fast
 constexpr int kMaxFrameSide = 2048;                           // px, /frame.jpg size limit
-
-// every game mode's name, from the enum itself (to_string says "unknown"
-// past the last one), so the API lists the modes the game has
-std::vector<std::string> mode_names() {
-  std::vector<std::string> names;
-  for (int i = 0; i < 64; ++i) {
-    const std::string name = game::to_string(static_cast<game::Mode>(i));
-    if (name == "unknown") break;
-    names.push_back(name);
-  }
-  return names;
-}
-
-std::string joined(const std::vector<std::string>& words) {
-  std::string out;
-  for (size_t i = 0; i < words.size(); ++i)
-    out += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
-  return out;
-}
 
 const char* mime_of(const std::string& ext) {
   if (ext == ".html") return "text/html; charset=utf-8";
@@ -189,186 +171,7 @@ void Server::routes() {
   Router& r = *router_;
   const json e400 = error_response("malformed request (the message names the field)");
 
-  r.get("/api/state",
-        {{"summary", "The whole game state"},
-         {"description",
-          "Tower (every block: id, level, slot, pose, legal), arms (joints, tool pose, phase), the "
-          "turn in "
-          "progress, score, players, mode, last outcome, simulated time, real-time factor, camera "
-          "and stream size."},
-         {"responses", {{"200", json_response("the state")}}}},
-        [&rt](const httplib::Request&, httplib::Response& res) {
-          const auto p = rt.published();
-          json state = p->state;
-          state["real_time_factor"] = rt.real_time_factor();
-          const OrbitView v = rt.view();
-          state["camera"] = view_json(v);
-          state["stream"] = {{"width", rt.options().stream_width},
-                             {"height", rt.options().stream_height}};
-          set_json(res, 200, state);
-        });
-
-  r.post(
-      "/api/select",
-      {{"summary", "Select a block to play: starts a turn"},
-       {"requestBody", json_body({{"type", "object"},
-                                  {"description", "either block or pixel"},
-                                  {"properties",
-                                   {{"block", {{"type", "integer"}, {"minimum", 0}}},
-                                    {"pixel",
-                                     {{"type", "array"},
-                                      {"items", {{"type", "number"}}},
-                                      {"minItems", 2},
-                                      {"maxItems", 2},
-                                      {"description", "[x, y] in the live stream's picture"}}}}}})},
-       {"responses",
-        {{"202", json_response("the turn starts, or (during a turn, one player or autoplay) the block is "
-                                "queued: its push starts once the block in play is in the cup")},
-         {"400", e400},
-         {"404", error_response("no such block")},
-         {"409", error_response("busy (a turn is under way and a block is already queued, or it is a "
-                                "two-player game) or the tower has fallen")},
-         {"422", error_response("the block may not be taken, or no block is under the pixel")}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
-        json body;
-        if (!parse_body(req, res, body)) return;
-        const auto p = rt.published();
-        uint32_t block = 0;
-        if (body.contains("block") && body.contains("pixel"))
-          return set_error(res, 400, "bad_request", "give either block or pixel, not both");
-        if (body.contains("block")) {
-          const auto id = read_block_id(body, "block", res);
-          if (!id) return;
-          block = *id;
-        } else if (body.contains("pixel")) {
-          const auto px =
-              read_pixel(body, "pixel", rt.options().stream_width, rt.options().stream_height, res);
-          if (!px) return;
-          const auto hit = rt.pick(px->x(), px->y());
-          if (!hit)
-            return set_error(res, 422, "no_block",
-                             "no block under pixel (" + std::to_string(std::lround(px->x())) +
-                                 ", " + std::to_string(std::lround(px->y())) +
-                                 "): click on a block of the tower");
-          block = hit->id;
-        } else {
-          return set_error(res, 400, "bad_request",
-                           "missing field: block (an id) or pixel ([x, y])");
-        }
-        if (block >= p->legal.size())
-          return set_error(res, 404, "unknown_block", "no block " + std::to_string(block));
-        if (p->over)
-          return set_error(res, 409, "tower_fallen", "the tower has fallen: start a new game");
-        if (p->busy && !p->queue_open)
-          return set_error(res, 409, "busy",
-                           p->state["next"].is_null()
-                               ? "a turn is under way; wait for it to end"
-                               : "a turn is under way and block " + std::to_string(p->state["next"]["block"].get<uint32_t>()) +
-                                     " is queued next; wait for one to end");
-        if (!p->legal[block])
-          return set_error(res, 422, "illegal",
-                           p->why_not[block].empty()
-                               ? "block " + std::to_string(block) + " may not be taken now"
-                               : p->why_not[block]);
-        rt.select(block);
-        set_json(res, 202, {{"accepted", true}, {"block", block}, {"queued", p->busy}});
-      });
-
-  r.get(
-      "/api/pick",
-      {{"summary", "Which block is under a pixel of the live stream, and whether it may be taken"},
-       {"parameters",
-        {query_param("x", "pixel column", {{"type", "number"}}, true),
-         query_param("y", "pixel row", {{"type", "number"}}, true)}},
-       {"responses",
-        {{"200", json_response("the block (null when none) with level, slot, legal, why_not")},
-         {"400", e400}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
-        const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
-        if (!x) return;
-        const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
-        if (!y) return;
-        const auto p = rt.published();
-        const auto hit = rt.pick(*x, *y);
-        if (!hit) return set_json(res, 200, {{"block", nullptr}});
-        json out = {
-            {"block", hit->id},
-            {"point", {hit->point_W.x(), hit->point_W.y(), hit->point_W.z()}},
-            {"legal", hit->id < p->legal.size() && p->legal[hit->id] && (!p->busy || p->queue_open) && !p->over}};
-        for (const auto& b : p->state["tower"])
-          if (b["id"] == hit->id) {
-            out["level"] = b["level"];
-            out["slot"] = b["slot"];
-          }
-        if (hit->id < p->why_not.size() && !p->why_not[hit->id].empty())
-          out["why_not"] = p->why_not[hit->id];
-        else if (p->busy && !p->queue_open)
-          out["why_not"] = "a turn is under way";
-        set_json(res, 200, out);
-      });
-
-  r.post("/api/game",
-         {{"summary", "Start a new game"},
-          {"requestBody", json_body({{"type", "object"},
-                                     {"properties",
-                                      {{"levels", {{"type", "integer"}, {"minimum", 1}}},
-                                       {"seed", {{"type", "integer"}, {"minimum", 0}}},
-                                       {"mode", {{"type", "string"}, {"enum", mode_names()}}}}}},
-                                    false)},
-          {"responses",
-           {{"202", json_response("the new game starts")},
-            {"400", e400},
-            {"422", error_response("unknown mode")}}}},
-         [&rt](const httplib::Request& req, httplib::Response& res) {
-           json body;
-           if (!parse_body(req, res, body)) return;
-           NewGameRequest g;
-           g.levels = rt.options().levels;
-           if (body.contains("levels")) {
-             const auto v = read_int(body, "levels", 1, rt.scene().max_levels, res);
-             if (!v) return;
-             g.levels = *v;
-           }
-           if (body.contains("seed")) {
-             const auto v = read_int(body, "seed", 0, 1LL << 53, res);
-             if (!v) return;
-             g.seed = static_cast<uint64_t>(*v);
-           }
-           if (body.contains("mode")) {
-             if (!body["mode"].is_string())
-               return set_error(res, 400, "bad_request", "mode: expected a string");
-             const auto m = game::mode_from_string(body["mode"]);
-             if (!m) return set_error(res, 422, "bad_mode", "mode: one of " + joined(mode_names()));
-             g.mode = *m;
-           }
-           rt.new_game(g);
-           set_json(res, 202,
-                    {{"accepted", true},
-                     {"levels", g.levels},
-                     {"seed", g.seed},
-                     {"mode", game::to_string(g.mode)}});
-         });
-
-  r.post("/api/camera",
-         {{"summary", "Move the live stream's camera"},
-          {"requestBody", json_body({{"type", "object"},
-                                     {"properties",
-                                      {{"azimuth", {{"type", "number"}, {"description", "rad"}}},
-                                       {"elevation", {{"type", "number"}, {"description", "rad"}}},
-                                       {"distance", {{"type", "number"}, {"description", "m"}}},
-                                       {"target", {{"$ref", "#/components/schemas/Vector3"}}}}}})},
-          {"responses",
-           {{"200", json_response("the camera now")},
-            {"400", e400},
-            {"422", error_response("a value out of range")}}}},
-         [&rt](const httplib::Request& req, httplib::Response& res) {
-           json body;
-           if (!parse_body(req, res, body)) return;
-           OrbitView v = rt.view();
-           if (!read_view(body, v, res)) return;
-           rt.set_view(v);
-           set_json(res, 200, view_json(v));
-         });
+  register_game_routes(r, rt);  // state, select, pick, new game, camera (web/game_routes.cpp)
 
   r.get("/stream.mjpg",
         {{"summary", "The live picture as a multipart MJPEG stream"},

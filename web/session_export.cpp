@@ -18,6 +18,7 @@
 
 #include "engine/imaging/png_codec.h"
 #include "engine/video/mp4_writer.h"
+#include "web/scene_input.h"
 
 namespace jenga::web {
 
@@ -239,30 +240,7 @@ ExportPlan plan_export(const game::Session& session, const SceneDef& scene,
 
 SceneInput export_scene_input(const game::Game& game, const SceneDef& scene, const ArmModel& model,
                               const Camera& camera) {
-  const WorldSnapshot snap = game.world().snapshot();
-  SceneInput in;
-  in.table_size = scene.table_size;
-  in.table_top_z = scene.table_top_z;
-  in.pedestal_size = scene.pedestal_size;
-  in.pedestal_center = scene.pedestal_center;
-  in.model = &model;
-  for (const BlockState& b : snap.blocks) in.blocks.push_back({b.id.index, b.X_WB, b.size});
-  for (int a = 0; a < kNumArms; ++a) {
-    ArmInput arm;
-    arm.name = snap.arms[a].name;
-    arm.tool = snap.arms[a].tool;
-    arm.q = snap.arms[a].joints.q;
-    arm.X_WB = scene.arms[a].X_WB;
-    // the simulated link bodies where they are, not fk(q)
-    std::array<Eigen::Isometry3d, kNumJoints + 2> frames;
-    for (int i = 0; i <= kNumJoints; ++i) frames[i] = snap.arms[a].X_WL[i];
-    frames[kNumJoints + 1] = snap.arms[a].X_WF;
-    arm.frames_W = frames;
-    in.arms.push_back(arm);
-  }
-  if (const auto block = game.block_in_play()) in.highlighted.push_back(*block);
-  in.camera = camera;
-  return in;
+  return snapshot_scene_input(game.world().snapshot(), scene, model, game.highlighted(), camera);
 }
 
 ExportResult export_session(const game::Session& session, const ArmModel& model,

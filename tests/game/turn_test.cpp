@@ -85,13 +85,15 @@ TEST(Turn, SelectionsAreRefusedWhileBusyOrIllegal) {
   EXPECT_EQ(game.world().state_hash(), hash);  // refusals change nothing
   ASSERT_FALSE(game.select(4).has_value());
   EXPECT_EQ(game.block_in_play(), std::optional<uint32_t>(4));
-  EXPECT_EQ(game.state_json()["turn"]["block"], 4);
+  ASSERT_TRUE(game.snapshot().turn.has_value());
+  EXPECT_EQ(game.snapshot().turn->block, 4u);
   // during a turn one selection is queued; a second one is busy
   EXPECT_TRUE(game.can_queue());
   ASSERT_FALSE(game.select(1).has_value());
   EXPECT_FALSE(game.can_queue());
-  EXPECT_EQ(game.state_json()["next"]["block"], 1);
-  EXPECT_EQ(game.state_json()["next"]["phase"], "queued");
+  ASSERT_TRUE(game.snapshot().next.has_value());
+  EXPECT_EQ(game.snapshot().next->block, 1u);
+  EXPECT_FALSE(game.snapshot().next->phase.has_value());  // queued: its push has not started
   const auto busy = game.select(2);
   ASSERT_TRUE(busy.has_value());
   EXPECT_EQ(busy->code, "busy");
@@ -146,9 +148,9 @@ TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
     game.step();
     if (i % 10 != 0) continue;
     gap = std::min(gap, arm_gap(game, pusher, stacker));
-    const nlohmann::json s = game.state_json();
-    if (!s["next"].is_null() && s["next"]["phase"] != "queued" && !s["turn"].is_null() &&
-        s["turn"]["block"] == first && game.activity(ArmId::kPusher).phase == "approaching")
+    const GameSnapshot s = game.snapshot();
+    if (s.next && s.next->phase && s.turn && s.turn->block == first &&
+        game.activity(ArmId::kPusher).phase == "approaching")
       overlapped = true;
   }
   ASSERT_EQ(game.history().size(), 2u) << "the turns did not finish";

@@ -81,7 +81,9 @@ TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
   const auto busy = g.select(0);
   ASSERT_TRUE(busy.has_value());
   EXPECT_EQ(busy->code, "busy");
-  EXPECT_EQ(g.state_json()["build"]["total"], 24);
+  ASSERT_TRUE(g.snapshot().build.has_value());
+  EXPECT_EQ(g.snapshot().build->total, 24);
+  EXPECT_TRUE(g.snapshot().building);
 
   run_build(g);
   ASSERT_FALSE(g.building()) << "the build did not finish";
@@ -102,7 +104,8 @@ TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
   std::map<uint32_t, Eigen::Isometry3d> poses;
   for (const BlockState& b : g.world().blocks()) poses[b.id.index] = b.X_WB;
   EXPECT_FALSE(g.rules().check_fall(poses).fallen);
-  EXPECT_TRUE(g.state_json()["build"]["ok"].get<bool>());
+  EXPECT_TRUE(g.snapshot().build->ok);
+  EXPECT_FALSE(g.snapshot().building);
   // and a block below the top may now be played
   EXPECT_FALSE(g.rules().legal_blocks().empty());
 }

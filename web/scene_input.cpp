@@ -1,0 +1,34 @@
+#include "web/scene_input.h"
+
+#include <array>
+
+namespace jenga::web {
+
+SceneInput snapshot_scene_input(const WorldSnapshot& snap, const SceneDef& scene, const ArmModel& model,
+                                const std::vector<uint32_t>& highlighted, const Camera& camera) {
+  SceneInput in;
+  in.table_size = scene.table_size;
+  in.table_top_z = scene.table_top_z;
+  in.pedestal_size = scene.pedestal_size;
+  in.pedestal_center = scene.pedestal_center;
+  in.model = &model;
+  for (const BlockState& b : snap.blocks) in.blocks.push_back({b.id.index, b.X_WB, b.size});
+  for (int a = 0; a < kNumArms; ++a) {
+    ArmInput arm;
+    arm.name = snap.arms[a].name;
+    arm.tool = snap.arms[a].tool;
+    arm.q = snap.arms[a].joints.q;
+    arm.X_WB = scene.arms[a].X_WB;
+    // draw the simulated bodies where they are, not fk(q)
+    std::array<Eigen::Isometry3d, kNumJoints + 2> frames;
+    for (int i = 0; i <= kNumJoints; ++i) frames[i] = snap.arms[a].X_WL[i];
+    frames[kNumJoints + 1] = snap.arms[a].X_WF;
+    arm.frames_W = frames;
+    in.arms.push_back(arm);
+  }
+  in.highlighted = highlighted;
+  in.camera = camera;
+  return in;
+}
+
+}  // namespace jenga::web
