@@ -22,8 +22,15 @@ std::shared_ptr<const Frame> FrameHub::wait_newer(uint64_t after, std::chrono::m
   return latest_;
 }
 
+// the state a waiter's predicate reads changes under the mutex: a waiter holds
+// it from checking the predicate until it sleeps, so the change lands either
+// before the check (seen) or after the sleep began (woken), never between
+// (a lost wake-up: sleeping through the notify until the timeout)
 void FrameHub::add_viewer() {
-  viewers_.fetch_add(1);
+  {
+    std::lock_guard lock(mutex_);
+    viewers_.fetch_add(1);
+  }
   cv_.notify_all();
 }
 
@@ -36,7 +43,10 @@ bool FrameHub::wait_for_viewer(std::chrono::milliseconds timeout) const {
 }
 
 void FrameHub::close() {
-  closed_.store(true);
+  {
+    std::lock_guard lock(mutex_);
+    closed_.store(true);
+  }
   cv_.notify_all();
 }
 
@@ -64,7 +74,10 @@ uint64_t EventHub::last_seq() const {
 }
 
 void EventHub::close() {
-  closed_.store(true);
+  {
+    std::lock_guard lock(mutex_);  // as FrameHub::add_viewer: no lost wake-up
+    closed_.store(true);
+  }
   cv_.notify_all();
 }
 

@@ -46,6 +46,7 @@ class FrameHub {
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   std::shared_ptr<const Frame> latest_;
+  // changed under mutex_ (so no waiter misses the change), read anywhere
   std::atomic<int> viewers_{0};
   std::atomic<bool> closed_{false};
 };
@@ -72,7 +73,7 @@ class EventHub {
   mutable std::condition_variable cv_;
   std::deque<Event> ring_;
   uint64_t seq_ = 0;
-  std::atomic<bool> closed_{false};
+  std::atomic<bool> closed_{false};  // changed under mutex_, read anywhere
 };
 
 }  // namespace jenga::web
