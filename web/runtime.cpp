@@ -56,6 +56,10 @@ void GameRuntime::start() {
   stop_ = false;
   sim_thread_ = std::thread([this] { sim_loop(); });
   plans_->start();
+  {
+    std::lock_guard lock(render_mutex_);
+    rendering_ = true;  // jobs queued before the renderer exists wait for it
+  }
   render_thread_ = std::thread([this] { render_loop(); });
 }
 
@@ -185,12 +189,26 @@ std::future<Image> GameRuntime::render_once(const OrbitView& view, int width, in
   job->width = width;
   job->height = height;
   std::future<Image> f = job->done.get_future();
-  {
-    std::lock_guard lock(render_mutex_);
-    render_jobs_.push_back(job);
+  std::lock_guard lock(render_mutex_);
+  if (!rendering_) {
+    job->done.set_exception(std::make_exception_ptr(RenderUnavailable("no render thread runs")));
+    return f;
   }
-  frames_.add_viewer();  // wakes the render thread; released when served
+  render_jobs_.push_back(job);
+  frames_.add_viewer();  // wakes the render thread; released when served or failed
   return f;
+}
+
+void GameRuntime::end_rendering(const std::string& why) {
+  std::lock_guard lock(render_mutex_);
+  rendering_ = false;
+  // under the same lock as render_once's check: every job is either failed
+  // here or refused there, none is left for an HTTP thread to wait on
+  for (const auto& job : render_jobs_) {
+    job->done.set_exception(std::make_exception_ptr(RenderUnavailable(why)));
+    frames_.remove_viewer();
+  }
+  render_jobs_.clear();
 }
 
 void GameRuntime::make_game(const NewGameRequest& r) {
@@ -417,6 +435,7 @@ void GameRuntime::render_loop() {
     renderer = std::make_unique<Renderer>();
   } catch (const std::exception& e) {
     std::cerr << "jenga serve: renderer unavailable: " << e.what() << "\n";
+    end_rendering(std::string("the renderer is unavailable: ") + e.what());
     return;
   }
   JpegEncoder encoder;
@@ -428,11 +447,16 @@ void GameRuntime::render_loop() {
   OrbitView rendered_view;
   const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
   auto next = Clock::now();
-  while (!stop_) {
+  while (true) {
     // one-off pictures first
     std::shared_ptr<RenderJob> job;
     {
       std::lock_guard lock(render_mutex_);
+      // a closed hub (stop(), or Server::stop() ending the streams) ends the
+      // loop: wait_for_viewer returns at once from then on, so going on would
+      // spin. Checked under the jobs' lock: a job queued after the close is
+      // failed by end_rendering, never drawn
+      if (stop_ || frames_.closed()) break;
       if (!render_jobs_.empty()) {
         job = render_jobs_.front();
         render_jobs_.pop_front();
@@ -476,6 +500,7 @@ void GameRuntime::render_loop() {
       events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
     }
   }
+  end_rendering("the server is stopping");
 }
 
 }  // namespace jenga::web

@@ -18,6 +18,7 @@
 #include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -83,6 +84,11 @@ struct LabOverlays {
 // at most this many ghosts at once (the closed form has up to 8 solutions per arm)
 constexpr size_t kMaxGhosts = 16;
 
+// what render_once's future holds when no render thread will draw the picture
+struct RenderUnavailable : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class GameRuntime {
  public:
   GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options);
@@ -123,7 +129,10 @@ class GameRuntime {
   std::optional<BoxHit> pick(double x, double y) const;
 
   // one picture on the render thread (for /frame.jpg and /frame.png); waits
-  // for the render thread (a frame's time), never for physics
+  // for the render thread (a frame's time), never for physics. The future
+  // holds RenderUnavailable when no render thread will serve it: start() not
+  // called, the renderer could not be made, or the render thread has ended
+  // (stop(), or the frame hub closed by Server::stop()).
   std::future<Image> render_once(const OrbitView& view, int width, int height);
 
   FrameHub& frames() { return frames_; }
@@ -181,6 +190,9 @@ class GameRuntime {
 
   std::mutex render_mutex_;
   std::deque<std::shared_ptr<RenderJob>> render_jobs_;
+  bool rendering_ = false;  // render_mutex_: the render thread runs (or starts), so a job will be served
+  // the render thread's end: no more jobs, the queued ones fail with `why`
+  void end_rendering(const std::string& why);
 
   FrameHub frames_;
   EventHub events_;

@@ -22,6 +22,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr auto kStreamPoll = std::chrono::milliseconds(100);  // streams notice stop() this fast
+// a one-off picture takes a frame's time (tens of ms at 2048 px); past this the
+// render thread is stuck or gone and the request answers 503 instead of waiting
+constexpr auto kRenderWait = std::chrono::seconds(2);
 constexpr int kMaxFrameSide = 2048;                           // px, /frame.jpg size limit
 
 // every game mode's name, from the enum itself (to_string says "unknown"
@@ -473,7 +476,17 @@ void Server::routes() {
         height = static_cast<int>(*h);
       }
       if (!read_view_query(req, v, res)) return;
-      const Image img = rt.render_once(v, width, height).get();
+      auto picture = rt.render_once(v, width, height);
+      if (picture.wait_for(kRenderWait) != std::future_status::ready)
+        return set_error(res, 503, "render_unavailable",
+                         "no picture within " + std::to_string(kRenderWait.count()) +
+                             " s: the renderer is stuck or gone");
+      Image img;
+      try {
+        img = picture.get();
+      } catch (const RenderUnavailable& e) {
+        return set_error(res, 503, "render_unavailable", e.what());
+      }
       if (png) {
         const auto bytes = encode_png(img);
         res.set_content(std::string(bytes.begin(), bytes.end()), "image/png");
@@ -496,7 +509,8 @@ void Server::routes() {
          {{"200",
            {{"description", "the picture"},
             {"content", {{mime, {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
-          {"400", e400}}}};
+          {"400", e400},
+          {"503", error_response("no render thread runs, or none answered in time")}}}};
   };
   r.get("/frame.jpg", frame_doc("image/jpeg"), frame_handler(false));
   r.get("/frame.png", frame_doc("image/png"), frame_handler(true));
