@@ -1,7 +1,12 @@
 // jenga serve: the browser game on http://127.0.0.1:8080.
+#include <pthread.h>
+
+#include <atomic>
 #include <csignal>
+#include <functional>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include "app/command.h"
 #include "robots/model_io.h"
@@ -22,10 +27,45 @@ struct ServeArgs {
   int width = 960, height = 540;
 };
 
-web::Server* g_server = nullptr;
-void on_signal(int) {
-  if (g_server) g_server->stop();
+// Ctrl-C and SIGTERM stop the server from a thread of their own, not from a
+// signal handler: Server::stop() takes locks and joins, none of which is
+// async-signal-safe. The signals are blocked first, before any other thread
+// exists, so every thread inherits the mask and only sigwait() receives them.
+sigset_t block_stop_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  return set;
 }
+
+// waits in sigwait() for one of `set` and then runs `on_signal` on its thread
+class SignalStopper {
+ public:
+  SignalStopper(const sigset_t& set, std::function<void()> on_signal)
+      : set_(set), thread_([this, f = std::move(on_signal)] {
+          int sig = 0;
+          while (sigwait(&set_, &sig) != 0) {
+          }
+          fired_ = true;
+          if (!done_) f();
+        }) {}
+  ~SignalStopper() {
+    done_ = true;
+    // no signal came (the server ended otherwise): wake sigwait with one the
+    // thread now ignores; it stays blocked, so nothing else sees it
+    if (!fired_) pthread_kill(thread_.native_handle(), SIGTERM);
+    thread_.join();
+  }
+  SignalStopper(const SignalStopper&) = delete;
+  SignalStopper& operator=(const SignalStopper&) = delete;
+
+ private:
+  sigset_t set_;
+  std::atomic<bool> fired_{false}, done_{false};
+  std::thread thread_;
+};
 
 std::function<int()> setup_serve(CLI::App& cmd) {
   auto a = std::make_shared<ServeArgs>();
@@ -46,6 +86,7 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     return a->width >= 64 && a->height >= 64 && a->width <= 2048 && a->height <= 2048;
   }, "size of the live stream, WxH (default 960x540)");
   return [a] {
+    const sigset_t stop_signals = block_stop_signals();  // before the runtime's threads
     web::RuntimeOptions ro;
     ro.levels = a->levels;
     ro.seed = a->seed;
@@ -70,12 +111,11 @@ std::function<int()> setup_serve(CLI::App& cmd) {
       return kExitFailure;
     }
     runtime->start();
-    g_server = &server;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    std::cout << "jenga: serving on http://" << a->host << ":" << server.port() << "  (Ctrl-C stops)" << std::endl;
-    server.listen();
-    g_server = nullptr;
+    {
+      SignalStopper stopper(stop_signals, [&server] { server.stop(); });
+      std::cout << "jenga: serving on http://" << a->host << ":" << server.port() << "  (Ctrl-C stops)" << std::endl;
+      server.listen();
+    }  // the stopper's thread is joined here, before the server goes
     runtime->stop();
     return kExitOk;
   };

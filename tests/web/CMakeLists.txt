@@ -7,3 +7,7 @@ jenga_add_test(lab_test lab_test.cpp jenga_web jenga_robots_io)
 jenga_add_test(api_test api_test.cpp jenga_web jenga_robots_io)
 jenga_add_test(hub_test hub_test.cpp jenga_web)
 jenga_add_test(render_wait_test render_wait_test.cpp jenga_web jenga_robots_io)
+# runs the jenga executable and stops it with SIGTERM / SIGINT
+jenga_add_test(serve_signal_test serve_signal_test.cpp jenga_web jenga_robots_io)
+target_compile_definitions(serve_signal_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
+add_dependencies(serve_signal_test jenga)
