@@ -11,3 +11,6 @@ add_library(jenga_game STATIC tower_rules.cpp session.cpp planning_scene.cpp ski
 target_include_directories(jenga_game PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jenga_game PUBLIC jenga_physics jenga_planners jenga_vision nlohmann_json::nlohmann_json)
 set_source_files_properties(session.cpp PROPERTIES COMPILE_DEFINITIONS "JENGA_BUILD_ID=\"${JENGA_BUILD_ID}\"")
+
+# lab mode (game/lab/CMakeLists.txt)
+add_subdirectory(lab)
