@@ -1,5 +1,6 @@
-// Lab mode's routes (issue 9): POST /api/ik, POST /api/plan, GET
-// /api/plans/{id}, POST /api/lab/jog, POST /api/lab/overlays, GET /api/lab.
+// Lab mode's routes (issue 9): POST /api/ik (ik_routes.cpp), POST /api/plan,
+// GET /api/plans/{id} (plan_routes.cpp), POST /api/lab/jog, POST
+// /api/lab/overlays, GET /api/lab/pick, GET /api/lab (lab_routes.cpp).
 #pragma once
 
 #include "web/routes.h"
@@ -7,6 +8,9 @@
 
 namespace jenga::web {
 
+// all of them: the two below, then lab mode's own
 void register_lab_routes(Router& router, GameRuntime& runtime);
+void register_ik_routes(Router& router, GameRuntime& runtime);
+void register_plan_routes(Router& router, GameRuntime& runtime);
 
 }  // namespace jenga::web
