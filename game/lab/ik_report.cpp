@@ -25,7 +25,8 @@ IkReport ik_report(const ArmModel& model, const planners::ArmChecker& checker,
   AnalyticIkResult sols = ik.solve(in.X_BT, in.X_FT);
   report.closed_form_microseconds =
       std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-  for (IkSolution& sol : sols.solutions) sol.sigma_min = min_singular_value(jacobian_space(model, sol.q));
+  for (IkSolution& sol : sols.solutions)
+    sol.sigma_min = min_singular_value(jacobian_space(model, sol.q));
 
   std::mt19937_64 rng(in.newton_seed);
   const auto t1 = Clock::now();
@@ -48,7 +49,8 @@ IkReport ik_report(const ArmModel& model, const planners::ArmChecker& checker,
   report.message = sols.message;
   report.distance_outside = sols.distance_outside;
   report.only_singular = sols.only_singular;
-  if (sols.status == IkStatus::kInvalidInput || sols.status == IkStatus::kUnreachable) return report;
+  if (sols.status == IkStatus::kInvalidInput || sols.status == IkStatus::kUnreachable)
+    return report;
 
   for (IkSolution& s : sols.solutions) s.q = unwrap_near(model, s.q, in.q_current);
   // nearest_solution may shift its copy once more; the row is found by its joints

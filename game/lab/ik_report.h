@@ -17,11 +17,13 @@
 namespace jenga::game {
 
 struct IkReportInput {
-  Eigen::Isometry3d X_BT = Eigen::Isometry3d::Identity();  // the target tool pose, in the arm's base frame
+  Eigen::Isometry3d X_BT =
+      Eigen::Isometry3d::Identity();  // the target tool pose, in the arm's base frame
   Eigen::Isometry3d X_FT = Eigen::Isometry3d::Identity();  // the tool in the flange frame
-  JointVector q_current = JointVector::Zero();  // where the arm is: solutions are unwrapped toward it
-  JointVector q_seed = JointVector::Zero();     // Newton-Raphson starts here
-  uint64_t newton_seed = 1;                     // the generator of Newton-Raphson's random restarts
+  JointVector q_current =
+      JointVector::Zero();                   // where the arm is: solutions are unwrapped toward it
+  JointVector q_seed = JointVector::Zero();  // Newton-Raphson starts here
+  uint64_t newton_seed = 1;                  // the generator of Newton-Raphson's random restarts
 };
 
 // one closed-form solution
@@ -33,7 +35,7 @@ struct IkReportSolution {
   double residual = 0.0;     // the FK check's pose error
   bool in_limits = false;
   bool collision_free = false;
-  std::string collision;  // what collides, in words, when not free
+  std::string collision;               // what collides, in words, when not free
   double distance_from_current = 0.0;  // ||q - q_current||, rad
 };
 
@@ -41,7 +43,8 @@ struct NewtonReport {
   IkStatus status = IkStatus::kOk;
   int iterations = 0;
   int restarts = 0;
-  double error = 0.0;  // converged: the pose error of its answer by FK; else the residual where it stopped
+  double error =
+      0.0;  // converged: the pose error of its answer by FK; else the residual where it stopped
   double microseconds = 0.0;
   JointVector start = JointVector::Zero();
   std::string message;
@@ -50,11 +53,11 @@ struct NewtonReport {
 };
 
 struct IkReport {
-  IkStatus status = IkStatus::kOk;  // the closed form's
-  std::string message;              // the closed form's words when not kOk
-  double distance_outside = 0.0;    // m outside the workspace when kUnreachable
-  bool only_singular = false;       // every solution is singular
-  double closed_form_microseconds = 0.0;  // all solutions, each verified by FK
+  IkStatus status = IkStatus::kOk;          // the closed form's
+  std::string message;                      // the closed form's words when not kOk
+  double distance_outside = 0.0;            // m outside the workspace when kUnreachable
+  bool only_singular = false;               // every solution is singular
+  double closed_form_microseconds = 0.0;    // all solutions, each verified by FK
   std::vector<IkReportSolution> solutions;  // the closed form's order; empty unless kOk
   std::optional<size_t> nearest;            // into solutions: the one nearest q_current
   NewtonReport newton;                      // always run, also for an unreachable pose

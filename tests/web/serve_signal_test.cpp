@@ -52,7 +52,8 @@ Served start_serve(const std::filesystem::path& sessions) {
   }
   ::close(out[0]);
   std::smatch m;
-  if (std::regex_search(line, m, std::regex(R"(:(\d+)  \(Ctrl-C stops\))"))) s.port = std::stoi(m[1]);
+  if (std::regex_search(line, m, std::regex(R"(:(\d+)  \(Ctrl-C stops\))")))
+    s.port = std::stoi(m[1]);
   return s;
 }
 
@@ -72,9 +73,9 @@ class ServeSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(ServeSignal, StopsCleanly) {
   const int sig = GetParam();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("jenga_serve_signal_test_" + std::to_string(::getpid()) + "_" +
-                    std::to_string(sig));
+  const auto dir =
+      std::filesystem::temp_directory_path() /
+      ("jenga_serve_signal_test_" + std::to_string(::getpid()) + "_" + std::to_string(sig));
   const Served s = start_serve(dir);
   ASSERT_GT(s.pid, 0);
   if (s.port <= 0) {
@@ -93,7 +94,8 @@ TEST_P(ServeSignal, StopsCleanly) {
   ASSERT_EQ(::kill(s.pid, sig), 0);
   const auto status = wait_exit(s.pid, kExitWithin);
   ASSERT_TRUE(status) << "jenga serve did not exit within " << kExitWithin.count() << " s";
-  EXPECT_TRUE(WIFEXITED(*status)) << "ended by signal " << (WIFSIGNALED(*status) ? WTERMSIG(*status) : 0);
+  EXPECT_TRUE(WIFEXITED(*status)) << "ended by signal "
+                                  << (WIFSIGNALED(*status) ? WTERMSIG(*status) : 0);
   if (WIFEXITED(*status)) {
     EXPECT_EQ(WEXITSTATUS(*status), 0);
   }
@@ -103,7 +105,9 @@ TEST_P(ServeSignal, StopsCleanly) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, ServeSignal, ::testing::Values(SIGTERM, SIGINT),
-                         [](const auto& info) { return info.param == SIGTERM ? "SIGTERM" : "SIGINT"; });
+                         [](const auto& info) {
+                           return info.param == SIGTERM ? "SIGTERM" : "SIGINT";
+                         });
 
 }  // namespace
 }  // namespace jenga::web
