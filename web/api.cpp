@@ -1,5 +1,7 @@
 #include "web/api.h"
 
+#include "web/codec.h"
+
 #include <httplib.h>
 
 #include <algorithm>
@@ -58,6 +60,19 @@ std::optional<json> parse_object(const std::string& text, std::string& error) {
     return std::nullopt;
   }
   return j;
+}
+
+void set_refusal(httplib::Response& res, const game::CommandRefusal& r) {
+  if (r.code == "shutting_down") {
+    res.set_header("Retry-After", "5");
+    return set_error(res, 503, r.code, r.message);
+  }
+  set_error(res, refusal_status(r.code), r.code, r.message);
+}
+
+void set_not_taken(httplib::Response& res) {
+  res.set_header("Retry-After", "1");
+  set_error(res, 503, "sim_busy", "the simulation did not take the command in time; nothing was changed; try again");
 }
 
 bool parse_body(const httplib::Request& req, httplib::Response& res, json& out) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/render/camera.h"
+#include "game/game_snapshot.h"
 
 namespace httplib {
 struct Request;
@@ -22,6 +23,12 @@ constexpr int kMaxJsonDepth = 16;
 void set_json(httplib::Response& res, int status, const nlohmann::json& body);
 void set_error(httplib::Response& res, int status, const std::string& code,
                const std::string& message);
+
+// a command the sim thread refused, as the 4xx of its code (web/codec.h
+// refusal_status; shutting_down is a 503 with Retry-After)
+void set_refusal(httplib::Response& res, const game::CommandRefusal& refusal);
+// a command the sim thread did not take in time (dropped, nothing changed): 503 sim_busy, Retry-After
+void set_not_taken(httplib::Response& res);
 
 // the body as a JSON object; answers 400 and returns false otherwise
 bool parse_body(const httplib::Request& req, httplib::Response& res, nlohmann::json& out);

@@ -31,22 +31,6 @@ std::string joined(const std::vector<std::string>& words) {
   return out;
 }
 
-// the sim thread did not take the command in time: it was dropped unapplied
-void set_not_taken(httplib::Response& res) {
-  res.set_header("Retry-After", "1");
-  set_error(res, 503, "sim_busy",
-            "the simulation did not take the command within " + std::to_string(kDecisionWait.count() / 1000) +
-                " s; nothing was changed; try again");
-}
-
-void set_refusal(httplib::Response& res, const game::CommandRefusal& r) {
-  if (r.code == "shutting_down") {
-    res.set_header("Retry-After", "5");
-    return set_error(res, 503, r.code, r.message);
-  }
-  set_error(res, refusal_status(r.code), r.code, r.message);
-}
-
 }  // namespace
 
 void register_game_routes(Router& r, GameRuntime& rt) {

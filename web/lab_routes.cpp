@@ -73,11 +73,9 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
            "Move an arm's joints through its servos (a straight joint move, collision-checked)"},
           {"description",
            "{arm, joints: [6]} sets every joint; {arm, joint: 1..6, value} one of them. The "
-           "segment from the "
-           "arm's configuration is checked against the scene (blocks, table, the other arm) and "
-           "refused in "
-           "words if it would collide; the simulation checks it again where the arm is when it "
-           "applies it."},
+           "simulation decides at its next step: the segment from where the arm is then is "
+           "checked against the scene (blocks, table, the other arm) and refused in words if it "
+           "would collide; 202 means the arm is moving."},
           {"requestBody",
            json_body({{"type", "object"},
                       {"required", {"arm"}},
@@ -90,7 +88,8 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
            {{"202", json_response("{accepted, arm, from, to}")},
             {"400", e400},
             {"409", error_response("a turn is under way, or the tower is being built")},
-            {"422", error_response("out of the joint limits, or the move would collide")}}}},
+            {"422", error_response("out of the joint limits, or the move would collide")},
+            {"503", error_response("the simulation did not take the command in time (nothing changed)")}}}},
          [&rt](const httplib::Request& req, httplib::Response& res) {
            json body;
            if (!parse_body(req, res, body)) return;
@@ -118,18 +117,14 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
                               "missing field: joints ([6]) or joint (1..6) and value");
            }
            if (!check_limits(rt.model(), target, "joints", res)) return;
-           if (p->busy)
-             return set_error(res, 409, "busy",
-                              "a turn is under way; the arms are the game's until it ends");
-           const ArmScene scene = rt.arm_scene(*arm, p->snapshot);
-           if (const auto hit = scene.segment_collision(q_now, target))
-             return set_error(res, 422, "collision",
-                              std::string("the ") + to_string(*arm) + " would collide: " + *hit);
-           rt.jog(*arm, target);
+           // the sim thread decides, from where the arm is when it takes the command
+           const auto answer = rt.jog(*arm, target);
+           if (!answer) return set_not_taken(res);
+           if (answer->refusal) return set_refusal(res, *answer->refusal);
            set_json(res, 202,
                     {{"accepted", true},
                      {"arm", to_string(*arm)},
-                     {"from", joints_json(q_now)},
+                     {"from", joints_json(answer->from.value_or(q_now))},
                      {"to", joints_json(target)}});
          });
 
@@ -272,8 +267,8 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
                                                           rt.model().tool(def.tool).X_FT))}});
           }
           out["arms"] = arms;
-          out["moving"] = p->moving;
-          out["busy"] = p->busy;
+          out["moving"] = p->game.lab_moving[0] || p->game.lab_moving[1];
+          out["busy"] = p->game.busy();
           set_json(res, 200, out);
         });
 }

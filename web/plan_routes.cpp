@@ -102,7 +102,7 @@ void register_plan_routes(Router& r, GameRuntime& rt) {
           if (!n) return;
           job.max_iterations = static_cast<int>(*n);
         }
-        if (job.execute && rt.published()->busy)
+        if (job.execute && rt.published()->game.busy())
           return set_error(res, 409, "busy", "a turn is under way: the plan could not be executed");
         const auto id = rt.plans().submit(job);
         if (!id)

@@ -92,7 +92,7 @@ void GameRuntime::refuse_queued(const std::string& why) {
     left.swap(commands_);
   }
   for (Command& c : left)
-    if (c.pending && c.pending->take()) c.pending->answer.set_value({game::CommandRefusal{"shutting_down", why}, {}});
+    if (c.pending && c.pending->take()) c.pending->answer.set_value(CommandAnswer::refused({"shutting_down", why}));
 }
 
 std::shared_ptr<const Published> GameRuntime::published() const {
@@ -104,7 +104,7 @@ std::optional<CommandAnswer> GameRuntime::ask(Command c, std::chrono::millisecon
   auto pending = std::make_shared<Pending>();
   std::future<CommandAnswer> answer = pending->answer.get_future();
   c.pending = pending;
-  if (stop_) return CommandAnswer{game::CommandRefusal{"shutting_down", "the server is shutting down"}, {}};
+  if (stop_) return CommandAnswer::refused({"shutting_down", "the server is shutting down"});
   push_command(std::move(c));
   if (answer.wait_for(wait) == std::future_status::ready) return answer.get();
   // not taken in time: give up, and the sim thread drops it unapplied; if it
@@ -137,12 +137,12 @@ void GameRuntime::move_arm(ArmId arm, std::vector<JointVector> waypoints, uint64
   push_command(std::move(c));
 }
 
-void GameRuntime::jog(ArmId arm, const JointVector& target) {
+std::optional<CommandAnswer> GameRuntime::jog(ArmId arm, const JointVector& target, std::chrono::milliseconds wait) {
   Command c;
   c.kind = Command::Kind::kJog;
   c.arm = arm;
   c.waypoints = {target};
-  push_command(std::move(c));
+  return ask(std::move(c), wait);
 }
 
 LabOverlays GameRuntime::overlays() const {
@@ -169,7 +169,7 @@ CommandAnswer GameRuntime::apply_lab(const Command& c) {
     if (!c.pending)
       events_.publish("refused", nlohmann::json({{"arm", arm}, {"code", code}, {"message", message}}).dump());
     if (c.plan_id) plans_->set_execution(c.plan_id, "refused", message);
-    return CommandAnswer{game::CommandRefusal{code, message}, {}};
+    return CommandAnswer::refused({code, message});
   };
   std::vector<JointVector> waypoints = c.waypoints;
   if (c.kind == Command::Kind::kJog) {
@@ -184,7 +184,9 @@ CommandAnswer GameRuntime::apply_lab(const Command& c) {
     return refuse(refused->code, refused->message);
   if (c.plan_id) plans_->set_execution(c.plan_id, "started", "");
   events_.publish("move", nlohmann::json({{"arm", arm}, {"waypoints", waypoints.size()}, {"plan", c.plan_id}}).dump());
-  return {};
+  CommandAnswer accepted;
+  accepted.from = waypoints.front();
+  return accepted;
 }
 
 CommandAnswer GameRuntime::apply(const Command& c) {
@@ -199,9 +201,11 @@ CommandAnswer GameRuntime::apply(const Command& c) {
         if (!c.pending)
           events_.publish("refused", nlohmann::json({{"block", c.block}, {"code", refused->code},
                                                      {"message", refused->message}}).dump());
-        return {std::move(refused), {}};
+        return CommandAnswer::refused(std::move(*refused));
       }
-      return {std::nullopt, game::Selection{c.block, queued}};
+      CommandAnswer accepted;
+      accepted.selection = game::Selection{c.block, queued};
+      return accepted;
     }
     case Command::Kind::kNewGame:
       make_game(c.game);
@@ -291,8 +295,6 @@ void GameRuntime::publish() {
   p->game_id = game_id_;
   p->snapshot = game_->world().snapshot();
   p->game = game_->snapshot(p->snapshot);
-  p->busy = p->game.busy();
-  p->moving = p->game.lab_moving[0] || p->game.lab_moving[1];
   p->real_time_factor = rtf_.load();
   p->session_id = session_id_;
   for (const BlockState& b : p->snapshot.blocks) p->boxes.push_back({b.id.index, b.X_WB, b.size});

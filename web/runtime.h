@@ -56,8 +56,6 @@ struct Published {
   game::GameSnapshot game;      // the game's state (the selection policy's answers included)
   std::vector<BlockBox> boxes;  // the blocks as pick boxes
   std::string session_id;       // the recording's file name
-  bool busy = false;            // a turn is under way (game.busy())
-  bool moving = false;          // a lab motion of an arm is under way (game.lab_moving)
   double real_time_factor = 0.0;
 
   // the state as REST JSON (web/codec.h), made on the first reader's thread
@@ -73,6 +71,13 @@ struct Published {
 struct CommandAnswer {
   std::optional<game::CommandRefusal> refusal;  // nullopt: accepted, the game acts on it
   std::optional<game::Selection> selection;     // a select: the block taken, started or queued
+  std::optional<JointVector> from;              // a jog: where the arm was when the move started
+
+  static CommandAnswer refused(game::CommandRefusal r) {
+    CommandAnswer a;
+    a.refusal = std::move(r);
+    return a;
+  }
 };
 
 // how long a client waits for the sim thread to take its command (it takes
@@ -126,8 +131,10 @@ class GameRuntime {
   // "refused" events, and for a plan as its execution state)
   void move_arm(ArmId arm, std::vector<JointVector> waypoints, uint64_t plan_id = 0);
   // lab mode: a straight joint move from where the arm is (on the sim thread)
-  // to `target`, refused in words if the segment would collide
-  void jog(ArmId arm, const JointVector& target);
+  // to `target`, refused in words if the segment would collide or the arms
+  // are the game's (a turn, the build); decided like a select
+  std::optional<CommandAnswer> jog(ArmId arm, const JointVector& target,
+                                   std::chrono::milliseconds wait = kDecisionWait);
 
   LabOverlays overlays() const;
   void set_overlays(const LabOverlays& overlays);
