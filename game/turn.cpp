@@ -205,7 +205,14 @@ bool Turn::check(const std::optional<SkillError>& error) {
 bool Turn::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
                      const std::vector<Eigen::Vector3d>& follow_up, const std::vector<Capsule>& attached,
                      const std::set<uint32_t>& skip) {
-  return check(planner_.plan_free(arm, goals, what, follow_up, attached, skip, {result_.block}, &last_goal_));
+  FreeMoveRequest move;
+  move.goals = goals;
+  move.what = what;
+  move.follow_up = follow_up;
+  move.attached = attached;
+  move.skip = skip;
+  move.line_skip = {result_.block};
+  return check(planner_.plan_free(arm, move, &last_goal_));
 }
 
 bool Turn::plan_home(ArmId arm, const std::vector<Capsule>& attached) {
@@ -233,8 +240,13 @@ std::optional<SkillError> Turn::start_stacker_approach() {
   // the lines are checked as they will be run: the cup works right beside
   // the levels next to the block (physics has them)
   // (the pull and the lift carry the block: checked with it in the cup)
-  return planner_.plan_free(ArmId::kStacker, goals, "reach the protruding end", t.lines, {}, {}, push_skip_,
-                            &last_goal_, {}, FollowUpGrip{1, result_.block, b.X_WB, b.size});
+  FreeMoveRequest move;
+  move.goals = std::move(goals);
+  move.what = "reach the protruding end";
+  move.follow_up = t.lines;
+  move.line_skip = push_skip_;
+  move.grip = FollowUpGrip{1, result_.block, b.X_WB, b.size};
+  return planner_.plan_free(ArmId::kStacker, move, &last_goal_);
 }
 
 void Turn::enter(Phase p) {

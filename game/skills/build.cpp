@@ -250,9 +250,13 @@ void Build::enter(BuildPhase p) {
         goals.insert(goals.end(), fallback.begin(), fallback.end());
         tiers.resize(goals.size(), 1);
         current_ = *s;
-        const auto error = planner_.plan_free(ArmId::kStacker, goals, "reach the block on the table",
-                                              {-kUp_W * def_.hover, kUp_W * def_.hover}, {}, {}, {s->view_id},
-                                              &last_goal_, tiers);
+        FreeMoveRequest move;
+        move.goals = std::move(goals);
+        move.what = "reach the block on the table";
+        move.follow_up = {-kUp_W * def_.hover, kUp_W * def_.hover};
+        move.line_skip = {s->view_id};
+        move.tiers = std::move(tiers);
+        const auto error = planner_.plan_free(ArmId::kStacker, move, &last_goal_);
         if (!error) {
           grip_X_WT_ = translated(last_goal_, -kUp_W * def_.hover);
           phase_ = BuildPhase::kApproach;
@@ -296,8 +300,12 @@ void Build::enter(BuildPhase p) {
       std::vector<Eigen::Isometry3d> goals = {translated(place, kUp_W * def_.hover),
                                               translated(flipped, kUp_W * def_.hover)};
       if (pose_turn(st.X_WT, flipped) < pose_turn(st.X_WT, place)) std::swap(goals[0], goals[1]);
-      if (check(planner_.plan_free(ArmId::kStacker, goals, "carry the block over the tower",
-                                   {-kUp_W * def_.hover, kUp_W * def_.hover}, carried, {}, {}, &last_goal_)))
+      FreeMoveRequest move;
+      move.goals = std::move(goals);
+      move.what = "carry the block over the tower";
+      move.follow_up = {-kUp_W * def_.hover, kUp_W * def_.hover};
+      move.attached = carried;
+      if (check(planner_.plan_free(ArmId::kStacker, move, &last_goal_)))
         place_X_WT_ = translated(last_goal_, -kUp_W * def_.hover);
       break;
     }

@@ -186,17 +186,15 @@ bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_
   return LineChecker(*this, arm, held_skip, {*held}, other_arm).checker.is_valid(q);
 }
 
-std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals,
-                                                  const std::string& what,
-                                                  const std::vector<Eigen::Vector3d>& follow_up,
-                                                  const std::vector<Capsule>& attached,
-                                                  const std::set<uint32_t>& skip,
-                                                  const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached,
-                                                  const std::vector<int>& tiers,
-                                                  const std::optional<FollowUpGrip>& grip) {
+std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const FreeMoveRequest& move, Eigen::Isometry3d* reached) {
+  const std::vector<Eigen::Isometry3d>& goals = move.goals;
+  const std::string& what = move.what;
+  const std::vector<Eigen::Vector3d>& follow_up = move.follow_up;
+  const std::vector<Capsule>& attached = move.attached;
+  const std::vector<int>& tiers = move.tiers;
   if (!tiers.empty() && tiers.size() != goals.size()) throw std::invalid_argument("plan_free: one tier per goal");
   const ArmModel& model = world_.model();
-  planners::PlanRequest req = free_move_request(arm, attached, skip);
+  planners::PlanRequest req = free_move_request(arm, attached, move.skip);
   const JointVector q0 = world_.joint_state(arm).q;
 
   // every non-singular solution of every goal, ranked
@@ -249,7 +247,7 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const std::vector<E
       req.options.max_iterations = round == 0 ? first_budget : full_budget;
       for (const size_t ci : order) {
         const Candidate& c = candidates[ci];
-        if (round == 0 && !lines_feasible(arm, c.q, goals[c.goal], follow_up, line_skip, true, grip)) {
+        if (round == 0 && !lines_feasible(arm, c.q, goals[c.goal], follow_up, move.line_skip, true, move.grip)) {
           code = "no_line";
           last_message = "no IK solution from which the following straight moves stay clear of singularities";
           continue;

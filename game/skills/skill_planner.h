@@ -67,6 +67,21 @@ struct FollowUpGrip {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
 };
 
+// a free move for SkillPlanner::plan_free: where to, what for, and what the
+// arm must manage on the way and after it. The defaults ask for the plainest
+// move: no lines after it, nothing carried, every block an obstacle
+struct FreeMoveRequest {
+  std::vector<Eigen::Isometry3d> goals;  // tool poses in the world, any of which will do
+  std::string what;                      // in words, for the error: "reach the block's end face"
+  // the straight lines that follow the move: tool displacements in the world, in order
+  std::vector<Eigen::Vector3d> follow_up;
+  std::vector<Capsule> attached;  // what the arm carries (a held block), in the flange frame
+  std::set<uint32_t> skip;        // blocks that are no obstacles for the free move
+  std::set<uint32_t> line_skip;   // blocks that are no obstacles for the follow-up lines
+  std::vector<int> tiers;         // per goal, lower tried first (empty: one tier)
+  std::optional<FollowUpGrip> grip;  // a block gripped during the follow-up lines
+};
+
 // a plan that had to wait: the other arm's motion is in the way (or, while it
 // moves, the plan failed against where it stands now). Plan again once it rests
 inline constexpr const char* kWaitForOtherArm = "wait";
@@ -101,26 +116,21 @@ class SkillPlanner {
   // (e.g. blocks found by the camera)
   void set_block_view(std::optional<std::vector<BlockState>> view) { block_view_ = std::move(view); }
 
-  // a free move to one of `goals` (the one reached is returned in *reached).
+  // a free move to one of `move.goals` (the one reached is returned in *reached).
   // Every closed-form IK solution of every goal is a candidate; candidates
-  // are tried by tier (`tiers[i]` of goal i, lower first; none given: one
+  // are tried by tier (`move.tiers[i]` of goal i, lower first; none given: one
   // tier), then by the time a straight joint move there would take at the
   // joint speed limits, so that of equivalent goals (e.g. the rolls of a
   // round tool) the quickest to reach is tried first (within a tier each
   // candidate first gets a tenth of the RRT budget, the whole budget only
   // when none of the tier got through). A candidate must also carry the straight
-  // lines that follow the move (`follow_up`: tool displacements in the world,
-  // in order, checked against every block but `line_skip`), so the arm never
-  // arrives in a configuration from which the next lines would cross a
-  // singularity. Every plan (free, home, line) that would meet the other
-  // arm's motion, or fails while the other arm moves, answers with the code
-  // kWaitForOtherArm: nothing was started; plan again once the other arm rests.
-  std::optional<SkillError> plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
-                                      const std::vector<Eigen::Vector3d>& follow_up,
-                                      const std::vector<Capsule>& attached, const std::set<uint32_t>& skip,
-                                      const std::set<uint32_t>& line_skip, Eigen::Isometry3d* reached = nullptr,
-                                      const std::vector<int>& tiers = {},
-                                      const std::optional<FollowUpGrip>& grip = std::nullopt);
+  // lines that follow the move (`move.follow_up`, checked against every block
+  // but `move.line_skip`), so the arm never arrives in a configuration from
+  // which the next lines would cross a singularity. Every plan (free, home,
+  // line) that would meet the other arm's motion, or fails while the other
+  // arm moves, answers with the code kWaitForOtherArm: nothing was started;
+  // plan again once the other arm rests.
+  std::optional<SkillError> plan_free(ArmId arm, const FreeMoveRequest& move, Eigen::Isometry3d* reached = nullptr);
   // does `goal` have a non-singular IK solution from which the `follow_up`
   // lines are feasible? (no free move is planned). Without `other_arm` the
   // other arm is left out (it will have moved by then)
