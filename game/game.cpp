@@ -174,8 +174,9 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
 
 std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, const nlohmann::json* command) {
   const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_);
-  auto turn = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed,
-                                     &schedule_, queued);
+  auto turn = std::make_unique<Turn>(
+      TurnContext{world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, &schedule_},
+      TurnStart{block, turn_seed, queued});
   if (turn->refusal()) {
     untakeable_.insert(block);
     return CommandRefusal{"cannot_take", *turn->refusal()};

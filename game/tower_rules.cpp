@@ -139,6 +139,12 @@ void TowerRules::take(uint32_t id) {
   in_play_.insert(id);
 }
 
+TowerRules TowerRules::without(uint32_t id) const {
+  TowerRules out = *this;
+  out.take(id);
+  return out;
+}
+
 void TowerRules::place(uint32_t id, LevelSlot p) {
   auto it = slot_of_.find(id);
   if (it == slot_of_.end()) throw std::invalid_argument("place: unknown block");
@@ -182,6 +188,14 @@ FallReport TowerRules::check_fall(const std::map<uint32_t, Eigen::Isometry3d>& X
     out.reason = why.str();
     return out;
   }
+  return out;
+}
+
+std::set<uint32_t> blocks_in_levels(const TowerRules& rules, int lo, int hi, uint32_t block) {
+  std::set<uint32_t> out = {block};
+  for (int level = lo; level <= hi; ++level)
+    for (int slot = 0; slot < kBlocksPerLevel; ++slot)
+      if (const auto id = rules.block_at({level, slot})) out.insert(*id);
   return out;
 }
 

@@ -96,6 +96,10 @@ class TowerRules {
   bool in_play(uint32_t id) const { return in_play_.count(id) > 0; }
   const std::set<uint32_t>& in_play() const { return in_play_; }
 
+  // the books as they would be once `id` is taken (a copy: these are
+  // unchanged); throws like take()
+  TowerRules without(uint32_t id) const;
+
   // the fall criterion against the live poses (block id -> X_WB); the block in
   // play is exempt
   FallReport check_fall(const std::map<uint32_t, Eigen::Isometry3d>& X_WB) const;
@@ -109,5 +113,9 @@ class TowerRules {
   std::set<uint32_t> discarded_;
   std::map<std::pair<int, int>, uint32_t> reserved_;  // (level, slot) -> the block on its way there
 };
+
+// the blocks the rules have in levels lo..hi, and `block` (the one in play,
+// wherever it is): the blocks a tool works between on purpose
+std::set<uint32_t> blocks_in_levels(const TowerRules& rules, int lo, int hi, uint32_t block);
 
 }  // namespace jenga::game

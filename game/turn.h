@@ -20,7 +20,11 @@
 #include <vector>
 
 #include "engine/physics/world.h"
+#include "game/skills/phase_runner.h"
+#include "game/skills/place.h"
+#include "game/skills/push.h"
 #include "game/skills/skill_planner.h"
+#include "game/skills/take_skill.h"
 #include "game/tower_rules.h"
 #include "game/turn_def.h"
 #include "planners/arm_checker.h"
@@ -85,14 +89,38 @@ struct ArmActivity {
   double force = 0.0;  // N on the tool, for the pusher's gauge
 };
 
+// what a turn works with, shared with the game and the turns around it
+struct TurnContext {
+  World& world;
+  TowerRules& rules;  // the block leaves its place at the start and lands on top at the end
+  const planners::ArmSpheres& pusher_spheres;
+  const planners::ArmSpheres& stacker_spheres;
+  const TurnDef& def;  // copied by the turn
+  // shared with the turn before when this one is a queued push (nullptr: the turn's own)
+  ArmSchedule* schedule = nullptr;
+};
+
+// which turn
+struct TurnStart {
+  uint32_t block = 0;  // the block to push out, in the tower
+  uint64_t seed = 0;   // every plan's seed is drawn from it
+  // a queued push: the turn starts with the pusher only, and gets the
+  // stacker once the turn before lets it go (acquire_stacker)
+  bool queued = false;
+};
+
+// A turn is the composition of the pusher's push (game/skills/push.h), the
+// stacker's take (take_skill.h) and its carry and place (place.h), run on
+// one phase machine (phase_runner.h); what is left here is the order of the
+// skills, the recovery after a failure at the tower, the settling, and the
+// referee who watches throughout.
 class Turn {
  public:
-  // `schedule` is shared with the turn before when this one is a queued push
-  // (`queued`): it then starts with the pusher only, and gets the stacker
-  // once the turn before lets it go (acquire_stacker)
-  Turn(World& world, TowerRules& rules, const planners::ArmSpheres& pusher_spheres,
-       const planners::ArmSpheres& stacker_spheres, const TurnDef& def, uint32_t block, uint64_t seed,
-       ArmSchedule* schedule = nullptr, bool queued = false);
+  // throws std::invalid_argument if the block is not in the tower. The take
+  // is checked before anything moves (refusal())
+  Turn(const TurnContext& context, const TurnStart& start);
+  Turn(const Turn&) = delete;
+  Turn& operator=(const Turn&) = delete;
 
   // the arms this turn commands
   bool owns(ArmId arm) const { return planner_.owns(arm); }
@@ -118,68 +146,53 @@ class Turn {
   // reads the step's results and advances the phase
   void after_step();
 
-  bool done() const { return phase_ == Phase::kDone; }
+  bool done() const { return runner_.phase() == Phase::kDone; }
   // set when the turn was refused before anything moved (the stacker could
   // not take the block once pushed out): the caller drops the turn
   const std::optional<std::string>& refusal() const { return refusal_; }
-  Phase phase() const { return phase_; }
+  Phase phase() const { return runner_.phase(); }
   const TurnResult& result() const { return result_; }
   ArmActivity activity(ArmId arm) const;
 
  private:
+  // what the turn finds before it starts: where the block is, the push along
+  // its axis, the blocks the tools work between
+  struct Opening {
+    LevelSlot from;
+    BlockState block;
+    PushLine line;
+    std::set<uint32_t> skip;  // the block and the levels next to it
+    double tight_threshold = 0.0;  // N (TurnDef::tight_force and its growth with depth)
+  };
+  static Opening open(const World& world, const TowerRules& rules, const TurnDef& def, uint32_t block);
+
+  // the recovery after a failure at the tower: suction off, straight up, then home
+  enum class Recovery { kRising, kGoingHome };
+
   void enter(Phase p);
+  void recover();
   void fail(const std::string& failure, const std::string& reason);
   void finish(Outcome outcome, const std::string& reason);
   bool motion_done(ArmId arm) const { return planner_.motion_done(arm); }
-
-  // the shared planning helpers (game/skills/skill_planner.h); each returns
-  // false after calling fail(). A free move keeps the goal it reached in
-  // last_goal_; its follow-up lines touch the block in play on purpose.
-  bool plan_free(ArmId arm, const std::vector<Eigen::Isometry3d>& goals, const std::string& what,
-                 const std::vector<Eigen::Vector3d>& follow_up = {},
-                 const std::vector<Capsule>& attached = {}, const std::set<uint32_t>& skip = {});
-  bool plan_home(ArmId arm, const std::vector<Capsule>& attached = {});
-  bool plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
-                 const std::set<uint32_t>& skip, const std::vector<Capsule>& attached = {});
   // false on an error: a wait (the other arm is in the way) plans the phase
   // again once the other arm rests; anything else fails the turn
   bool check(const std::optional<SkillError>& error);
   double tool_force(ArmId arm) const;
-  // plans the stacker to the protruding end (nullopt: it set off)
-  std::optional<SkillError> start_stacker_approach();
 
   World& world_;
   TowerRules& rules_;
   TurnDef def_;
   SkillPlanner planner_;
-  Phase phase_ = Phase::kIdle;
-  double phase_start_ = 0.0;
-  uint64_t steps_ = 0;
   TurnResult result_;
-
-  // the push
-  Eigen::Vector3d push_dir_W_ = Eigen::Vector3d::Zero();  // unit, along the block's long axis
-  Eigen::Vector3d contact_W_ = Eigen::Vector3d::Zero();   // the end face centre at the start
-  Eigen::Isometry3d pre_push_X_WT_ = Eigen::Isometry3d::Identity();
-  Eigen::Vector3d block_start_W_ = Eigen::Vector3d::Zero();
-  std::set<uint32_t> push_skip_;  // the block and the levels next to it: the tools work between them
-  double filtered_force_ = 0.0;   // N, the stick force low-passed (kForceTau)
+  PhaseRunner<Phase> runner_;  // logs into result_.phases
+  uint64_t steps_ = 0;
+  Opening opening_;
+  PushSkill push_;
+  TakeSkill take_;
+  PlaceSkill place_;
   std::optional<std::string> refusal_;
-  bool pusher_cleared_ = false;   // the pusher went home to make room for the stacker
-  bool grip_retried_ = false;     // the cup came down a little more once
-  bool recover_home_ = false;     // the recovery's rise is done: going home
+  Recovery recovery_ = Recovery::kRising;
   std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered
-  double tight_threshold_ = 0.0;  // N for this block (TurnDef::tight_force and its growth with depth)
-  // the pick and place
-  LevelSlot target_;
-  Eigen::Isometry3d grip_X_WT_ = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d X_TB_ = Eigen::Isometry3d::Identity();  // held block in the tool frame
-  Eigen::Isometry3d place_X_WT_ = Eigen::Isometry3d::Identity();
-  Eigen::Isometry3d last_goal_ = Eigen::Isometry3d::Identity();
-  std::optional<Outcome> pending_outcome_;
-  bool stacker_prestarted_ = false;  // the stacker set off during the pusher's retract
-  bool pulled_ = false;  // the block has begun to leave the tower
-  bool waiting_ = false;  // the phase's plan waits for the other arm to come to rest
   bool stacker_wanted_ = false;  // the next turn waits for the stacker: no way home
   bool push_held_ = false;       // the turn before is not over: the push waits
 };

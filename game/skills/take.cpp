@@ -62,4 +62,12 @@ TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& d
   return t;
 }
 
+std::vector<Eigen::Isometry3d> approach_goals(const TakePlan& take) {
+  std::vector<Eigen::Isometry3d> goals;
+  for (size_t g = 0; g < take.goals.size(); ++g)
+    if (take.tiers[g] == 0) goals.push_back(take.goals[g]);
+  if (goals.empty()) goals = take.goals;
+  return goals;
+}
+
 }  // namespace jenga::game

@@ -33,4 +33,9 @@ double pull_length(const World& world, const TurnDef& def, const Eigen::Vector3d
 TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& def, const Eigen::Vector3d& push_dir_W,
                    const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size);
 
+// the hover poses the stacker comes to: only the cup rolls from which the
+// next slot is reachable, if there are any (a block taken with another could
+// not be placed), else every roll
+std::vector<Eigen::Isometry3d> approach_goals(const TakePlan& take);
+
 }  // namespace jenga::game

@@ -1,0 +1,56 @@
+// The stacker's carry and place (issue 6, step 4 of a turn; the build's too):
+// a free move with the block in the cup to a hover pose over the next slot,
+// crosswise, either way round, then down into the slot, suction off, and up
+// from the tower. The goals are pure geometry (carry_goals, ...); PlaceSkill
+// plans them and keeps the books of the slot.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "engine/physics/world.h"
+#include "game/skills/skill_planner.h"
+#include "game/tower_rules.h"
+#include "game/turn_def.h"
+
+namespace jenga::game {
+
+// where a block held at X_TB (in the tool frame) is let go over the slot at
+// X_WS: `drop` above it
+Eigen::Isometry3d release_pose(const Eigen::Isometry3d& X_WS, double drop);
+// the hover poses, `hover` above the release pose X_WR, from which the block
+// held at X_TB goes straight down into the slot: the block is symmetric end
+// for end, so either way round (turned about its own centre), the one the
+// tool at X_WT turns least to first
+std::vector<Eigen::Isometry3d> carry_goals(const Eigen::Isometry3d& X_WR, const Eigen::Isometry3d& X_TB,
+                                           const Eigen::Isometry3d& X_WT, double hover);
+// the straight lines after the carry: down into the slot and back up
+std::vector<Eigen::Vector3d> carry_follow_up(double hover);
+
+class PlaceSkill {
+ public:
+  PlaceSkill(World& world, SkillPlanner& planner, TowerRules& rules, const TurnDef& def, uint32_t block);
+
+  // the free move over the slot with the block in the cup. The first carry
+  // reserves the next slot for the block (a queued push goes to the one after)
+  std::optional<SkillError> carry();
+  // the slot the block goes to, once the carry began
+  const std::optional<LevelSlot>& target() const { return target_; }
+  std::optional<SkillError> lower();
+  void release();  // suction off
+  void land();     // the block is in its slot, in the books
+  // straight up from the top: nothing of the level placed into or the one under it can be in the way
+  std::optional<SkillError> rise();
+
+ private:
+  World& world_;
+  SkillPlanner& planner_;
+  TowerRules& rules_;
+  const TurnDef& def_;
+  uint32_t block_;
+  std::optional<LevelSlot> target_;
+  Eigen::Isometry3d place_X_WT_ = Eigen::Isometry3d::Identity();
+};
+
+}  // namespace jenga::game

@@ -1,0 +1,110 @@
+#include "game/skills/take_skill.h"
+
+#include <cmath>
+
+#include "game/skills/take.h"
+
+namespace jenga::game {
+
+namespace {
+
+const Eigen::Vector3d kUp_W(0, 0, 1);
+
+}  // namespace
+
+bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
+                     const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
+                     const std::set<uint32_t>& line_skip) {
+  // where the block's end will be is known to a few mm (it slides on after
+  // the stick stops): the take must work from either end of that range
+  bool takeable = true;
+  for (double slide : {0.0, def.push_slide}) {
+    Eigen::Isometry3d pushed = b.X_WB;
+    pushed.translation() += push_dir_W * (def.push_depth + slide);
+    const TakePlan take = plan_take(world, rules_after, def, push_dir_W, pushed, b.size);
+    // (the pull and the lift carry the block: checked with it in the cup)
+    const FollowUpGrip grip{1, block, pushed, b.size};
+    bool any = false;
+    for (size_t g = 0; g < take.goals.size() && !any; ++g)
+      any = take.tiers[g] == 0 && planner.reachable(ArmId::kStacker, take.goals[g], take.lines, line_skip, false, grip);
+    takeable = takeable && any;
+    if (!takeable) break;
+  }
+  return takeable;
+}
+
+TakeSkill::TakeSkill(World& world, SkillPlanner& planner, const TowerRules& rules, const TurnDef& def, uint32_t block,
+                     const Eigen::Vector3d& push_dir_W, std::set<uint32_t> skip)
+    : world_(world),
+      planner_(planner),
+      rules_(rules),
+      def_(def),
+      block_(block),
+      push_dir_W_(push_dir_W),
+      skip_(std::move(skip)) {}
+
+std::optional<SkillError> TakeSkill::approach() {
+  const BlockState b = world_.block(BlockId{block_});
+  const TakePlan t = plan_take(world_, rules_, def_, push_dir_W_, b.X_WB, b.size);
+  if (t.cup_out < 0)
+    return SkillError{"not_out", "the block sticks out only " + std::to_string(std::lround(t.end_out * 1000)) +
+                                     " mm: not enough for the cup"};
+  grip_X_WT_ = t.grip_X_WT;
+  // the lines are checked as they will be run: the cup works right beside
+  // the levels next to the block (physics has them)
+  // (the pull and the lift carry the block: checked with it in the cup)
+  FreeMoveRequest move;
+  move.goals = approach_goals(t);
+  move.what = "reach the protruding end";
+  move.follow_up = t.lines;
+  move.line_skip = skip_;
+  move.grip = FollowUpGrip{1, block_, b.X_WB, b.size};
+  auto error = planner_.plan_free(ArmId::kStacker, move);
+  if (!error) started_ = true;
+  return error;
+}
+
+std::optional<SkillError> TakeSkill::descend() {
+  Eigen::Isometry3d down = world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT;
+  down.translation() = grip_X_WT_.translation();
+  return planner_.plan_line(ArmId::kStacker, down, def_.cartesian_speed, "descend onto the block", skip_);
+}
+
+void TakeSkill::grip() { world_.set_suction(ArmId::kStacker, true); }
+
+GripVerdict TakeSkill::watch_grip(double t, uint32_t* held) const {
+  const auto h = world_.held_block(ArmId::kStacker);
+  if (h && h->index == block_) return GripVerdict::kHeld;
+  if (h) {
+    *held = h->index;
+    return GripVerdict::kOther;
+  }
+  if (t > def_.grip_timeout && !pressed_) return GripVerdict::kPress;
+  if (t > def_.grip_timeout && planner_.motion_done(ArmId::kStacker)) return GripVerdict::kMissed;
+  return GripVerdict::kWaiting;
+}
+
+std::optional<SkillError> TakeSkill::press() {
+  pressed_ = true;
+  Eigen::Isometry3d lower = world_.tool_pose(ArmId::kStacker);
+  lower.translation() -= kUp_W * def_.grip_retry_drop;
+  return planner_.plan_line(ArmId::kStacker, lower, 0.25 * def_.cartesian_speed, "press the cup onto the block", skip_);
+}
+
+std::optional<SkillError> TakeSkill::pull() {
+  pulled_ = true;
+  Eigen::Isometry3d out = world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT;
+  const BlockState b = world_.block(BlockId{block_});
+  out.translation() += push_dir_W_ * pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
+  return planner_.plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", skip_);
+}
+
+std::optional<SkillError> TakeSkill::lift() {
+  // up, higher than the hover: the carry starts with the tool and the
+  // block clear of the levels above (they may have been dragged out a few mm)
+  const Eigen::Isometry3d up = translated(world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT,
+                                          kUp_W * (def_.hover + def_.lift_extra));
+  return planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "lift the block", skip_);
+}
+
+}  // namespace jenga::game

@@ -1,0 +1,71 @@
+// The stacker's take of a pushed-out block in a turn (issue 6, step 3): a
+// free move over the protruding end (it carries the descent, the pull and
+// the lift), down onto the top face, suction on, the pull along the push
+// axis until the block is clear of the tower's footprint, and the lift. The
+// goals come from game/skills/take.h (pure geometry); this skill plans and
+// watches them.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <set>
+
+#include "engine/physics/world.h"
+#include "game/skills/skill_planner.h"
+#include "game/tower_rules.h"
+#include "game/turn_def.h"
+
+namespace jenga::game {
+
+// can the stacker take `block` (lying as `b`) once it is pushed `def.push_depth` out
+// along `push_dir_W`, its end anywhere within the slide after the stick
+// stops (grip, pull, lift, and then place it in the next slot of
+// `rules_after`, the books with the block taken)? Plans nothing, moves
+// nothing; the other arm is left out (it will have moved by then)
+bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
+                     const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
+                     const std::set<uint32_t>& line_skip);
+
+// what the cup found on the block
+enum class GripVerdict {
+  kHeld,       // the block is in the cup
+  kOther,      // the cup holds another block
+  kPress,      // nothing yet, past the timeout: press the cup a little lower (once)
+  kMissed,     // nothing, and pressed already
+  kWaiting,    // nothing yet
+};
+
+class TakeSkill {
+ public:
+  // `skip`: the block and the levels next to it (the cup works right beside them)
+  TakeSkill(World& world, SkillPlanner& planner, const TowerRules& rules, const TurnDef& def, uint32_t block,
+            const Eigen::Vector3d& push_dir_W, std::set<uint32_t> skip);
+
+  // the free move over the protruding end (once it succeeded, started() holds)
+  std::optional<SkillError> approach();
+  bool started() const { return started_; }
+  std::optional<SkillError> descend();
+  void grip();  // suction on
+  // the grip after `t` s of suction; `held` the other block when kOther
+  GripVerdict watch_grip(double t, uint32_t* held) const;
+  // the end may sit a little lower than planned (the block tilts on a light level): the cup comes down a few mm more
+  std::optional<SkillError> press();
+  std::optional<SkillError> pull();  // from here on the block has left the tower
+  std::optional<SkillError> lift();
+  bool pulled() const { return pulled_; }
+
+ private:
+  World& world_;
+  SkillPlanner& planner_;
+  const TowerRules& rules_;
+  const TurnDef& def_;
+  uint32_t block_;
+  Eigen::Vector3d push_dir_W_;
+  std::set<uint32_t> skip_;
+  Eigen::Isometry3d grip_X_WT_ = Eigen::Isometry3d::Identity();
+  bool started_ = false;  // the approach set off
+  bool pressed_ = false;  // the cup came down a little more once
+  bool pulled_ = false;   // the block has begun to leave the tower
+};
+
+}  // namespace jenga::game
