@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "game/skills/camera_perception.h"
 #include "robots/lie.h"
 
 namespace jenga::game {
@@ -95,9 +96,12 @@ Game::Game(const ArmModel& model, const SceneDef& scene, const GameOptions& opti
       autoplay_rng_(options.seed ^ 0x5eed5eedULL) {
   if (options.hash_every <= 0) throw std::invalid_argument("hash_every: must be positive");
   ode_seed_ = world_.capture().rand_seed;
-  if (options.mode == Mode::kBuild)
-    build_ = std::make_unique<Build>(world_, pusher_spheres_, stacker_spheres_, options.turn, options.build,
-                                     build_tower_def(scene.tower, options.build), options.seed * 104729u + 1);
+  if (options.mode == Mode::kBuild) {
+    const TowerDef target = build_tower_def(scene.tower, options.build);
+    build_ = std::make_unique<Build>(world_, pusher_spheres_, stacker_spheres_, options.turn, options.build, target,
+                                     options.seed * 104729u + 1,
+                                     std::make_unique<CameraPerception>(build_vision_config(world_.scene(), target)));
+  }
   if (!options.record_path.empty()) session_ = std::make_unique<SessionWriter>(options.record_path, session_header());
 }
 

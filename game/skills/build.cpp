@@ -5,9 +5,9 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/render/renderer.h"
 #include "engine/vision/scatter.h"
 #include "game/planning_scene.h"
+#include "game/skills/place.h"
 
 namespace jenga::game {
 
@@ -57,6 +57,13 @@ TowerDef build_tower_def(const TowerDef& base, const BuildDef& def) {
   t.levels = def.blocks / kBlocksPerLevel;
   t.lateral_gap = def.lateral_gap;
   return t;
+}
+
+VisionConfig build_vision_config(const SceneDef& scene, const TowerDef& target) {
+  VisionConfig vision = default_vision_config();
+  vision.table_top_z = scene.table_top_z;
+  vision.block_size = Eigen::Vector3d(target.length, target.width, target.height);
+  return vision;
 }
 
 std::vector<BlockPose> build_scatter(const SceneDef& scene, const TowerDef& tower, int blocks, uint64_t seed) {
@@ -109,25 +116,26 @@ std::vector<BlockPose> build_scatter(const SceneDef& scene, const TowerDef& towe
 }
 
 Build::Build(World& world, const planners::ArmSpheres& pusher_spheres, const planners::ArmSpheres& stacker_spheres,
-             const TurnDef& turn_def, const BuildDef& def, const TowerDef& target, uint64_t seed)
+             const TurnDef& turn_def, const BuildDef& def, const TowerDef& target, uint64_t seed,
+             std::unique_ptr<Perception> perception)
     : world_(world),
       def_(def),
       target_(target),
       slots_(target, world.scene(), {}),
-      planner_(world, pusher_spheres, stacker_spheres, turn_def, seed) {
-  vision_ = default_vision_config();
-  vision_.table_top_z = world.scene().table_top_z;
-  vision_.block_size = Eigen::Vector3d(target.length, target.width, target.height);
+      planner_(world, pusher_spheres, stacker_spheres, turn_def, seed),
+      vision_(build_vision_config(world.scene(), target)),
+      perception_(std::move(perception)) {
+  if (!perception_) throw std::invalid_argument("build: no perception");
   progress_.total = def.blocks;
   progress_.start_time = world.time();
   block_start_ = world.time();
-  progress_.phase = to_string(phase_);
+  progress_.phase = to_string(phase());
 }
 
 Build::~Build() = default;
 
 void Build::before_step() {
-  // the first look happens on the stepping thread (the renderer's GL context
+  // the first look happens on the stepping thread (a camera's GL context
   // belongs to the thread that made it), not where the game was constructed
   if (!started_) {
     started_ = true;
@@ -145,8 +153,8 @@ void Build::fail(const std::string& failure, const std::string& reason) {
   progress_.end_time = world_.time();
   if (world_.suction_on(ArmId::kStacker)) world_.set_suction(ArmId::kStacker, false);
   planner_.hold_all();
-  phase_ = BuildPhase::kDone;
-  progress_.phase = to_string(phase_);
+  runner_.end(BuildPhase::kDone);
+  progress_.phase = to_string(phase());
 }
 
 bool Build::check(const std::optional<SkillError>& error) {
@@ -160,11 +168,7 @@ LevelSlot Build::slot_of_index(int k) const {
 }
 
 void Build::look() {
-  if (!renderer_) renderer_ = std::make_unique<Renderer>(RenderOptions::still());
-  std::vector<BlockInput> in;
-  for (const BlockState& b : world_.blocks()) in.push_back({b.id.index, b.X_WB, b.size});
-  const Image img = renderer_->render(build_scene(vision_scene_input(in, vision_)));
-  const std::vector<BlockDetection> dets = detect_blocks(img, vision_);
+  const std::vector<BlockDetection> dets = perception_->look(world_);
   seen_.clear();
   const Eigen::Vector2d tower_c = world_.scene().pedestal_center;
   for (size_t i = 0; i < dets.size(); ++i) {
@@ -197,8 +201,7 @@ void Build::skip_current(const std::string&) {
 }
 
 void Build::enter(BuildPhase p) {
-  phase_ = p;
-  phase_start_ = world_.time();
+  runner_.begin(p, world_.time());
   progress_.phase = to_string(p);
   switch (p) {
     case BuildPhase::kDetect: {
@@ -259,8 +262,7 @@ void Build::enter(BuildPhase p) {
         const auto error = planner_.plan_free(ArmId::kStacker, move, &last_goal_);
         if (!error) {
           grip_X_WT_ = translated(last_goal_, -kUp_W * def_.hover);
-          phase_ = BuildPhase::kApproach;
-          progress_.phase = to_string(phase_);
+          enter(BuildPhase::kApproach);  // (under way: nothing more to plan)
           return;
         }
         last = error->message;
@@ -287,24 +289,16 @@ void Build::enter(BuildPhase p) {
     }
     case BuildPhase::kCarry: {
       target_slot_ = slot_of_index(progress_.placed);
-      const Eigen::Isometry3d X_slot = translated(slots_.slot_pose(target_slot_), kUp_W * def_.place_drop);
+      const Eigen::Isometry3d X_WR = release_pose(slots_.slot_pose(target_slot_), def_.place_drop);
       const WorldSnapshot snap = world_.snapshot();
       const ArmSnapshot& st = snap.arms[arm_index(ArmId::kStacker)];
       const Eigen::Isometry3d X_WB_seen = st.X_WT * X_TB_;
-      const std::vector<Capsule> carried = {carried_block_capsule(st.X_WF, X_WB_seen, vision_.block_size)};
-      // the block is symmetric end for end: place it either way round, the
-      // one the tool turns least to first
-      const Eigen::Isometry3d place = X_slot * X_TB_.inverse();
-      const Eigen::Isometry3d flipped =
-          X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ())) * X_TB_.inverse();
-      std::vector<Eigen::Isometry3d> goals = {translated(place, kUp_W * def_.hover),
-                                              translated(flipped, kUp_W * def_.hover)};
-      if (pose_turn(st.X_WT, flipped) < pose_turn(st.X_WT, place)) std::swap(goals[0], goals[1]);
+      // the block is symmetric end for end: either way round (game/skills/place.h)
       FreeMoveRequest move;
-      move.goals = std::move(goals);
+      move.goals = carry_goals(X_WR, X_TB_, st.X_WT, def_.hover);
       move.what = "carry the block over the tower";
-      move.follow_up = {-kUp_W * def_.hover, kUp_W * def_.hover};
-      move.attached = carried;
+      move.follow_up = carry_follow_up(def_.hover);
+      move.attached = {carried_block_capsule(st.X_WF, X_WB_seen, vision_.block_size)};
       if (check(planner_.plan_free(ArmId::kStacker, move, &last_goal_)))
         place_X_WT_ = translated(last_goal_, -kUp_W * def_.hover);
       break;
@@ -333,9 +327,9 @@ void Build::enter(BuildPhase p) {
 }
 
 void Build::after_step() {
-  if (phase_ == BuildPhase::kDone) return;
-  const double t = world_.time() - phase_start_;
-  switch (phase_) {
+  if (done()) return;
+  const double t = world_.time() - runner_.start();
+  switch (phase()) {
     case BuildPhase::kDetect:
       break;
     case BuildPhase::kApproach:
@@ -369,10 +363,10 @@ void Build::after_step() {
     case BuildPhase::kCarry:
     case BuildPhase::kPlace:
       if (!world_.held_block(ArmId::kStacker)) {
-        fail("dropped", "the block dropped from the cup while " + std::string(to_string(phase_)));
+        fail("dropped", "the block dropped from the cup while " + std::string(to_string(phase())));
         break;
       }
-      if (planner_.motion_done(ArmId::kStacker)) enter(static_cast<BuildPhase>(static_cast<int>(phase_) + 1));
+      if (planner_.motion_done(ArmId::kStacker)) enter(static_cast<BuildPhase>(static_cast<int>(phase()) + 1));
       break;
     case BuildPhase::kRelease:
       if (t > def_.release_wait) {
@@ -427,8 +421,8 @@ void Build::after_step() {
         progress_.end_time = world_.time();
         progress_.reason = std::to_string(progress_.placed) + " blocks built into a tower of " +
                            std::to_string(target_.levels) + " levels";
-        phase_ = BuildPhase::kDone;
-        progress_.phase = to_string(phase_);
+        runner_.end(BuildPhase::kDone);
+        progress_.phase = to_string(phase());
       }
       break;
     case BuildPhase::kDone:

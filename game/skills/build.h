@@ -4,9 +4,11 @@
 // builds the tower on the pedestal, three per level, crosswise, the levels
 // spaced by the block height. After every placement the camera looks again.
 //
-// Like a Turn, the build is a phase machine advanced once per physics step:
-// before_step feeds the servos, the caller steps the world, after_step reads
-// the measurements and moves on. Every failure ends it with a typed reason.
+// Like a Turn, the build runs on a phase machine (game/skills/phase_runner.h)
+// advanced once per physics step: before_step feeds the servos, the caller
+// steps the world, after_step reads the measurements and moves on. Every
+// failure ends it with a typed reason. What the camera sees comes from the
+// perception passed in (game/skills/camera_perception.h renders and detects).
 #pragma once
 
 #include <memory>
@@ -16,12 +18,10 @@
 
 #include "engine/physics/world.h"
 #include "engine/vision/block_detector.h"
+#include "game/skills/perception.h"
+#include "game/skills/phase_runner.h"
 #include "game/skills/skill_planner.h"
 #include "game/tower_rules.h"
-
-namespace jenga {
-class Renderer;
-}
 
 namespace jenga::game {
 
@@ -80,17 +80,22 @@ std::vector<Eigen::AlignedBox2d> build_scatter_regions();
 std::vector<BlockPose> build_scatter(const SceneDef& scene, const TowerDef& tower, int blocks, uint64_t seed);
 // the tower the build makes: levels = blocks / 3, gaps of the build
 TowerDef build_tower_def(const TowerDef& base, const BuildDef& def);
+// what the build's camera knows: the default top-down camera, the table, and
+// the size of the target tower's blocks
+VisionConfig build_vision_config(const SceneDef& scene, const TowerDef& target);
 
 class Build {
  public:
+  // `perception`: how the build sees the blocks on the table (not null)
   Build(World& world, const planners::ArmSpheres& pusher_spheres, const planners::ArmSpheres& stacker_spheres,
-        const TurnDef& turn_def, const BuildDef& def, const TowerDef& target, uint64_t seed);
+        const TurnDef& turn_def, const BuildDef& def, const TowerDef& target, uint64_t seed,
+        std::unique_ptr<Perception> perception);
   ~Build();
 
   void before_step();
   void after_step();
-  bool done() const { return phase_ == BuildPhase::kDone; }
-  BuildPhase phase() const { return phase_; }
+  bool done() const { return runner_.phase() == BuildPhase::kDone; }
+  BuildPhase phase() const { return runner_.phase(); }
   const BuildProgress& progress() const { return progress_; }
   // the tower as it stands: every placed block in its (level, slot), from
   // where physics has it (the level from its height, the slot from its
@@ -105,7 +110,7 @@ class Build {
   void enter(BuildPhase p);
   void fail(const std::string& failure, const std::string& reason);
   bool check(const std::optional<SkillError>& error);
-  // renders the top-down camera, detects, and updates the planner's view
+  // the perception looks; the blocks it trusts on the table are kept
   void look();
   LevelSlot slot_of_index(int k) const;
   // the block view for the planner: the placed blocks where they stand, the
@@ -119,9 +124,8 @@ class Build {
   TowerRules slots_;  // an empty tower of the target's layout: slot poses
   SkillPlanner planner_;
   VisionConfig vision_;
-  std::unique_ptr<Renderer> renderer_;
-  BuildPhase phase_ = BuildPhase::kDetect;
-  double phase_start_ = 0.0;
+  std::unique_ptr<Perception> perception_;
+  PhaseRunner<BuildPhase> runner_{BuildPhase::kDetect};
   double block_start_ = 0.0;
   BuildProgress progress_;
   std::vector<Seen> seen_;                 // the last look's blocks on the table

@@ -107,5 +107,73 @@ TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
   EXPECT_FALSE(g.rules().legal_blocks().empty());
 }
 
+// a perception that answers what it is told, without rendering
+class ToldPerception : public Perception {
+ public:
+  explicit ToldPerception(std::vector<BlockDetection> seen) : seen_(std::move(seen)) {}
+  std::vector<BlockDetection> look(const World&) override {
+    ++looks;
+    return seen_;
+  }
+  int looks = 0;
+
+ private:
+  std::vector<BlockDetection> seen_;
+};
+
+struct BareBuild {
+  ArmModel model = default_arm_model();
+  SceneDef scene = default_scene_def();
+  BuildDef def;
+  TowerDef target = build_tower_def(scene.tower, def);
+  TowerDef empty = [this] {
+    TowerDef t = scene.tower;
+    t.levels = 0;  // the blocks start on the table
+    return t;
+  }();
+  World world{model, scene, empty, build_scatter(scene, scene.tower, def.blocks, 3)};
+  planners::ArmSpheres pusher = planners::build_arm_spheres(model, scene.arms[0].tool);
+  planners::ArmSpheres stacker = planners::build_arm_spheres(model, scene.arms[1].tool);
+
+  std::unique_ptr<Build> build(std::vector<BlockDetection> seen, ToldPerception** told) {
+    auto p = std::make_unique<ToldPerception>(std::move(seen));
+    *told = p.get();
+    return std::make_unique<Build>(world, pusher, stacker, TurnDef{}, def, target, 1, std::move(p));
+  }
+};
+
+TEST(Build, ItSeesOnlyThroughThePerceptionItIsGiven) {
+  BareBuild b;
+  ToldPerception* told = nullptr;
+  // blocks lie on the table, but the perception sees none
+  auto build = b.build({}, &told);
+  build->before_step();  // the first look
+  EXPECT_EQ(told->looks, 1);
+  ASSERT_TRUE(build->done());
+  EXPECT_EQ(build->progress().failure, "no_block");
+  EXPECT_EQ(build->progress().looks, 1);
+  EXPECT_EQ(build->progress().detected, 0);
+}
+
+TEST(Build, MergedOrCutBlobsAreNotPicked) {
+  BareBuild b;
+  BlockDetection merged, cut;
+  merged.pose = {0.3, 0.0, 0.0};
+  merged.merged = true;
+  cut.pose = {0.0, 0.3, 0.0};
+  cut.touches_border = true;
+  ToldPerception* told = nullptr;
+  auto build = b.build({merged, cut}, &told);
+  build->before_step();
+  ASSERT_TRUE(build->done());
+  EXPECT_EQ(build->progress().detected, 0);
+  EXPECT_EQ(build->progress().failure, "no_block");
+}
+
+TEST(Build, BuildsWithoutAPerceptionAreRefused) {
+  BareBuild b;
+  EXPECT_THROW(Build(b.world, b.pusher, b.stacker, TurnDef{}, b.def, b.target, 1, nullptr), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace jenga::game
