@@ -7,10 +7,11 @@
 // tower settles and the referee looks. Every motion goes through the joint
 // servos; every failure ends the turn with a typed reason.
 //
-// The turn is a phase machine advanced once per physics step by the sim
-// thread: `before_step` commands the arms, the caller steps the world,
-// `after_step` reads the measurements. Planning happens inside a step and is
-// deterministic (iteration budgets, seeds derived from the game seed).
+// The turn runs on a phase machine (game/skills/phase_runner.h) advanced
+// once per physics step by the sim thread: `before_step` commands the arms,
+// the caller steps the world, `after_step` reads the measurements. Planning
+// happens inside a step and is deterministic (iteration budgets, seeds
+// derived from the game seed).
 #pragma once
 
 #include <optional>
@@ -27,11 +28,7 @@
 #include "game/skills/take_skill.h"
 #include "game/tower_rules.h"
 #include "game/turn_def.h"
-#include "planners/arm_checker.h"
 #include "planners/arm_spheres.h"
-#include "planners/motion_validator.h"
-#include "planners/planner.h"
-#include "planners/trajectory.h"
 
 namespace jenga::game {
 

@@ -154,5 +154,34 @@ TEST(TowerRules, DescribeSaysWhyInWords) {
   EXPECT_STREQ(to_string(Refusal::kInPlay), "in_play");
 }
 
+TEST(TowerRules, WithoutIsTheTakeOnACopy) {
+  Fixture f;
+  const uint32_t id = 4;  // level 1, middle
+  const TowerRules taken = f.rules.without(id);
+  EXPECT_FALSE(taken.slot_of(id).has_value());
+  EXPECT_TRUE(taken.in_play(id));
+  EXPECT_FALSE(taken.block_at({1, 1}).has_value());
+  // the books it was made from are as they were
+  ASSERT_TRUE(f.rules.slot_of(id).has_value());
+  EXPECT_EQ(*f.rules.slot_of(id), (LevelSlot{1, 1}));
+  EXPECT_FALSE(f.rules.in_play(id));
+  // and the same as taking from them
+  f.rules.take(id);
+  EXPECT_EQ(taken.next_placement(), f.rules.next_placement());
+  EXPECT_EQ(taken.top_level(), f.rules.top_level());
+  EXPECT_THROW((void)f.rules.without(id), std::invalid_argument);  // in play already
+}
+
+TEST(TowerRules, BlocksInLevelsAreTheLevelsBlocksAndTheOneInPlay) {
+  Fixture f;
+  const uint32_t id = 4;
+  f.rules.take(id);
+  const std::set<uint32_t> around = blocks_in_levels(f.rules, 0, 2, id);
+  EXPECT_EQ(around.size(), 9u);  // levels 0..2 with block 4 taken, and block 4
+  EXPECT_TRUE(around.count(id));
+  EXPECT_FALSE(around.count(9));  // level 3
+  EXPECT_EQ(blocks_in_levels(f.rules, 5, 6, 1), (std::set<uint32_t>{1})) << "levels above the top are empty";
+}
+
 }  // namespace
 }  // namespace jenga::game

@@ -10,6 +10,7 @@
 #include "game/replay.h"
 #include "planners/arm_spheres.h"
 #include "robots/model_io.h"
+#include "tests/game/skills/skill_world.h"
 
 namespace jenga::game {
 namespace {
@@ -231,6 +232,50 @@ TEST(Turn, ACompliantGripDisturbsTheNeighboursLessThanARigidOne) {
             << to_string(r_compliant.outcome) << ")\n";
   EXPECT_EQ(r_compliant.outcome, Outcome::kStanding) << r_compliant.reason;
   EXPECT_LE(d_compliant, d_rigid);
+}
+
+// a turn built without a Game: the world, the books and the arms' spheres are all it needs
+struct Bare {
+  testing::SkillWorld w;
+  TurnContext context() { return TurnContext{w.world, w.rules, w.pusher_spheres, w.stacker_spheres, w.def}; }
+};
+
+TEST(Turn, WithoutAGameARefusedTurnLeavesTheBooksAsTheyWere) {
+  Bare b;
+  b.w.def.pull_clearance = 0.6;  // a pull far beyond the stacker's reach
+  const uint32_t block = testing::SkillWorld::middle(3);
+  Turn turn(b.context(), TurnStart{block, 1, false});
+  ASSERT_TRUE(turn.refusal().has_value());
+  EXPECT_TRUE(turn.done());
+  EXPECT_TRUE(turn.result().phases.empty()) << "nothing began";
+  ASSERT_TRUE(b.w.rules.slot_of(block).has_value());
+  EXPECT_EQ(*b.w.rules.slot_of(block), (LevelSlot{3, 1}));
+  EXPECT_TRUE(b.w.rules.in_play().empty());
+  EXPECT_EQ(turn.activity(ArmId::kPusher).phase, "idle") << "no arm is commanded";
+  EXPECT_EQ(turn.activity(ArmId::kStacker).phase, "idle");
+}
+
+TEST(Turn, WithoutAGameAMiddleBlockEndsOnTop) {
+  Bare b;
+  const uint32_t block = testing::SkillWorld::middle(3);
+  Turn turn(b.context(), TurnStart{block, 7, false});
+  ASSERT_FALSE(turn.refusal().has_value());
+  EXPECT_EQ(turn.phase(), Phase::kPusherApproach);
+  EXPECT_TRUE(b.w.rules.in_play(block)) << "taken from the books once the turn goes ahead";
+  const auto limit = static_cast<uint64_t>(kTurnLimit / b.w.world.dt());
+  for (uint64_t i = 0; i < limit && !turn.done(); ++i) {
+    turn.before_step();
+    b.w.world.step();
+    turn.after_step();
+  }
+  ASSERT_TRUE(turn.done()) << "stuck in " << to_string(turn.phase());
+  const TurnResult& r = turn.result();
+  ASSERT_EQ(r.outcome, Outcome::kStanding) << r.reason;
+  ASSERT_TRUE(r.to.has_value());
+  EXPECT_EQ(r.to->level, 8);
+  EXPECT_EQ(b.w.rules.slot_of(block)->level, 8);
+  EXPECT_EQ(r.phases.front().first, Phase::kPusherApproach);
+  EXPECT_EQ(r.phases.back().first, Phase::kSettling);
 }
 
 }  // namespace

@@ -73,5 +73,20 @@ TEST(Take, APushedOutBlockIsGrippedOnItsEndAndPulledClear) {
   EXPECT_NEAR(t.lines[2].z(), f.def.hover + f.def.lift_extra, 1e-12);
 }
 
+TEST(Take, TheApproachGoesOnlyToRollsThatCanPlaceWhenThereAreAny) {
+  TakePlan t;
+  for (int k = 0; k < 4; ++k) t.goals.push_back(Eigen::Isometry3d(Eigen::Translation3d(0.01 * k, 0, 0)));
+  t.tiers = {0, 0, 1, 1};
+  std::vector<Eigen::Isometry3d> goals = approach_goals(t);
+  ASSERT_EQ(goals.size(), 2u);
+  EXPECT_DOUBLE_EQ(goals[0].translation().x(), 0.0);
+  EXPECT_DOUBLE_EQ(goals[1].translation().x(), 0.01);
+  // none can place: every roll, in order (a take that may still work out)
+  t.tiers = {1, 1, 1, 1};
+  goals = approach_goals(t);
+  ASSERT_EQ(goals.size(), 4u);
+  for (size_t k = 0; k < goals.size(); ++k) EXPECT_DOUBLE_EQ(goals[k].translation().x(), 0.01 * static_cast<double>(k));
+}
+
 }  // namespace
 }  // namespace jenga::game

@@ -1,0 +1,64 @@
+#include "game/skills/take_skill.h"
+
+#include <gtest/gtest.h>
+
+#include "game/skills/push.h"
+#include "tests/game/skills/skill_world.h"
+
+namespace jenga::game {
+namespace {
+
+using testing::SkillWorld;
+
+struct TakeFixture {
+  SkillWorld w;
+  uint32_t block = SkillWorld::middle(3);
+  BlockState b = w.world.block(BlockId{block});
+  PushLine line = push_line(b.X_WB, b.size, w.world.base_pose(ArmId::kPusher).translation(),
+                            w.world.base_pose(ArmId::kStacker).translation());
+  std::set<uint32_t> skip = blocks_in_levels(w.rules, 2, 4, block);
+
+  bool can_take(const TurnDef& def) {
+    SkillPlanner planner(w.world, w.pusher_spheres, w.stacker_spheres, def, 5);
+    return can_take_pushed(planner, w.world, w.rules.without(block), def, block, b, line.dir_W, skip);
+  }
+};
+
+TEST(TakeSkill, AMiddleBlockPushedOutCanBeTaken) {
+  TakeFixture f;
+  EXPECT_TRUE(f.can_take(f.w.def));
+  // a pure query: the books are as they were
+  ASSERT_TRUE(f.w.rules.slot_of(f.block).has_value());
+  EXPECT_EQ(f.w.rules.slot_of(f.block)->level, 3);
+  EXPECT_TRUE(f.w.rules.in_play().empty());
+}
+
+TEST(TakeSkill, APullBeyondTheStackersReachCannot) {
+  TakeFixture f;
+  TurnDef def = f.w.def;
+  def.pull_clearance = 0.6;  // a pull far beyond the stacker's reach
+  EXPECT_FALSE(f.can_take(def));
+}
+
+TEST(TakeSkill, ABlockInItsPlaceIsNotOutEnoughToApproach) {
+  TakeFixture f;
+  SkillPlanner planner(f.w.world, f.w.pusher_spheres, f.w.stacker_spheres, f.w.def, 5);
+  TakeSkill take(f.w.world, planner, f.w.rules, f.w.def, f.block, f.line.dir_W, f.skip);
+  const auto error = take.approach();
+  ASSERT_TRUE(error.has_value());
+  EXPECT_EQ(error->code, "not_out");
+  EXPECT_FALSE(take.started());
+  EXPECT_FALSE(planner.motion(ArmId::kStacker).active) << "nothing set off";
+}
+
+TEST(TakeSkill, WithoutSuctionTheCupHoldsNothingAndPressesOnceAfterTheTimeout) {
+  TakeFixture f;
+  SkillPlanner planner(f.w.world, f.w.pusher_spheres, f.w.stacker_spheres, f.w.def, 5);
+  TakeSkill take(f.w.world, planner, f.w.rules, f.w.def, f.block, f.line.dir_W, f.skip);
+  uint32_t held = 0;
+  EXPECT_EQ(take.watch_grip(0.0, &held), GripVerdict::kWaiting);
+  EXPECT_EQ(take.watch_grip(f.w.def.grip_timeout + 0.01, &held), GripVerdict::kPress);
+}
+
+}  // namespace
+}  // namespace jenga::game
