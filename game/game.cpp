@@ -4,6 +4,7 @@
 
 #include "game/session.h"
 #include "game/session_codec.h"
+#include "game/skills/camera_perception.h"
 
 namespace jenga::game {
 
@@ -57,9 +58,12 @@ Game::Game(const ArmModel& model, const SceneDef& scene, const GameOptions& opti
       autoplay_rng_(options.seed ^ 0x5eed5eedULL) {
   if (options.hash_every <= 0) throw std::invalid_argument("hash_every: must be positive");
   ode_seed_ = world_.capture().rand_seed;
-  if (options.mode == Mode::kBuild)
-    build_ = std::make_unique<Build>(world_, pusher_spheres_, stacker_spheres_, options.turn, options.build,
-                                     build_tower_def(scene.tower, options.build), options.seed * 104729u + 1);
+  if (options.mode == Mode::kBuild) {
+    const TowerDef target = build_tower_def(scene.tower, options.build);
+    build_ = std::make_unique<Build>(world_, pusher_spheres_, stacker_spheres_, options.turn, options.build, target,
+                                     options.seed * 104729u + 1,
+                                     std::make_unique<CameraPerception>(build_vision_config(world_.scene(), target)));
+  }
   if (!options.record_path.empty()) session_ = std::make_unique<SessionWriter>(options.record_path, session_header());
 }
 
@@ -144,8 +148,9 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
 
 std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, const std::string* record_source) {
   const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_);
-  auto turn = std::make_unique<Turn>(world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, block, turn_seed,
-                                     &schedule_, queued);
+  auto turn = std::make_unique<Turn>(
+      TurnContext{world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, &schedule_},
+      TurnStart{block, turn_seed, queued});
   if (turn->refusal()) {
     untakeable_.insert(block);
     return CommandRefusal{"cannot_take", *turn->refusal()};
