@@ -104,8 +104,12 @@ std::optional<CommandRefusal> Game::take_late_refusal() {
 }
 
 std::optional<CommandRefusal> Game::selection_refusal(uint32_t block) const {
-  const game::Refusal why = rules_.legality(block);
-  if (why == game::Refusal::kUnknownBlock) return CommandRefusal{"unknown_block", describe(why, block)};
+  // a block the world does not have; one the world has but the books do not
+  // (build mode: it lies on the table) is not in the tower
+  if (block >= world_.num_blocks())
+    return CommandRefusal{"unknown_block", describe(game::Refusal::kUnknownBlock, block)};
+  game::Refusal why = rules_.legality(block);
+  if (why == game::Refusal::kUnknownBlock) why = game::Refusal::kNotInTower;
   if (over_) return CommandRefusal{"tower_fallen", "the tower has fallen: the game is over; start a new game"};
   if (turn_ && !can_queue()) {
     std::string why_busy = "a turn is under way (block " + std::to_string(turn_->result().block) + ")";
@@ -318,9 +322,12 @@ void Game::step() {
     if (!history_->empty() && history_->back().outcome == Outcome::kFailed) tight_.insert(history_->back().block);
     // a refused choice (the stacker could not take it) is not chosen again
     // until the tower changes: choose another, until one starts or none is left
+    // (any other refusal, e.g. a lab motion under way, waits for the next step)
     while (!turn_ && !over_) {
       const auto choice = autoplay_choice();
-      if (!choice || !select(*choice, "autoplay")) break;
+      if (!choice) break;
+      const auto refused = select(*choice, "autoplay");
+      if (!refused || refused->code != "cannot_take") break;
     }
   }
   // autoplay queues its next push once the block in play is in the cup
@@ -383,7 +390,11 @@ GameSnapshot Game::snapshot(const WorldSnapshot& snap) const {
   size_t n = 0;
   for (const BlockState& b : snap.blocks) n = std::max<size_t>(n, b.id.index + 1);
   g.blocks.resize(n);
-  for (uint32_t id = 0; id < n; ++id) g.blocks[id].id = id;
+  // (an id without a block is the policy's unknown block)
+  for (uint32_t id = 0; id < n; ++id) {
+    g.blocks[id].id = id;
+    g.blocks[id].refusal = CommandRefusal{"unknown_block", describe(game::Refusal::kUnknownBlock, id)};
+  }
   for (const BlockState& b : snap.blocks) {
     BlockView& v = g.blocks[b.id.index];
     v.slot = rules_.slot_of(b.id.index);
@@ -391,7 +402,7 @@ GameSnapshot Game::snapshot(const WorldSnapshot& snap) const {
     v.tight = tight_.count(b.id.index) > 0;
   }
   const auto view = [&](const Turn& t) {
-    return TurnView{t.result().block, t.phase(), t.result().start_time, world_.time() - t.result().start_time};
+    return TurnView{t.result().block, t.phase(), t.result().start_time, snap.time - t.result().start_time};
   };
   if (turn_) g.turn = view(*turn_);
   if (next_) g.next = view(*next_);

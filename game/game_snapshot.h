@@ -2,7 +2,7 @@
 // after some step as one typed, immutable value, made on the sim thread
 // beside the WorldSnapshot (MuJoCo's mjData to the world's mjModel). The web
 // layer, the CLI and the tests read this; JSON is made from it only at the
-// edges (web/state_codec.h for REST and events, game/session_codec.h for files).
+// edges (web/codec.h for REST and events, game/session_codec.h for files).
 //
 // The selection policy lives in one place: Game::selection_refusal decides
 // whether a block may be selected now, Game::select applies exactly that

@@ -1,6 +1,6 @@
 // The session's JSON (game/session.h's lines): what a game writes into its
 // recording and reads back to replay it. The one place game/ makes JSON; the
-// REST and event JSON is web/state_codec.h's, which reuses the turn record.
+// REST and event JSON is web/codec.h's, which reuses the turn record.
 #pragma once
 
 #include <nlohmann/json.hpp>

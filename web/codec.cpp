@@ -110,6 +110,7 @@ json state_json(const game::GameSnapshot& g, const WorldSnapshot& snap) {
 }
 
 int refusal_status(const std::string& code) {
+  if (code == "internal") return 500;
   if (code == "unknown_block") return 404;
   if (code == "busy" || code == "tower_fallen" || code == "build_failed") return 409;
   return 422;

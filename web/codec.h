@@ -26,7 +26,7 @@ nlohmann::json state_json(const game::GameSnapshot& game, const WorldSnapshot& w
 
 // the HTTP status of a refused command's code: 404 unknown_block, 409 for
 // what waiting or a new game mends (busy, tower_fallen, build_failed), 422
-// for a block that may not be taken
+// for a block that may not be taken, 500 for an internal error
 int refusal_status(const std::string& code);
 
 }  // namespace jenga::web

@@ -120,7 +120,7 @@ void register_game_routes(Router& r, GameRuntime& rt) {
           const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
           if (!y) return;
           const auto p = rt.published();
-          const auto hit = rt.pick(*x, *y);
+          const auto hit = rt.pick(*p, *x, *y);
           if (!hit) return set_json(res, 200, {{"block", nullptr}});
           // the selection policy's answer, as of the snapshot the pick used
           const auto refusal = p->game.can_select(hit->id);

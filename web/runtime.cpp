@@ -4,12 +4,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "engine/imaging/jpeg.h"
-#include "engine/render/renderer.h"
-#include "engine/render/scene_builder.h"
-#include "robots/kinematics.h"
 #include "web/codec.h"
-#include "web/scene_input.h"
 
 namespace jenga::web {
 
@@ -65,6 +60,10 @@ GameRuntime::~GameRuntime() { stop(); }
 
 void GameRuntime::start() {
   stop_ = false;
+  {
+    std::lock_guard lock(command_mutex_);
+    commands_closed_ = false;
+  }
   sim_thread_ = std::thread([this] { sim_loop(); });
   plans_->start();
   {
@@ -89,6 +88,7 @@ void GameRuntime::refuse_queued(const std::string& why) {
   std::deque<Command> left;
   {
     std::lock_guard lock(command_mutex_);
+    commands_closed_ = true;
     left.swap(commands_);
   }
   for (Command& c : left)
@@ -104,7 +104,6 @@ std::optional<CommandAnswer> GameRuntime::ask(Command c, std::chrono::millisecon
   auto pending = std::make_shared<Pending>();
   std::future<CommandAnswer> answer = pending->answer.get_future();
   c.pending = pending;
-  if (stop_) return CommandAnswer::refused({"shutting_down", "the server is shutting down"});
   push_command(std::move(c));
   if (answer.wait_for(wait) == std::future_status::ready) return answer.get();
   // not taken in time: give up, and the sim thread drops it unapplied; if it
@@ -123,6 +122,12 @@ std::optional<CommandAnswer> GameRuntime::select(uint32_t block, std::chrono::mi
 void GameRuntime::push_command(Command c) {
   {
     std::lock_guard lock(command_mutex_);
+    if (commands_closed_) {
+      // the sim thread is gone: answered now, never queued
+      if (c.pending && c.pending->take())
+        c.pending->answer.set_value(CommandAnswer::refused({"shutting_down", "the server is shutting down"}));
+      return;
+    }
     commands_.push_back(std::move(c));
   }
   command_cv_.notify_all();
@@ -197,7 +202,11 @@ CommandAnswer GameRuntime::apply(const Command& c) {
     case Command::Kind::kSelect: {
       // queued when a turn is under way (Game::select decides, with the policy the snapshot shows)
       const bool queued = game_->busy();
-      if (auto refused = game_->select(c.block)) {
+      auto refused = game_->select(c.block);
+      // a block queued behind a turn that is already carrying starts at once,
+      // and the stacker may not be able to take it: then that is the answer
+      if (!refused && queued) refused = game_->take_late_refusal();
+      if (refused) {
         if (!c.pending)
           events_.publish("refused", nlohmann::json({{"block", c.block}, {"code", refused->code},
                                                      {"message", refused->message}}).dump());
@@ -238,37 +247,10 @@ Camera GameRuntime::stream_camera() const {
   return orbit_camera(view(), options_.stream_width, options_.stream_height);
 }
 
-std::optional<BoxHit> GameRuntime::pick(double x, double y) const {
-  const auto p = published();
-  return pick_block(stream_camera(), x, y, p->boxes);
-}
+std::optional<BoxHit> GameRuntime::pick(double x, double y) const { return pick(*published(), x, y); }
 
-std::future<Image> GameRuntime::render_once(const OrbitView& view, int width, int height) {
-  auto job = std::make_shared<RenderJob>();
-  job->view = view;
-  job->width = width;
-  job->height = height;
-  std::future<Image> f = job->done.get_future();
-  std::lock_guard lock(render_mutex_);
-  if (!rendering_) {
-    job->done.set_exception(std::make_exception_ptr(RenderUnavailable("no render thread runs")));
-    return f;
-  }
-  render_jobs_.push_back(job);
-  frames_.add_viewer();  // wakes the render thread; released when served or failed
-  return f;
-}
-
-void GameRuntime::end_rendering(const std::string& why) {
-  std::lock_guard lock(render_mutex_);
-  rendering_ = false;
-  // under the same lock as render_once's check: every job is either failed
-  // here or refused there, none is left for an HTTP thread to wait on
-  for (const auto& job : render_jobs_) {
-    job->done.set_exception(std::make_exception_ptr(RenderUnavailable(why)));
-    frames_.remove_viewer();
-  }
-  render_jobs_.clear();
+std::optional<BoxHit> GameRuntime::pick(const Published& p, double x, double y) const {
+  return pick_block(stream_camera(), x, y, p.boxes);
 }
 
 void GameRuntime::make_game(const NewGameRequest& r) {
@@ -315,22 +297,29 @@ void GameRuntime::sim_loop() {
       std::lock_guard lock(command_mutex_);
       batch.swap(commands_);
     }
+    // the whole batch is claimed at the boundary: a waiter's bound is on the
+    // sim thread reaching it, not on the commands ahead of its own; a command
+    // whose waiter gave up first is dropped (its client was told nothing changed)
+    std::erase_if(batch, [](const Command& c) { return c.pending && !c.pending->take(); });
     for (const Command& c : batch) {
-      // a command whose waiter gave up is dropped: its client was told nothing changed
-      if (c.pending && !c.pending->take()) continue;
       CommandAnswer answer;
       try {
         answer = apply(c);
       } catch (const std::exception& e) {
         if (!c.pending) events_.publish("error", nlohmann::json({{"message", e.what()}}).dump());
-        answer.refusal = game::CommandRefusal{c.kind == Command::Kind::kNewGame ? "bad_game" : "error", e.what()};
+        answer = CommandAnswer::refused({c.kind == Command::Kind::kNewGame ? "bad_game" : "internal", e.what()});
       }
       if (c.kind == Command::Kind::kNewGame && !answer.refusal) {
         wall0 = Clock::now();
         sim0 = game_->world().time();
       }
       // the state the answer speaks of is published before the answer goes out
-      publish();
+      // (and the answer goes out whatever happens)
+      try {
+        publish();
+      } catch (const std::exception& e) {
+        events_.publish("error", nlohmann::json({{"message", std::string("publish: ") + e.what()}}).dump());
+      }
       if (c.pending) c.pending->answer.set_value(std::move(answer));
     }
 
@@ -384,142 +373,6 @@ void GameRuntime::sim_loop() {
     }
   }
   game_->close_session();
-}
-
-void GameRuntime::add_lab_overlays(const Published& p, SceneInput& in) const {
-  const LabOverlays lab = overlays();
-  // colours of the overlays: each arm its own sphere colour, the axes yellow
-  const Color kSphereColor[kNumArms] = {{1.0f, 0.35f, 0.3f}, {0.3f, 0.85f, 0.45f}};
-  const Color kAxisColor{1.0f, 0.85f, 0.2f};
-  const Color kTraceColor{1.0f, 0.45f, 0.1f};
-  constexpr double kAxisHalfLength = 0.12;  // m each side of the joint point: out of the link
-  for (int a = 0; a < kNumArms; ++a) {
-    const JointVector& q = p.snapshot.arms[a].joints.q;
-    const Eigen::Isometry3d& X_WB = scene_.arms[a].X_WB;
-    if (lab.spheres[a]) {
-      for (const planners::Ball& b : planners::world_balls(*spheres_[a], X_WB, q)) {
-        SphereOverlay s;
-        s.center_W = b.c;
-        s.radius = b.r;
-        s.color = kSphereColor[a];
-        s.alpha = 0.35f;
-        in.spheres.push_back(s);
-      }
-    }
-    if (lab.screw_axes[a]) {
-      // the space-frame screw axis of joint i at q: its home axis (a_i through
-      // p_i) moved by e^[S1]q1 ... e^[Si]qi, in the world through the base
-      const planners::BodyFrames frames = planners::body_frames(model_, X_WB, q);
-      for (int i = 0; i < kNumJoints; ++i) {
-        const Eigen::Vector3d c = frames.apply(i + 1, model_.joint_point[i]);
-        const Eigen::Vector3d d = frames.R[i + 1] * model_.joint_axis[i];
-        Polyline line;
-        line.points_W = {c - kAxisHalfLength * d, c + kAxisHalfLength * d};
-        line.radius = 0.002;
-        line.color = kAxisColor;
-        in.paths.push_back(line);
-      }
-    }
-  }
-  for (const LabOverlays::Ghost& g : lab.ghosts) {
-    GhostArm ghost;
-    const int a = arm_index(g.arm);
-    ghost.arm.name = scene_.arms[a].name;
-    ghost.arm.tool = scene_.arms[a].tool;
-    ghost.arm.X_WB = scene_.arms[a].X_WB;
-    ghost.arm.q = g.q;
-    in.ghosts.push_back(ghost);
-  }
-  if (lab.trace) {
-    const uint64_t id = lab.trace_plan ? lab.trace_plan : latest_plan();
-    if (const auto trace = plans_->trace(id); trace && trace->size() >= 2) {
-      Polyline line;
-      line.points_W = *trace;
-      line.radius = 0.002;
-      line.color = kTraceColor;
-      in.paths.push_back(line);
-    }
-  }
-}
-
-SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) const {
-  SceneInput in = snapshot_scene_input(p.snapshot, scene_, model_, p.game.highlighted(), camera);
-  add_lab_overlays(p, in);
-  return in;
-}
-
-void GameRuntime::render_loop() {
-  std::unique_ptr<Renderer> renderer;
-  try {
-    renderer = std::make_unique<Renderer>();
-  } catch (const std::exception& e) {
-    std::cerr << "jenga serve: renderer unavailable: " << e.what() << "\n";
-    end_rendering(std::string("the renderer is unavailable: ") + e.what());
-    return;
-  }
-  JpegEncoder encoder;
-  JpegOptions jpeg;
-  jpeg.quality = options_.jpeg_quality;
-  uint64_t frame_seq = 0;
-  uint64_t rendered_state = 0;
-  uint64_t rendered_overlay = 0;
-  OrbitView rendered_view;
-  const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
-  auto next = Clock::now();
-  while (true) {
-    // one-off pictures first
-    std::shared_ptr<RenderJob> job;
-    {
-      std::lock_guard lock(render_mutex_);
-      // a closed hub (stop(), or Server::stop() ending the streams) ends the
-      // loop: wait_for_viewer returns at once from then on, so going on would
-      // spin. Checked under the jobs' lock: a job queued after the close is
-      // failed by end_rendering, never drawn
-      if (stop_ || frames_.closed()) break;
-      if (!render_jobs_.empty()) {
-        job = render_jobs_.front();
-        render_jobs_.pop_front();
-      }
-    }
-    if (job) {
-      try {
-        const auto p = published();
-        job->done.set_value(renderer->render(build_scene(scene_input(*p, orbit_camera(job->view, job->width, job->height)))));
-      } catch (...) {
-        job->done.set_exception(std::current_exception());
-      }
-      frames_.remove_viewer();
-      continue;
-    }
-    if (!frames_.wait_for_viewer(std::chrono::milliseconds(100))) continue;
-    std::this_thread::sleep_until(next);
-    next += std::chrono::duration_cast<Clock::duration>(period);
-    if (next < Clock::now()) next = Clock::now();
-    const auto p = published();
-    const OrbitView v = view();
-    const bool same_view = v.target_W == rendered_view.target_W && v.azimuth == rendered_view.azimuth &&
-                           v.elevation == rendered_view.elevation && v.distance == rendered_view.distance;
-    // nothing moved and the camera stands still: the last frame is still true
-    const uint64_t overlay_seq = overlay_seq_.load();
-    if (p->seq == rendered_state && same_view && overlay_seq == rendered_overlay && frames_.latest()) continue;
-    try {
-      const Camera cam = orbit_camera(v, options_.stream_width, options_.stream_height);
-      const FrameView fv = renderer->render_frame(build_scene(scene_input(*p, cam)));
-      const std::vector<uint8_t>& bytes = encoder.encode_pixels(fv.rgba, fv.width, fv.height, 4, true, jpeg);
-      auto frame = std::make_shared<Frame>();
-      frame->seq = ++frame_seq;
-      frame->width = fv.width;
-      frame->height = fv.height;
-      frame->jpeg = bytes;
-      frames_.publish(std::move(frame));
-      rendered_state = p->seq;
-      rendered_overlay = overlay_seq;
-      rendered_view = v;
-    } catch (const std::exception& e) {
-      events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
-    }
-  }
-  end_rendering("the server is stopping");
 }
 
 }  // namespace jenga::web

@@ -152,6 +152,8 @@ class GameRuntime {
   Camera stream_camera() const;
   // the block under a pixel of the live stream, from the latest snapshot
   std::optional<BoxHit> pick(double x, double y) const;
+  // the same on a snapshot the caller holds (its answer then speaks of the same state)
+  std::optional<BoxHit> pick(const Published& p, double x, double y) const;
 
   // one picture on the render thread (for /frame.jpg and /frame.png); waits
   // for the render thread (a frame's time), never for physics. The future
@@ -228,6 +230,7 @@ class GameRuntime {
   std::mutex command_mutex_;
   std::condition_variable command_cv_;
   std::deque<Command> commands_;
+  bool commands_closed_ = false;  // the sim thread has stopped: commands are refused at once
 
   mutable std::mutex view_mutex_;
   OrbitView view_;

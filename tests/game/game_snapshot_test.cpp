@@ -33,7 +33,9 @@ void expect_snapshot_answers_select(const GameOptions& o, const std::vector<uint
     if (!answer && refused && refused->code == "cannot_take") {
       // the one answer the snapshot cannot know beforehand: the take is
       // planned when the block is selected; from then on the snapshot says so
-      EXPECT_EQ(g.snapshot().can_select(id)->code, "cannot_take") << "block " << id;
+      const auto now = g.snapshot().can_select(id);
+      ASSERT_TRUE(now.has_value()) << "block " << id;
+      EXPECT_EQ(now->code, "cannot_take") << "block " << id;
       continue;
     }
     ASSERT_EQ(answer.has_value(), refused.has_value())

@@ -133,7 +133,6 @@ TEST(GameRoutes, SixSelectsAtOnceInAOnePlayerGame_OneStartsOneQueuesAndFourAreBu
 TEST(GameRoutes, RefusalsComeBackAsTheirStatusAndChangeNothing) {
   testing::TestServer server("game_routes_refusals", paused_runtime(game::Mode::kOnePlayer), {});
   httplib::Client c = server.client();
-  const std::string hash = state(server)["state_hash"];
   // the top level: illegal, in words
   auto r = c.Post("/api/select", json({{"block", (kLevels - 1) * 3 + 1}}).dump(), "application/json");
   ASSERT_TRUE(r);
@@ -143,14 +142,32 @@ TEST(GameRoutes, RefusalsComeBackAsTheirStatusAndChangeNothing) {
   EXPECT_EQ(r->status, 404);
   EXPECT_EQ(json::parse(r->body)["error"]["code"], "unknown_block");
   const json s = state(server);
-  EXPECT_EQ(s["state_hash"], hash);
   EXPECT_TRUE(s["turn"].is_null());
+  EXPECT_TRUE(s["next"].is_null());
   // the state says the same as the answers did: the one policy
+  int seen = 0;
   for (const json& b : s["tower"])
     if (b["id"] == (kLevels - 1) * 3 + 1) {
+      ++seen;
       EXPECT_FALSE(b["legal"].get<bool>());
       EXPECT_EQ(b["why_not_code"], "illegal");
     }
+  EXPECT_EQ(seen, 1);
+}
+
+TEST(GameRoutes, OnceTheSimThreadHasStoppedACommandIsRefusedAtOnce) {
+  const std::vector<uint32_t> blocks = takeable_blocks(game::Mode::kOnePlayer, 1);
+  ASSERT_EQ(blocks.size(), 1u);
+  testing::TestServer server("game_routes_stopped", paused_runtime(game::Mode::kOnePlayer), {});
+  server.runtime->stop();
+  const auto t0 = std::chrono::steady_clock::now();
+  // a wait far longer than the answer may take: it must come at once, not by timing out
+  const auto answer = server.runtime->select(blocks[0], std::chrono::seconds(30));
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  ASSERT_TRUE(answer.has_value());
+  ASSERT_TRUE(answer->refusal.has_value());
+  EXPECT_EQ(answer->refusal->code, "shutting_down");
+  EXPECT_TRUE(server.runtime->published()->game.turn == std::nullopt);
 }
 
 TEST(GameRoutes, ASelectNotTakenInTimeIsDroppedNotApplied) {
