@@ -184,10 +184,17 @@ void Game::start_queued() {
   if (refused) late_refusal_ = refused;
 }
 
+std::optional<CommandRefusal> Game::lab_refusal() const {
+  if (turn_)
+    return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) +
+                                      "): the arms are the game's until it ends"};
+  if (building()) return CommandRefusal{"busy", "the tower is being built: the arms are the build's until it ends"};
+  return std::nullopt;
+}
+
 std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointVector>& waypoints,
                                              const std::string& source) {
-  if (turn_) return CommandRefusal{"busy", "a turn is under way (block " + std::to_string(turn_->result().block) + ")"};
-  if (building()) return CommandRefusal{"busy", "the tower is being built"};
+  if (auto refused = lab_refusal()) return refused;
   if (const auto why = check_move(model_, world_.joint_state(arm).q, waypoints)) return CommandRefusal{"bad_move", *why};
   if (session_) session_->command(world_.step_count(), move_arm_command_json(arm, waypoints, source));
   planners::TimingOptions timing;

@@ -76,6 +76,9 @@ class Game {
   // Refused while a turn or the build runs, or for bad waypoints (the words
   // name the waypoint and joint); a motion of the same arm under way is
   // replaced. Recorded as {"op":"move_arm","arm","waypoints","source"}.
+  // why a lab motion would be refused now, before its waypoints are looked at
+  // (a turn or the build has the arms); nullopt: the arms are free
+  std::optional<CommandRefusal> lab_refusal() const;
   std::optional<CommandRefusal> move_arm(ArmId arm, const std::vector<JointVector>& waypoints,
                                          const std::string& source = "lab");
   // a lab motion of this arm (of either arm) is under way

@@ -177,6 +177,8 @@ CommandAnswer GameRuntime::apply_lab(const Command& c) {
     return CommandAnswer::refused({code, message});
   };
   std::vector<JointVector> waypoints = c.waypoints;
+  // the arms are the game's during a turn: that first, before any collision
+  if (const auto busy = game_->lab_refusal()) return refuse(busy->code, busy->message);
   if (c.kind == Command::Kind::kJog) {
     // from where the arm is now, checked against the world as it is now
     const JointVector q0 = game_->world().joint_state(c.arm).q;
