@@ -39,3 +39,24 @@ endif()
 if(JENGA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# ThreadSanitizer builds (scripts/sanitize.sh tsan): GCC instruments the ifunc
+# resolvers of target_clones functions with __tsan_func_entry, and the loader
+# runs those resolvers while relocating the executable, before libtsan is
+# initialised (the binary crashes before main). Those files are built without
+# the function entry/exit hooks (their memory accesses are still checked;
+# only their frames are missing from the reports' stacks).
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=thread")
+  file(GLOB_RECURSE _jenga_sources CONFIGURE_DEPENDS
+       ${PROJECT_SOURCE_DIR}/robots/*.cpp ${PROJECT_SOURCE_DIR}/planners/*.cpp
+       ${PROJECT_SOURCE_DIR}/engine/*.cpp ${PROJECT_SOURCE_DIR}/game/*.cpp
+       ${PROJECT_SOURCE_DIR}/web/*.cpp ${PROJECT_SOURCE_DIR}/app/*.cpp)
+  foreach(_source ${_jenga_sources})
+    file(STRINGS ${_source} _clones REGEX "target_clones")
+    if(_clones)
+      get_filename_component(_dir ${_source} DIRECTORY)
+      set_property(SOURCE ${_source} DIRECTORY ${_dir} APPEND PROPERTY
+                   COMPILE_OPTIONS --param=tsan-instrument-func-entry-exit=0)
+    endif()
+  endforeach()
+endif()

@@ -133,7 +133,9 @@ build_and_test() {
   echo "=== $kind: ctest ${ctest_args[*]}"
   local rc
   set +e
-  nice -n 15 ctest "${ctest_args[@]}" 2>&1 | tee "$dir/ctest.log"
+  # not niced: several suites time the server's threads (stop within a
+  # second, a turn under way while they look), and the builds are the load
+  ctest "${ctest_args[@]}" 2>&1 | tee "$dir/ctest.log"
   rc=${PIPESTATUS[0]}
   set -e
   export ASAN_OPTIONS=$asan UBSAN_OPTIONS=$ubsan TSAN_OPTIONS=$tsan
