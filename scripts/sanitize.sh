@@ -17,6 +17,7 @@
 #   JENGA_SANITIZE_TARGETS="a_test b_test"  build only these test targets
 #                             (instead of the lists below; ctest then runs
 #                             only what has been built in that build dir)
+#   JENGA_SANITIZE_EXCLUDE=R  also leave out the tests matching R (ctest -E)
 #   JENGA_SANITIZE_BUILD=0    do not build: run the tests already built there
 #   JENGA_SANITIZE_JOBS=N     build and ctest parallelism (default 2)
 #   JENGA_SANITIZE_TIMEOUT=S  ctest per-test timeout in seconds (default 1200)
@@ -68,7 +69,8 @@ ASAN_TARGETS=(
   # export (cmd_export, export_jobs and export_routes spawn jenga)
   session_export_test cmd_export_test export_jobs_test export_routes_test
 )
-# slow under ASan (whole recorded games replayed, whole towers built):
+# slow under ASan (whole recorded games replayed, whole towers built; the
+# single turns of turn_test already take 1-3 minutes each under ASan+UBSan):
 # only with JENGA_SANITIZE_SLOW=1
 SLOW_ASAN=(fixtures_test build_test)
 TSAN_TARGETS=(
@@ -128,7 +130,7 @@ build_and_test() {
   export UBSAN_OPTIONS="$UBSAN_OPTIONS:log_path=$logs/ubsan:log_exe_name=1"
   export TSAN_OPTIONS="$TSAN_OPTIONS:log_path=$logs/tsan:log_exe_name=1"
   local ctest_args=(--test-dir "$dir" --output-on-failure -j"$JOBS" --timeout "$TIMEOUT"
-                    -L unit -E '_NOT_BUILT$')
+                    -L unit -E "_NOT_BUILT\$${JENGA_SANITIZE_EXCLUDE:+|$JENGA_SANITIZE_EXCLUDE}")
   [[ -n "$REGEX" ]] && ctest_args+=(-R "$REGEX")
   echo "=== $kind: ctest ${ctest_args[*]}"
   local rc
