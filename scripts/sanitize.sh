@@ -149,6 +149,13 @@ build_and_test() {
     local f
     for f in $reports; do echo "--- $f"; cat "$f"; done
   fi
+  # UBSan beside ASan (GCC 12) prints to stderr whatever log_path says: its
+  # reports are in the tests' output (and fail them: halt_on_error)
+  if grep -q -E 'runtime error:|SUMMARY: UndefinedBehaviorSanitizer' "$dir/ctest.log"; then
+    echo "=== $kind: UndefinedBehaviorSanitizer reports in $dir/ctest.log:"
+    grep -E 'runtime error:' "$dir/ctest.log" | sort | uniq -c
+    status=1
+  fi
   local line
   line=$(grep -E 'tests passed, [0-9]+ tests failed' "$dir/ctest.log" | tail -1 || true)
   summary+=("$kind: ${line:-no tests ran}; $(echo "$reports" | grep -c . || true) sanitizer report file(s); build $((t1 - t0)) s, tests $((t2 - t1)) s")
