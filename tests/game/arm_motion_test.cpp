@@ -1,6 +1,7 @@
 #include "game/arm_motion.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -16,7 +17,7 @@ constexpr double kServoTolerance = 1e-3;  // rad
 constexpr uint64_t kMaxSteps = 5000;      // 10 s simulated, far more than one move takes
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("jenga_arm_motion_test_" + name + ".jsonl"))
+  return (std::filesystem::temp_directory_path() / ("jenga_arm_motion_test_" + name + "_" + std::to_string(::getpid()) + ".jsonl"))
       .string();
 }
 

@@ -1,6 +1,7 @@
 #include "game/replay.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -12,7 +13,7 @@ namespace jenga::game {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("jenga_replay_test_" + name + ".jsonl")).string();
+  return (std::filesystem::temp_directory_path() / ("jenga_replay_test_" + name + "_" + std::to_string(::getpid()) + ".jsonl")).string();
 }
 
 // records a session: one player's turn on an 8-level tower, then some idle steps

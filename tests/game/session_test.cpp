@@ -1,6 +1,7 @@
 #include "game/session.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,7 +11,7 @@ namespace jenga::game {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("jenga_session_test_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("jenga_session_test_" + name + "_" + std::to_string(::getpid()))).string();
 }
 
 SessionHeader header() {

@@ -1,6 +1,7 @@
 #include "game/turn.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -132,7 +133,7 @@ double arm_gap(const Game& game, const planners::ArmSpheres& pusher, const plann
 // and pushes once that turn is over (the tower settled); the arms never meet
 TEST(Turn, AQueuedPushRunsWhileTheStackerCarriesAndTheArmsNeverMeet) {
   GameOptions o = eight_levels();
-  o.record_path = (std::filesystem::temp_directory_path() / "jenga_turn_test_queued.jsonl").string();
+  o.record_path = (std::filesystem::temp_directory_path() / ("jenga_turn_test_queued_" + std::to_string(::getpid()) + ".jsonl")).string();
   Game game(default_arm_model(), default_scene_def(), o);
   const uint32_t first = 3 * 3 + 1, second = 4 * 3 + 1;  // levels 3 and 4, middle
   ASSERT_FALSE(game.select(first).has_value());

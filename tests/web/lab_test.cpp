@@ -247,7 +247,8 @@ TEST_F(LabTest, IkGivesEveryClosedFormSolutionAndNewton) {
   ASSERT_GE(ik["solutions"].size(), 1u);
   EXPECT_LE(ik["solutions"].size(), 8u);
   const ArmModel& model = default_arm_model();
-  const ArmDef& arm = default_scene_def().arms[0];
+  const SceneDef scene = default_scene_def();  // (a value: the arm below refers into it)
+  const ArmDef& arm = scene.arms[0];
   const Eigen::Isometry3d X_FT = model.tool(arm.tool).X_FT;
   const Eigen::Isometry3d X_WT = arm.X_WB * fk(model, q_now, X_FT);
   bool found_current = false;

@@ -55,7 +55,7 @@ class ServerTest : public ::testing::Test {
     runtime_->stop();
     stop_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // stop() with the runtime's threads: within a second, streams or not
-    EXPECT_LT(stop_seconds_, 1.0);
+    EXPECT_LT(stop_seconds_, 1.0 * testing::kSlowdown);
     delete thread_;
     delete server_;
     delete runtime_;
@@ -485,7 +485,7 @@ TEST(ServerLoadTest, ConcurrentReadsWhileATurnRuns) {
   ASSERT_EQ(c.Post("/api/select", json({{"block", block}}).dump(), "application/json")->status,
             202);
   // the turn has begun once the sim thread took the command
-  for (int i = 0; i < 1000 && json::parse(c.Get("/api/state")->body)["turn"].is_null(); ++i)
+  for (int i = 0; i < 1000 * testing::kSlowdown && json::parse(c.Get("/api/state")->body)["turn"].is_null(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_FALSE(json::parse(c.Get("/api/state")->body)["turn"].is_null());
   constexpr int kThreads = 6, kRequests = 40;

@@ -23,6 +23,14 @@
 
 namespace jenga::web::testing {
 
+// how much slower everything runs under a sanitizer (scripts/sanitize.sh):
+// the limits on how long the server takes to do something scale with it
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+inline constexpr int kSlowdown = 20;
+#else
+inline constexpr int kSlowdown = 1;
+#endif
+
 struct TestServer {
   std::filesystem::path dir;
   std::unique_ptr<GameRuntime> runtime;
