@@ -62,10 +62,12 @@ ASAN_TARGETS=(
   block_detector_test
   mp4_writer_test video_reader_test yuv_test
   # game
-  tower_rules_test session_test turn_test replay_test arm_motion_test
-  take_test
+  tower_rules_test session_test game_snapshot_test turn_test replay_test
+  arm_motion_test take_test phase_runner_test push_test take_skill_test
+  place_test camera_perception_test ik_report_test
   # web
-  server_test openapi_test fuzz_test lab_test api_test
+  server_test openapi_test fuzz_test lab_test api_test game_routes_test
+  hub_test render_wait_test
   # export (cmd_export, export_jobs and export_routes spawn jenga)
   session_export_test cmd_export_test export_jobs_test export_routes_test
 )
@@ -74,7 +76,8 @@ ASAN_TARGETS=(
 # only with JENGA_SANITIZE_SLOW=1
 SLOW_ASAN=(fixtures_test build_test)
 TSAN_TARGETS=(
-  server_test api_test lab_test fuzz_test openapi_test
+  server_test api_test lab_test fuzz_test openapi_test game_routes_test
+  hub_test render_wait_test
   export_jobs_test export_routes_test
 )
 if [[ "${JENGA_SANITIZE_SLOW:-0}" == 1 ]]; then ASAN_TARGETS+=("${SLOW_ASAN[@]}"); fi
