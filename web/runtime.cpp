@@ -101,6 +101,7 @@ std::shared_ptr<const Published> GameRuntime::published() const {
 }
 
 std::optional<CommandAnswer> GameRuntime::ask(Command c, std::chrono::milliseconds wait) {
+  if (wait < std::chrono::milliseconds::zero()) wait = options_.decision_wait;
   auto pending = std::make_shared<Pending>();
   std::future<CommandAnswer> answer = pending->answer.get_future();
   c.pending = pending;

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -35,6 +36,12 @@
 
 namespace jenga::web {
 
+// how long a client waits for the sim thread to take its command (it takes
+// commands at every step boundary; a step that plans may take most of a second)
+inline constexpr std::chrono::milliseconds kDecisionWait{2000};
+// (as a wait argument: the runtime's RuntimeOptions::decision_wait)
+inline constexpr std::chrono::milliseconds kOptionsWait{-1};
+
 struct RuntimeOptions {
   int levels = 18;
   uint64_t seed = 1;
@@ -46,6 +53,9 @@ struct RuntimeOptions {
   int jpeg_quality = 80;
   bool real_time = true;  // pace the simulation to the wall clock
   bool paused = false;    // apply commands but never step (tests comparing states)
+  // how long a select, new game or jog waits to be taken by the sim thread
+  // before it is dropped (503 sim_busy); tests of the decisions give it room
+  std::chrono::milliseconds decision_wait = kDecisionWait;
 };
 
 // what HTTP threads read: the state after some step, never changed once made
@@ -80,9 +90,6 @@ struct CommandAnswer {
   }
 };
 
-// how long a client waits for the sim thread to take its command (it takes
-// commands at every step boundary; a step that plans may take most of a second)
-inline constexpr std::chrono::milliseconds kDecisionWait{2000};
 
 struct NewGameRequest {
   int levels = 18;
@@ -124,9 +131,9 @@ class GameRuntime {
 
   // commands, decided by the sim thread at the next step boundary. nullopt:
   // the sim thread did not take it within `wait`; it was dropped, nothing changed
-  std::optional<CommandAnswer> select(uint32_t block, std::chrono::milliseconds wait = kDecisionWait);
+  std::optional<CommandAnswer> select(uint32_t block, std::chrono::milliseconds wait = kOptionsWait);
   std::optional<CommandAnswer> new_game(const NewGameRequest& request,
-                                        std::chrono::milliseconds wait = kDecisionWait);
+                                        std::chrono::milliseconds wait = kOptionsWait);
   // lab mode: moves `arm` along `waypoints` (Game::move_arm; refusals come as
   // "refused" events, and for a plan as its execution state)
   void move_arm(ArmId arm, std::vector<JointVector> waypoints, uint64_t plan_id = 0);
@@ -134,7 +141,7 @@ class GameRuntime {
   // to `target`, refused in words if the segment would collide or the arms
   // are the game's (a turn, the build); decided like a select
   std::optional<CommandAnswer> jog(ArmId arm, const JointVector& target,
-                                   std::chrono::milliseconds wait = kDecisionWait);
+                                   std::chrono::milliseconds wait = kOptionsWait);
 
   LabOverlays overlays() const;
   void set_overlays(const LabOverlays& overlays);

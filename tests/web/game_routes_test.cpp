@@ -25,6 +25,9 @@ RuntimeOptions paused_runtime(game::Mode mode) {
   ro.seed = kSeed;
   ro.mode = mode;
   ro.paused = true;  // only accepted commands change the state
+  // these tests are about what is decided, not how fast: a select that plans
+  // slowly (a loaded machine, a sanitizer) must not push the others past the wait
+  ro.decision_wait = std::chrono::seconds(60 * testing::kSlowdown);
   return ro;
 }
 
