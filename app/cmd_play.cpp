@@ -91,7 +91,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
       if (!p.ok || !a->autoplay) a->turns = 0;
     }
     const uint64_t max_steps = static_cast<uint64_t>(a->max_turn_seconds / g->world().dt());
-    int played = 0, standing = 0, tight = 0;
+    int played = 0, standing = 0, tight = 0, risky = 0;
     auto t0 = std::chrono::steady_clock::now();
     size_t printed = g->history().size();
     // prints the turns that ended since the last call
@@ -106,6 +106,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
         ++played;
         standing += r.outcome == game::Outcome::kStanding;
         tight += r.outcome == game::Outcome::kTight;
+        risky += r.outcome == game::Outcome::kRisky;
       }
     };
     if (a->autoplay) {
@@ -145,6 +146,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
                               {"turns", played},
                               {"standing", standing},
                               {"tight", tight},
+                              {"risky", risky},
                               {"fallen", g->over()},
                               {"mode", game::to_string(o.mode)},
                               {"score", g->score(0)},

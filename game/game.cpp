@@ -110,6 +110,7 @@ std::optional<CommandRefusal> Game::selection_refusal(uint32_t block) const {
     return CommandRefusal{"unknown_block", describe(game::Refusal::kUnknownBlock, block)};
   game::Refusal why = rules_.legality(block);
   if (why == game::Refusal::kUnknownBlock) why = game::Refusal::kNotInTower;
+  if (over_ && !over_reason_.empty()) return CommandRefusal{"game_over", over_reason_ + "; start a new game"};
   if (over_) return CommandRefusal{"tower_fallen", "the tower has fallen: the game is over; start a new game"};
   if (turn_ && !can_queue()) {
     std::string why_busy = "a turn is under way (block " + std::to_string(turn_->result().block) + ")";
@@ -130,6 +131,9 @@ std::optional<CommandRefusal> Game::selection_refusal(uint32_t block) const {
   if (why != game::Refusal::kNone) return CommandRefusal{"illegal", describe(why, block)};
   if (tight_.count(block))
     return CommandRefusal{"tight", "block " + std::to_string(block) + " is tight: it resisted the push; choose another"};
+  if (risky_.count(block))
+    return CommandRefusal{"risky", "block " + std::to_string(block) +
+                                       " is risky: pushing it moved the tower, and the pusher backed off; choose another"};
   if (untakeable_.count(block))
     return CommandRefusal{"cannot_take", "block " + std::to_string(block) +
                                              ": the stacker could not take it once pushed out (until the tower changes)"};
@@ -221,7 +225,7 @@ std::optional<uint32_t> Game::autoplay_choice() {
   const auto pusher_axis = [&](uint32_t id) { return rules_.slot_of(id)->level % 2; };
   std::vector<uint32_t> legal;
   for (uint32_t id : rules_.legal_blocks())
-    if (!tight_.count(id) && !untakeable_.count(id)) legal.push_back(id);
+    if (!tight_.count(id) && !risky_.count(id) && !untakeable_.count(id)) legal.push_back(id);
   if (legal.empty()) return std::nullopt;
   std::shuffle(legal.begin(), legal.end(), autoplay_rng_);
   std::vector<Ranked> ranked;
@@ -271,20 +275,34 @@ void Game::end_turn(std::unique_ptr<Turn>& turn) {
     case Outcome::kTight:
       tight_.insert(r.block);  // same player chooses again
       break;
+    case Outcome::kRisky:
+      risky_.insert(r.block);  // same player chooses again
+      break;
     case Outcome::kFallen:
       over_ = true;
       loser_ = player_;
       queued_.reset();
       break;
     case Outcome::kFailed:
+      // the robots get a real attempt at every turn; when several in a row
+      // fail, they cannot go on, and the game says so rather than failing every turn
+      if (++failed_in_row_ >= kMaxFailedInRow) {
+        over_ = true;
+        queued_.reset();
+        over_reason_ = "the robots cannot go on: " + std::to_string(failed_in_row_) +
+                       " turns in a row failed (the last: " + r.reason + ")";
+      }
       break;
   }
+  if (r.outcome != Outcome::kFailed) failed_in_row_ = 0;
   if (session_) session_->turn(world_.step_count(), turn_result_json(r));
   // the other turn under way ends with the game; else a queued push takes
   // over as the turn under way, with both arms once the stacker is free
   for (std::unique_ptr<Turn>* t : {&turn_, &next_}) {
     if (!*t || !over_) continue;
-    (*t)->abort("the tower fell in the turn of block " + std::to_string(r.block) + " before this turn was done");
+    (*t)->abort(over_reason_.empty() ? "the tower fell in the turn of block " + std::to_string(r.block) +
+                                           " before this turn was done"
+                                     : over_reason_);
     end_turn(*t);
   }
   if (!turn_ && next_) {
@@ -407,6 +425,7 @@ GameSnapshot Game::snapshot(const WorldSnapshot& snap) const {
     v.slot = rules_.slot_of(b.id.index);
     v.refusal = selection_refusal(b.id.index);
     v.tight = tight_.count(b.id.index) > 0;
+    v.risky = risky_.count(b.id.index) > 0;
   }
   const auto view = [&](const Turn& t) {
     return TurnView{t.result().block, t.phase(), t.result().start_time, snap.time - t.result().start_time};
@@ -424,6 +443,7 @@ GameSnapshot Game::snapshot(const WorldSnapshot& snap) const {
   g.current_player = player_;
   g.score = {score_[0], score_[1]};
   g.over = over_;
+  g.over_reason = over_reason_;
   g.loser = loser_;
   g.top_level = rules_.top_level();
   g.highest_complete_level = rules_.highest_complete_level();

@@ -89,12 +89,15 @@ class Game {
   // build mode: how the build went (nullopt in the other modes)
   std::optional<BuildProgress> build_progress() const;
   bool over() const { return over_; }
+  // why the game ended with the tower standing (the robots could not go on); empty otherwise
+  const std::string& over_reason() const { return over_reason_; }
   int score(int player) const { return score_[player]; }
   int current_player() const { return player_; }
   int players() const { return options_.mode == Mode::kTwoPlayer ? 2 : 1; }
   std::optional<int> loser() const { return loser_; }
   const std::vector<TurnResult>& history() const { return *history_; }
   const std::set<uint32_t>& tight_blocks() const { return tight_; }
+  const std::set<uint32_t>& risky_blocks() const { return risky_; }
   const GameOptions& options() const { return options_; }
   const World& world() const { return world_; }
   World& world() { return world_; }
@@ -145,6 +148,7 @@ class Game {
   // copied on write when a turn ends, so a snapshot shares it for free
   std::shared_ptr<const std::vector<TurnResult>> history_ = std::make_shared<const std::vector<TurnResult>>();
   std::set<uint32_t> tight_;
+  std::set<uint32_t> risky_;  // pushing them moved the tower: the pusher backed off
   std::set<uint32_t> untakeable_;  // refused since the last standing turn: the stacker could not take them
   std::optional<int> last_pushed_level_;  // the level of the last block the pusher went for
   std::mt19937_64 autoplay_rng_;
@@ -152,6 +156,10 @@ class Game {
   int player_ = 0;
   int score_[2] = {0, 0};
   bool over_ = false;
+  // the robots failed this many turns in a row; at kMaxFailedInRow the game ends (over_reason_)
+  static constexpr int kMaxFailedInRow = 3;
+  int failed_in_row_ = 0;
+  std::string over_reason_;  // why a game ended with the tower standing (empty: it fell)
   std::optional<int> loser_;
   std::unique_ptr<SessionWriter> session_;
   uint64_t ode_seed_ = 0;  // ODE's random seed when the world was built

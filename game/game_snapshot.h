@@ -45,6 +45,7 @@ struct BlockView {
   std::optional<LevelSlot> slot;          // nullopt: not in the tower (in play, discarded, loose)
   std::optional<CommandRefusal> refusal;  // why a select of it now would be refused; nullopt: it would be taken
   bool tight = false;                     // it resisted a push: known to be tight
+  bool risky = false;                     // pushing it moved the tower: the pusher backed off
 };
 
 // the turn under way, or the queued one
@@ -82,6 +83,7 @@ struct GameSnapshot {
   int current_player = 0;
   std::array<int, 2> score{};
   bool over = false;
+  std::string over_reason;  // the game ended with the tower standing: why (empty: it fell, or not over)
   std::optional<int> loser;
   int top_level = 0;
   int highest_complete_level = -1;

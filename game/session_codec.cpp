@@ -18,6 +18,22 @@ nlohmann::json turn_result_json(const TurnResult& r) {
   for (const auto& [phase, start] : r.phases)
     phases.push_back({{"phase", to_string(phase)}, {"arm", jenga::to_string(phase_arm(phase))}, {"start", start}});
   j["phases"] = phases;
+  if (r.placed)
+    j["placed"] = {{"lateral", r.placed->lateral}, {"vertical", r.placed->vertical}, {"yaw", r.placed->yaw}};
+  if (!r.watch.empty()) {
+    nlohmann::json watch = nlohmann::json::array();
+    for (const PhaseWatch& w : r.watch)
+      watch.push_back({{"phase", to_string(w.phase)}, {"block", w.worst.block}, {"moved", w.worst.moved},
+                       {"tilt", w.worst.tilt}});
+    j["watch"] = watch;
+  }
+  if (!r.touches.empty()) {
+    nlohmann::json touches = nlohmann::json::array();
+    for (const ArmTouch& t : r.touches)
+      touches.push_back({{"phase", to_string(t.phase)}, {"arm", jenga::to_string(t.arm)}, {"link", t.link},
+                         {"block", t.block}, {"time", t.time}});
+    j["touches"] = touches;
+  }
   return j;
 }
 

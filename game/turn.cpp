@@ -1,5 +1,6 @@
 #include "game/turn.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace jenga::game {
@@ -7,6 +8,9 @@ namespace jenga::game {
 namespace {
 
 constexpr double kReleaseWait = 0.2;      // s with the suction off before retreating
+// a placed block further than this from where it was put down has slid (m, rad)
+constexpr double kPlaceSlid = 0.003;
+constexpr double kPlaceTurned = 0.06;
 const Eigen::Vector3d kUp_W(0, 0, 1);
 
 }  // namespace
@@ -28,6 +32,7 @@ const char* to_string(Phase p) {
     case Phase::kPlacing: return "placing";
     case Phase::kReleasing: return "releasing";
     case Phase::kStackerRetreat: return "returning";
+    case Phase::kPuttingBack: return "putting back";
     case Phase::kRecovering: return "recovering";
     case Phase::kSettling: return "settling";
     case Phase::kDone: return "done";
@@ -45,6 +50,7 @@ const char* to_string(Outcome o) {
   switch (o) {
     case Outcome::kStanding: return "standing";
     case Outcome::kTight: return "tight";
+    case Outcome::kRisky: return "risky";
     case Outcome::kFallen: return "fallen";
     case Outcome::kFailed: return "failed";
   }
@@ -61,8 +67,7 @@ Turn::Opening Turn::open(const World& world, const TowerRules& rules, const Turn
   const TowerRules taken = rules.without(block);
   // push along the block's long axis, away from the pusher (toward the stacker)
   o.block = world.block(BlockId{block});
-  o.line = push_line(o.block.X_WB, o.block.size, world.base_pose(ArmId::kPusher).translation(),
-                     world.base_pose(ArmId::kStacker).translation());
+  o.line = tower_push_line(world, def, o.block);
   // the stick slides between the levels above and below, and the cup works
   // right beside them: their blocks are not obstacles for the straight push,
   // retreat, descent and pull (physics has them)
@@ -92,7 +97,7 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
   // block would be left sticking out (for a queued push: into the slot
   // after the one the block before is carried to)
   if (!can_take_pushed(planner_, world_, rules_.without(block), def_, block, opening_.block, opening_.line.dir_W,
-                       opening_.skip)) {
+                       opening_.line.depth, opening_.skip)) {
     // nothing has moved, the books are as they were, and no arm is commanded
     refusal_ = "the stacker could not take block " + std::to_string(block) +
                " once pushed out (no pose over its end from which it can pull, lift and then place it): "
@@ -101,7 +106,11 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
     return;
   }
   rules_.take(block);
+  since_start_.arm(world_, {block});
   enter(Phase::kPusherApproach);
+  // the pusher could not plan its way to the block: nothing has moved (the
+  // books went back as they were), so it is a refusal, not a failed turn
+  if (done()) refusal_ = "block " + std::to_string(block) + ": " + result_.reason + "; choose another";
 }
 
 bool Turn::takes_queued_push() const {
@@ -141,8 +150,8 @@ void Turn::fail(const std::string& failure, const std::string& reason) {
   // before the turn ends, so that the next turn does not start with the cup
   // among the blocks
   const Phase p = phase();
-  const bool at_tower = p >= Phase::kStackerDescend && p <= Phase::kStackerRetreat;
-  if (at_tower && p != Phase::kRecovering) {
+  const bool at_tower = (p >= Phase::kStackerDescend && p <= Phase::kStackerRetreat) || p == Phase::kPuttingBack;
+  if (at_tower) {
     recover_failure_ = failure;
     recover_reason_ = reason;
     enter(Phase::kRecovering);
@@ -191,7 +200,7 @@ void Turn::enter(Phase p) {
       break;
     case Phase::kPusherRetract:
       if (!check(push_.back_off())) break;
-      if (push_.tight() || !owns(ArmId::kStacker)) break;
+      if (push_.tight() || push_.risky() || !owns(ArmId::kStacker)) break;
       // the stacker sets off while the pusher backs out, unless their timed
       // motions would meet (the planner checks them against each other); if
       // it cannot now, it sets off once the pusher is out of the way
@@ -241,6 +250,9 @@ void Turn::enter(Phase p) {
       // is under way (it goes to that block straight from here)
       if (!stacker_wanted_) check(planner_.plan_home(ArmId::kStacker));
       break;
+    case Phase::kPuttingBack:
+      check(take_.put_back());
+      break;
     case Phase::kRecovering:
       recover();
       break;
@@ -264,9 +276,46 @@ void Turn::recover() {
   if (error && error->code == kWaitForOtherArm) runner_.wait();
 }
 
+std::string Turn::disturbed(const Disturbance& d, const std::string& verb) const {
+  const auto slot = rules_.slot_of(d.block);
+  std::string which = "block " + std::to_string(d.block);
+  if (slot) which += " of level " + std::to_string(slot->level);
+  return which + " moved " + std::to_string(std::lround(d.moved * 1000)) + " mm and tilted " +
+         std::to_string(std::lround(d.tilt * 180 / 3.14159265358979)) + " deg while block " +
+         std::to_string(result_.block) + " was " + verb;
+}
+
+void Turn::log_touches() {
+  const Phase p = phase();
+  const auto held = world_.held_block(ArmId::kStacker);
+  for (const Touch& t : world_.touches()) {
+    if (t.other != TouchKind::kArmLink && t.other != TouchKind::kTool) continue;
+    const ArmId arm = t.arm == 0 ? ArmId::kPusher : ArmId::kStacker;
+    const int link = t.other == TouchKind::kTool ? 7 : t.link;
+    // the tool on the block in play is what the phases are for (the stick's
+    // tip on its end face, the cup on its top face); the cup on the block it holds
+    const bool own_block = t.block.index == result_.block;
+    if (t.other == TouchKind::kTool && (own_block || (held && held->index == t.block.index))) continue;
+    const bool logged = std::any_of(result_.touches.begin(), result_.touches.end(), [&](const ArmTouch& a) {
+      return a.phase == p && a.arm == arm && a.link == link && a.block == t.block.index;
+    });
+    if (!logged) result_.touches.push_back({p, arm, link, t.block.index, world_.time()});
+  }
+}
+
+void Turn::log_watch() {
+  const Phase p = phase();
+  if (result_.watch.empty() || result_.watch.back().phase != p) result_.watch.push_back({p, {}});
+  Disturbance& w = result_.watch.back().worst;
+  const Disturbance now = since_start_.worst(world_);
+  if (now.moved > w.moved) w = now;
+}
+
 void Turn::after_step() {
   if (done()) return;
   ++steps_;
+  log_touches();
+  log_watch();
   // the referee watches the whole turn
   if (steps_ % static_cast<uint64_t>(def_.fall_check_every) == 0) {
     std::map<uint32_t, Eigen::Isometry3d> poses;
@@ -293,7 +342,8 @@ void Turn::after_step() {
       const PushVerdict verdict = push_.watch(p == Phase::kPushing);
       result_.peak_push_force = push_.peak_force();
       result_.push_distance = push_.distance();
-      if (verdict == PushVerdict::kTight || verdict == PushVerdict::kDone) enter(Phase::kPusherRetract);
+      if (verdict == PushVerdict::kTight || verdict == PushVerdict::kRisky || verdict == PushVerdict::kDone)
+        enter(Phase::kPusherRetract);
       else if (verdict == PushVerdict::kGave) enter(Phase::kPushingOut);
       break;
     }
@@ -302,7 +352,10 @@ void Turn::after_step() {
       // tight block the player chooses again (the next approach starts from
       // here), otherwise the stacker takes over
       if (motion_done(ArmId::kPusher)) {
-        if (push_.tight()) {
+        if (push_.risky()) {
+          finish(Outcome::kRisky, disturbed(*push_.risk(), "pushed") +
+                                      ": the pusher backed off before the tower fell; choose another");
+        } else if (push_.tight()) {
           finish(Outcome::kTight, "block " + std::to_string(result_.block) + " is tight: it resisted with " +
                                       std::to_string(std::lround(result_.peak_push_force * 100) / 100.0).substr(0, 4) +
                                       " N early in the push; choose another");
@@ -341,15 +394,35 @@ void Turn::after_step() {
       }
       break;
     }
+    case Phase::kPuttingBack:
+      // the block is back where the pull began: let go, rise, go home; the turn ends risky
+      if (motion_done(ArmId::kStacker)) {
+        recover_outcome_ = Outcome::kRisky;
+        enter(Phase::kRecovering);
+      }
+      break;
     case Phase::kPulling:
     case Phase::kLifting:
     case Phase::kCarrying:
     case Phase::kPlacing: {
+      if (p == Phase::kPulling) {
+        // a careful player stops pulling when the block above comes along
+        if (const auto d = take_.pull_disturbed()) {
+          planner_.hold_all();
+          recover_reason_ = disturbed(*d, "pulled") + ": the stacker put it back and let go before the tower fell; "
+                                                      "choose another";
+          enter(Phase::kPuttingBack);
+          break;
+        }
+      }
       if (!world_.held_block(ArmId::kStacker)) {
         fail("dropped", "the block dropped from the cup while " + std::string(to_string(p)));
         break;
       }
-      if (motion_done(ArmId::kStacker)) enter(static_cast<Phase>(static_cast<int>(p) + 1));
+      if (!motion_done(ArmId::kStacker)) break;
+      // the last few mm of the placement slowly
+      if (p == Phase::kPlacing && place_.lowers_slowly()) check(place_.lower_slowly());
+      else enter(static_cast<Phase>(static_cast<int>(p) + 1));
       break;
     }
     case Phase::kReleasing:
@@ -369,7 +442,7 @@ void Turn::after_step() {
         if (!planner_.plan_home(ArmId::kStacker)) break;
       }
       result_.failure = recover_failure_;
-      finish(Outcome::kFailed, recover_reason_);
+      finish(recover_outcome_, recover_reason_);
       break;
     case Phase::kSettling:
       if (motion_done(ArmId::kStacker) && t > def_.settle_min &&
@@ -377,11 +450,19 @@ void Turn::after_step() {
         std::map<uint32_t, Eigen::Isometry3d> poses;
         for (const BlockState& b : world_.blocks()) poses[b.id.index] = b.X_WB;
         const FallReport fall = rules_.check_fall(poses);
-        if (fall.fallen)
+        if (fall.fallen) {
           finish(Outcome::kFallen, "the tower fell: " + fall.reason);
-        else
-          finish(Outcome::kStanding, "block " + std::to_string(result_.block) + " is on top, level " +
-                                         std::to_string(place_.target()->level) + "; the tower stands");
+          break;
+        }
+        // the placement verified: does the block lie where it was put down?
+        const PlacementError e = placement_error(place_.put_down(), world_.block(BlockId{result_.block}).X_WB);
+        result_.placed = e;
+        std::string how = "block " + std::to_string(result_.block) + " is on top, level " +
+                          std::to_string(place_.target()->level) + "; the tower stands";
+        if (e.lateral > kPlaceSlid || std::abs(e.vertical) > kPlaceSlid || e.yaw > kPlaceTurned)
+          how += " (but the block slid " + std::to_string(std::lround(e.lateral * 1000)) + " mm and turned " +
+                 std::to_string(std::lround(e.yaw * 180 / 3.14159265358979)) + " deg from where it was put down)";
+        finish(Outcome::kStanding, how);
       }
       break;
     case Phase::kIdle:

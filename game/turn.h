@@ -26,6 +26,7 @@
 #include "game/skills/push.h"
 #include "game/skills/skill_planner.h"
 #include "game/skills/take_skill.h"
+#include "game/skills/tower_watch.h"
 #include "game/tower_rules.h"
 #include "game/turn_def.h"
 #include "planners/arm_spheres.h"
@@ -48,6 +49,7 @@ enum class Phase {
   kPlacing,          // down into the slot
   kReleasing,        // suction off
   kStackerRetreat,   // up and free move home
+  kPuttingBack,      // the pull moved the tower: the block back where the pull began, then let go
   kRecovering,       // after a failure at the tower: suction off, straight up, home
   kSettling,         // the tower comes to rest
   kDone,
@@ -59,10 +61,31 @@ ArmId phase_arm(Phase p);
 enum class Outcome {
   kStanding,  // the block is on top and the tower stands: a successful turn
   kTight,     // the block resisted early: nothing moved, choose again (no penalty)
+  // the tower moved while the robots acted on it (another block slid or
+  // tilted): they backed off before it fell; choose again (no penalty)
+  kRisky,
   kFallen,    // the tower fell: game over
   kFailed,    // the robots could not do it (no IK, no path, grip lost): reason says why
 };
 const char* to_string(Outcome o);
+
+// an arm touched a block where the phase did not mean it to (the first touch
+// of each arm part and block in each phase): what a real arm feels as an
+// unexpected joint torque
+struct ArmTouch {
+  Phase phase = Phase::kIdle;
+  ArmId arm = ArmId::kPusher;
+  int link = 0;        // 1..6, 7 the tool
+  uint32_t block = 0;
+  double time = 0.0;   // s simulated
+};
+
+// the most the tower moved during a phase (every block but the one in play,
+// against where it lay when the turn began)
+struct PhaseWatch {
+  Phase phase = Phase::kIdle;
+  Disturbance worst;
+};
 
 struct TurnResult {
   uint32_t block = 0;
@@ -78,6 +101,11 @@ struct TurnResult {
   // when each phase began (s simulated), in order: where the time of a turn
   // goes, and in which phase it ended
   std::vector<std::pair<Phase, double>> phases;
+  std::vector<ArmTouch> touches;  // unplanned contacts of the arms with the tower
+  std::vector<PhaseWatch> watch;  // per phase entered, in order
+  // standing: how far the placed block lies, once the tower settled, from
+  // where it was put down (verified from the poses)
+  std::optional<PlacementError> placed;
 };
 
 // what the UI shows of each arm
@@ -175,6 +203,12 @@ class Turn {
   // again once the other arm rests; anything else fails the turn
   bool check(const std::optional<SkillError>& error);
   double tool_force(ArmId arm) const;
+  // logs the step's touches of the arms the phase did not mean (result_.touches)
+  void log_touches();
+  // "block 31 of level 18 moved 5 mm and tilted 1 deg while block 52 was <verb>"
+  std::string disturbed(const Disturbance& d, const std::string& verb) const;
+  // the tower's disturbance of the step into the phase's record (result_.watch)
+  void log_watch();
 
   World& world_;
   TowerRules& rules_;
@@ -187,9 +221,11 @@ class Turn {
   PushSkill push_;
   TakeSkill take_;
   PlaceSkill place_;
+  TowerWatch since_start_;  // the tower against the turn's start (result_.watch)
   std::optional<std::string> refusal_;
   Recovery recovery_ = Recovery::kRising;
   std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered
+  Outcome recover_outcome_ = Outcome::kFailed;    // (risky: the block was put back)
   bool stacker_wanted_ = false;  // the next turn waits for the stacker: no way home
   bool push_held_ = false;       // the turn before is not over: the push waits
 };

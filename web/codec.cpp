@@ -27,6 +27,7 @@ json block_json(const BlockState& b, const game::BlockView* v) {
     j["why_not_code"] = v->refusal->code;
   }
   j["tight"] = v && v->tight;
+  j["risky"] = v && v->risky;
   return j;
 }
 
@@ -100,6 +101,7 @@ json state_json(const game::GameSnapshot& g, const WorldSnapshot& snap) {
             {"step", snap.step},
             {"state_hash", game::hash_to_hex(snap.state_hash)}};
   j["loser"] = g.loser ? json(*g.loser) : json(nullptr);
+  j["over_reason"] = g.over_reason.empty() ? json(nullptr) : json(g.over_reason);
   if (g.build) j["build"] = build_json(*g.build, snap.time);
   j["last_outcome"] = g.last_outcome() ? turn_json(*g.last_outcome()) : json(nullptr);
   json recent = json::array();
@@ -112,7 +114,7 @@ json state_json(const game::GameSnapshot& g, const WorldSnapshot& snap) {
 int refusal_status(const std::string& code) {
   if (code == "internal") return 500;
   if (code == "unknown_block") return 404;
-  if (code == "busy" || code == "tower_fallen" || code == "build_failed") return 409;
+  if (code == "busy" || code == "tower_fallen" || code == "game_over" || code == "build_failed") return 409;
   return 422;
 }
 

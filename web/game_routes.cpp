@@ -75,7 +75,7 @@ void register_game_routes(Router& r, GameRuntime& rt) {
          {"404", error_response("no such block")},
          {"409", error_response("busy (a turn is under way and a block is already queued, or it is a "
                                 "two-player game), or the tower has fallen")},
-         {"422", error_response("the block may not be taken (illegal, tight, cannot_take), or no block is "
+         {"422", error_response("the block may not be taken (illegal, tight, risky, cannot_take), or no block is "
                                 "under the pixel")},
          {"503", error_response("the simulation did not take the command in time (nothing changed)")}}}},
       [&rt](const httplib::Request& req, httplib::Response& res) {

@@ -25,6 +25,21 @@ PushLine push_line(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size, c
   return line;
 }
 
+double push_depth_for(const TurnDef& def, double far_out) {
+  constexpr double kMaxRecess = 0.012;  // m
+  return def.push_depth + std::clamp(-far_out, 0.0, kMaxRecess);
+}
+
+PushLine tower_push_line(const World& world, const TurnDef& def, const BlockState& b) {
+  PushLine line = push_line(b.X_WB, b.size, world.base_pose(ArmId::kPusher).translation(),
+                            world.base_pose(ArmId::kStacker).translation());
+  // a block lying recessed is pushed further, to stick out as far as any
+  const Eigen::Vector3d tower_c(world.scene().pedestal_center.x(), world.scene().pedestal_center.y(), 0);
+  const Eigen::Vector3d far_end = line.block_W + line.dir_W * (0.5 * b.size.x());
+  line.depth = push_depth_for(def, (far_end - tower_c).dot(line.dir_W) - 0.5 * world.tower().length);
+  return line;
+}
+
 Eigen::Isometry3d pre_push_pose(const PushLine& line, double clearance) {
   const Eigen::Vector3d p0 = line.contact_W - line.dir_W * clearance;
   return tool_frame(p0, line.dir_W, kUp_W, 0.0);
@@ -68,19 +83,21 @@ std::optional<SkillError> PushSkill::approach() {
   FreeMoveRequest move;
   move.goals = rolled(pre_push_pose(line_, def_.approach_clearance), kStickRolls);
   move.what = "reach the block's end face";
-  move.follow_up = push_follow_up(line_, def_.approach_clearance, def_.push_depth);
+  move.follow_up = push_follow_up(line_, def_.approach_clearance, line_.depth);
   move.line_skip = {block_};
   return planner_.plan_free(ArmId::kPusher, move);
 }
 
 std::optional<SkillError> PushSkill::probe() {
+  // the tower is watched from here on: every block but the one pushed
+  if (!watch_.armed()) watch_.arm(world_, {block_});
   // aim with the tool orientation the approach ended in (the roll that planned)
   const Eigen::Isometry3d end = push_to(world_.snapshot().arms[arm_index(ArmId::kPusher)].X_WT, line_, def_.tight_window);
   return planner_.plan_line(ArmId::kPusher, end, def_.push_speed, "push the block", skip_);
 }
 
 std::optional<SkillError> PushSkill::push_out() {
-  const Eigen::Isometry3d end = push_to(world_.snapshot().arms[arm_index(ArmId::kPusher)].X_WT, line_, def_.push_depth);
+  const Eigen::Isometry3d end = push_to(world_.snapshot().arms[arm_index(ArmId::kPusher)].X_WT, line_, line_.depth);
   return planner_.plan_line(ArmId::kPusher, end, def_.push_speed_out, "push the block out", skip_);
 }
 
@@ -108,6 +125,12 @@ PushVerdict PushSkill::watch(bool probing) {
   if ((travel < def_.tight_window && force > tight_threshold_) || force > def_.abort_force) {
     tight_ = true;
     return PushVerdict::kTight;
+  }
+  // a careful player stops when the tower moves
+  const Disturbance d = watch_.worst(world_);
+  if (TowerWatch::too_much(d)) {
+    risky_ = d;
+    return PushVerdict::kRisky;
   }
   // the probe is through the window: the block gave; then the rest
   if (planner_.motion_done(ArmId::kPusher)) return probing ? PushVerdict::kGave : PushVerdict::kDone;

@@ -17,6 +17,7 @@
 
 #include "engine/physics/world.h"
 #include "game/skills/skill_planner.h"
+#include "game/skills/tower_watch.h"
 #include "game/turn_def.h"
 
 namespace jenga::game {
@@ -27,7 +28,17 @@ struct PushLine {
   Eigen::Vector3d dir_W = Eigen::Vector3d::Zero();      // unit, horizontal
   Eigen::Vector3d contact_W = Eigen::Vector3d::Zero();  // the centre of the end face the stick meets
   Eigen::Vector3d block_W = Eigen::Vector3d::Zero();    // the block's centre before the push
+  // m the stick pushes past the contact: TurnDef::push_depth, plus however
+  // far the block lies recessed in the tower (pushed in by an earlier probe),
+  // so that it always ends sticking out as far (push_depth_for)
+  double depth = 0.0;
 };
+// how far to push a block whose far end lies `far_out` beyond the tower's
+// footprint along the push (< 0: recessed): the push depth, plus the recess
+// (at most kMaxRecess: a block pushed in further is not where the rules think)
+double push_depth_for(const TurnDef& def, double far_out);
+// the push of block `b` of the world's tower, between the world's arms, its depth included
+PushLine tower_push_line(const World& world, const TurnDef& def, const BlockState& b);
 
 // the push of a block at X_WB (`size` along its axes), the pusher's base at
 // p_W_pusher and the stacker's at p_W_stacker
@@ -55,6 +66,7 @@ enum class PushVerdict {
   kGave,      // the probe went through the window: the block slides
   kDone,      // the push depth is reached
   kTight,     // the block resisted early (or the force passed the abort force)
+  kRisky,     // another block moved or tilted too much (TowerWatch): the push stops
 };
 
 class PushSkill {
@@ -81,6 +93,9 @@ class PushSkill {
   const PushLine& line() const { return line_; }
   const std::set<uint32_t>& skip() const { return skip_; }
   bool tight() const { return tight_; }
+  // the push stopped because the tower moved: which block, how far
+  bool risky() const { return risky_.has_value(); }
+  const std::optional<Disturbance>& risk() const { return risky_; }
   bool cleared() const { return cleared_; }
   double peak_force() const { return peak_force_; }  // N, filtered
   double distance() const { return distance_; }      // m the block moved along the axis
@@ -97,6 +112,8 @@ class PushSkill {
   double peak_force_ = 0.0;
   double distance_ = 0.0;
   bool tight_ = false;    // the block resisted: the turn ends tight once the stick is out
+  TowerWatch watch_;      // every other block, from the start of the push
+  std::optional<Disturbance> risky_;  // the tower moved: the turn ends risky once the stick is out
   bool cleared_ = false;  // the pusher went home to make room for the stacker
 };
 

@@ -12,15 +12,23 @@ const Eigen::Vector3d kUp_W(0, 0, 1);
 
 }  // namespace
 
+Eigen::Vector3d pull_direction(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& push_dir_W) {
+  Eigen::Vector3d axis = X_WB.linear().col(0);
+  if (axis.dot(push_dir_W) < 0.0) axis = -axis;
+  // (tilted up, or hardly at all: straight out)
+  if (axis.z() >= 0.0) return push_dir_W;
+  return axis.normalized();
+}
+
 bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
                      const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
-                     const std::set<uint32_t>& line_skip) {
+                     double depth, const std::set<uint32_t>& line_skip) {
   // where the block's end will be is known to a few mm (it slides on after
   // the stick stops): the take must work from either end of that range
   bool takeable = true;
   for (double slide : {0.0, def.push_slide}) {
     Eigen::Isometry3d pushed = b.X_WB;
-    pushed.translation() += push_dir_W * (def.push_depth + slide);
+    pushed.translation() += push_dir_W * (depth + slide);
     const TakePlan take = plan_take(world, rules_after, def, push_dir_W, pushed, b.size);
     // (the pull and the lift carry the block: checked with it in the cup)
     const FollowUpGrip grip{1, block, pushed, b.size};
@@ -93,10 +101,24 @@ std::optional<SkillError> TakeSkill::press() {
 
 std::optional<SkillError> TakeSkill::pull() {
   pulled_ = true;
+  pull_watch_.arm(world_, {block_});
   Eigen::Isometry3d out = world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT;
+  pull_start_X_WT_ = out;
   const BlockState b = world_.block(BlockId{block_});
-  out.translation() += push_dir_W_ * pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
+  out.translation() += pull_direction(b.X_WB, push_dir_W_) * pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
   return planner_.plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", skip_);
+}
+
+std::optional<Disturbance> TakeSkill::pull_disturbed() const {
+  if (!pull_watch_.armed()) return std::nullopt;
+  const Disturbance d = pull_watch_.worst(world_);
+  if (!TowerWatch::too_much(d)) return std::nullopt;
+  return d;
+}
+
+std::optional<SkillError> TakeSkill::put_back() {
+  pulled_ = false;
+  return planner_.plan_line(ArmId::kStacker, pull_start_X_WT_, def_.pull_speed, "put the block back", skip_);
 }
 
 std::optional<SkillError> TakeSkill::lift() {

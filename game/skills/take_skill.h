@@ -12,19 +12,27 @@
 
 #include "engine/physics/world.h"
 #include "game/skills/skill_planner.h"
+#include "game/skills/tower_watch.h"
 #include "game/tower_rules.h"
 #include "game/turn_def.h"
 
 namespace jenga::game {
 
-// can the stacker take `block` (lying as `b`) once it is pushed `def.push_depth` out
+// can the stacker take `block` (lying as `b`) once it is pushed `depth` out
 // along `push_dir_W`, its end anywhere within the slide after the stick
 // stops (grip, pull, lift, and then place it in the next slot of
 // `rules_after`, the books with the block taken)? Plans nothing, moves
 // nothing; the other arm is left out (it will have moved by then)
 bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
                      const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
-                     const std::set<uint32_t>& line_skip);
+                     double depth, const std::set<uint32_t>& line_skip);
+
+// the direction a block lying at X_WB is pulled out in, pushed along the
+// horizontal `push_dir_W`: along its own long axis when it tilts down on the
+// way out (a pushed-out block cantilevers over the edge of the level below,
+// its inner end up against the level above; pulled straight out it would drag
+// that level along, pulled along itself it slides off it), else straight out
+Eigen::Vector3d pull_direction(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& push_dir_W);
 
 // what the cup found on the block
 enum class GripVerdict {
@@ -51,6 +59,12 @@ class TakeSkill {
   // the end may sit a little lower than planned (the block tilts on a light level): the cup comes down a few mm more
   std::optional<SkillError> press();
   std::optional<SkillError> pull();  // from here on the block has left the tower
+  // while pulling: another block moved or tilted too much (it is dragged
+  // along), nullopt while the tower holds still
+  std::optional<Disturbance> pull_disturbed() const;
+  // the pull undone: back along it to where it began, the block still held
+  // (once there, the block is in the tower again, as pushed out)
+  std::optional<SkillError> put_back();
   std::optional<SkillError> lift();
   bool pulled() const { return pulled_; }
 
@@ -66,6 +80,8 @@ class TakeSkill {
   bool started_ = false;  // the approach set off
   bool pressed_ = false;  // the cup came down a little more once
   bool pulled_ = false;   // the block has begun to leave the tower
+  TowerWatch pull_watch_;  // every other block, from the start of the pull
+  Eigen::Isometry3d pull_start_X_WT_ = Eigen::Isometry3d::Identity();
 };
 
 }  // namespace jenga::game

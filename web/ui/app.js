@@ -182,7 +182,10 @@ function render(s) {
   $('force').textContent = `${f.toFixed(2)} N`;
   $('force-bar').style.width = `${Math.min(100, (f / 3) * 100)}%`;
   const o = $('outcome');
-  if (s.over) {
+  if (s.over && s.over_reason) {
+    o.hidden = false; o.className = 'outcome failed';
+    o.textContent = `Game over, the tower still stands: ${s.over_reason}.`;
+  } else if (s.over) {
     o.hidden = false; o.className = 'outcome fallen';
     o.textContent = s.players === 2 ? `The tower fell — player ${s.loser + 1} loses.` : `The tower fell after ${s.score[0]} turns.`;
   } else if (s.last_outcome) {

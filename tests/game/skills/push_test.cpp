@@ -123,8 +123,7 @@ struct PushFixture {
   SkillPlanner planner{w.world, w.pusher_spheres, w.stacker_spheres, w.def, 11};
   uint32_t block = SkillWorld::middle(3);
   BlockState b = w.world.block(BlockId{block});
-  PushLine line = push_line(b.X_WB, b.size, w.world.base_pose(ArmId::kPusher).translation(),
-                            w.world.base_pose(ArmId::kStacker).translation());
+  PushLine line = tower_push_line(w.world, w.def, b);
   std::set<uint32_t> skip = blocks_in_levels(w.rules, 2, 4, block);
 };
 

@@ -14,13 +14,12 @@ struct TakeFixture {
   SkillWorld w;
   uint32_t block = SkillWorld::middle(3);
   BlockState b = w.world.block(BlockId{block});
-  PushLine line = push_line(b.X_WB, b.size, w.world.base_pose(ArmId::kPusher).translation(),
-                            w.world.base_pose(ArmId::kStacker).translation());
+  PushLine line = tower_push_line(w.world, w.def, b);
   std::set<uint32_t> skip = blocks_in_levels(w.rules, 2, 4, block);
 
   bool can_take(const TurnDef& def) {
     SkillPlanner planner(w.world, w.pusher_spheres, w.stacker_spheres, def, 5);
-    return can_take_pushed(planner, w.world, w.rules.without(block), def, block, b, line.dir_W, skip);
+    return can_take_pushed(planner, w.world, w.rules.without(block), def, block, b, line.dir_W, line.depth, skip);
   }
 };
 
