@@ -45,6 +45,11 @@ std::function<int()> setup_play(CLI::App& cmd) {
       ->capture_default_str();
   cmd.add_option("--tight-force-per-level", a->turn.tight_force_per_level, "N the tight threshold grows per level above the block")
       ->capture_default_str();
+  cmd.add_option("--watch-moved", a->turn.watch_moved,
+                 "m another block may slide while a block is pushed or pulled before the arm stops and backs off "
+                 "(the turn ends risky)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd.add_flag("--queue", [a](int64_t) { a->turn.autoplay_queue = true; },
                "autoplay: queue the next block as soon as the block in play is in the cup (the pusher sets off "
                "for it while the stacker carries); by default autoplay chooses once the turn is over");

@@ -105,6 +105,17 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
     runner_.end(Phase::kDone);
     return;
   }
+  // and can its way there be planned? (a turn of its own: the stacker is
+  // where it will start from; a queued push's stacker is still busy)
+  if (!start.queued) {
+    if (const auto why = can_approach_pushed(planner_, world_, rules_.without(block), def_, block, opening_.block,
+                                             opening_.line.dir_W, opening_.line.depth, opening_.skip)) {
+      refusal_ = "the stacker could not take block " + std::to_string(block) + " once pushed out (" + why->message +
+                 "): choose another";
+      runner_.end(Phase::kDone);
+      return;
+    }
+  }
   rules_.take(block);
   since_start_.arm(world_, {block});
   enter(Phase::kPusherApproach);

@@ -29,6 +29,13 @@ struct TurnDef {
   double tight_force_max = 2.0;
   double tight_window = 0.015;        // m of push travel during which "tight" is judged
   double abort_force = 4.0;           // N: above this at any time the push stops (tower at risk)
+  // the tower watched while the arms act on it (game/skills/tower_watch.h):
+  // a push or a pull stops and backs off when another block slides or tilts
+  // more than this since it began (the tolerances rock a block by under 1 mm;
+  // a loose level above a pushed block is dragged 1-3 mm; the falls seen
+  // without the watch had moved a neighbour 6-27 mm first)
+  double watch_moved = 0.004;  // m
+  double watch_tilt = 0.05;    // rad (about 3 degrees)
   // stacker
   double grip_inset = 0.0155;     // m from the protruding end to the cup centre (cup radius 10.5 mm)
   double hover = 0.030;           // m above a grip or place pose before descending

@@ -127,8 +127,9 @@ PushVerdict PushSkill::watch(bool probing) {
     return PushVerdict::kTight;
   }
   // a careful player stops when the tower moves
-  const Disturbance d = watch_.worst(world_);
-  if (TowerWatch::too_much(d)) {
+  const WatchLimits limits{def_.watch_moved, def_.watch_tilt};
+  const Disturbance d = watch_.worst(world_, limits);
+  if (TowerWatch::too_much(d, limits)) {
     risky_ = d;
     return PushVerdict::kRisky;
   }

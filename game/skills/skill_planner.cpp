@@ -186,15 +186,14 @@ bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_
   return LineChecker(*this, arm, held_skip, {*held}, other_arm).checker.is_valid(q);
 }
 
-std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const FreeMoveRequest& move, Eigen::Isometry3d* reached) {
+std::optional<SkillError> SkillPlanner::search_free(ArmId arm, const FreeMoveRequest& move,
+                                                    planners::PlanRequest req, const SearchHooks& hooks) const {
   const std::vector<Eigen::Isometry3d>& goals = move.goals;
   const std::string& what = move.what;
   const std::vector<Eigen::Vector3d>& follow_up = move.follow_up;
-  const std::vector<Capsule>& attached = move.attached;
   const std::vector<int>& tiers = move.tiers;
   if (!tiers.empty() && tiers.size() != goals.size()) throw std::invalid_argument("plan_free: one tier per goal");
   const ArmModel& model = world_.model();
-  planners::PlanRequest req = free_move_request(arm, attached, move.skip);
   const JointVector q0 = world_.joint_state(arm).q;
 
   // every non-singular solution of every goal, ranked
@@ -253,14 +252,10 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const FreeMoveReque
           continue;
         }
         req.goal = planners::JointGoal{std::vector<double>(c.q.data(), c.q.data() + kNumJoints)};
-        req.options.seed = seed_ * 1000003u + static_cast<uint64_t>(plans_++);
+        req.options.seed = hooks.next_seed();
         const planners::PlanResult r = planners::plan(req);
         if (r.ok()) {
-          if (start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(planners::build_arm_spheres(
-                                                  model, req.arm.tool, attached)))) {
-            if (reached) *reached = goals[c.goal];
-            return std::nullopt;
-          }
+          if (hooks.accept(r, c.goal)) return std::nullopt;
           // it would meet the other arm on the way: another candidate, or wait
           met_other = true;
           continue;
@@ -276,6 +271,32 @@ std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const FreeMoveReque
   }
   if (met_other) return wait_error(arm, "to " + what);
   return failure_or_wait(arm, SkillError{code, std::string(to_string(arm)) + " cannot " + what + ": " + last_message});
+}
+
+std::optional<SkillError> SkillPlanner::plan_free(ArmId arm, const FreeMoveRequest& move, Eigen::Isometry3d* reached) {
+  SearchHooks hooks;
+  hooks.next_seed = [this] { return seed_ * 1000003u + static_cast<uint64_t>(plans_++); };
+  hooks.accept = [&](const planners::PlanResult& r, size_t goal) {
+    auto spheres = std::make_shared<const planners::ArmSpheres>(
+        planners::build_arm_spheres(world_.model(), world_.scene().arms[arm_index(arm)].tool, move.attached));
+    if (!start_motion(arm, r.trajectory, std::move(spheres))) return false;
+    if (reached) *reached = move.goals[goal];
+    return true;
+  };
+  return search_free(arm, move, free_move_request(arm, move.attached, move.skip), hooks);
+}
+
+std::optional<SkillError> SkillPlanner::can_plan_free(ArmId arm, const FreeMoveRequest& move,
+                                                      const JointVector& other_q) const {
+  planners::PlanRequest req = free_move_request(arm, move.attached, move.skip);
+  req.other_arms.front().q = other_q;
+  // its own seeds, drawn apart from the plans' (the trial moves nothing and
+  // changes no later plan)
+  uint64_t trials = 0;
+  SearchHooks hooks;
+  hooks.next_seed = [&] { return (seed_ ^ 0x7e57ULL) * 1000003u + trials++; };
+  hooks.accept = [](const planners::PlanResult&, size_t) { return true; };
+  return search_free(arm, move, std::move(req), hooks);
 }
 
 bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std::vector<Eigen::Vector3d>& follow_up,

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <set>
@@ -131,6 +132,10 @@ class SkillPlanner {
   // arm moves, answers with the code kWaitForOtherArm: nothing was started;
   // plan again once the other arm rests.
   std::optional<SkillError> plan_free(ArmId arm, const FreeMoveRequest& move, Eigen::Isometry3d* reached = nullptr);
+  // would plan_free find the move now, with the other arm at `other_q`
+  // (e.g. its home: where it will be by then)? The same search, with seeds
+  // of its own; nothing is started and no later plan changes
+  std::optional<SkillError> can_plan_free(ArmId arm, const FreeMoveRequest& move, const JointVector& other_q) const;
   // does `goal` have a non-singular IK solution from which the `follow_up`
   // lines are feasible? (no free move is planned). Without `other_arm` the
   // other arm is left out (it will have moved by then)
@@ -168,6 +173,15 @@ class SkillPlanner {
   SkillError failure_or_wait(ArmId arm, SkillError error) const;
   // the kWaitForOtherArm error: "<arm> waits for the <other arm> <why>"
   static SkillError wait_error(ArmId arm, const std::string& why);
+  // the candidate search of plan_free: `next_seed` gives each plan its seed,
+  // `accept` takes a plan found (false: try the next candidate, as when it
+  // would meet the other arm)
+  struct SearchHooks {
+    std::function<uint64_t()> next_seed;
+    std::function<bool(const planners::PlanResult&, size_t goal)> accept;
+  };
+  std::optional<SkillError> search_free(ArmId arm, const FreeMoveRequest& move, planners::PlanRequest req,
+                                        const SearchHooks& hooks) const;
   planners::PlanRequest free_move_request(ArmId arm, const std::vector<Capsule>& attached,
                                           const std::set<uint32_t>& skip) const;
 

@@ -12,14 +12,6 @@ const Eigen::Vector3d kUp_W(0, 0, 1);
 
 }  // namespace
 
-Eigen::Vector3d pull_direction(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& push_dir_W) {
-  Eigen::Vector3d axis = X_WB.linear().col(0);
-  if (axis.dot(push_dir_W) < 0.0) axis = -axis;
-  // (tilted up, or hardly at all: straight out)
-  if (axis.z() >= 0.0) return push_dir_W;
-  return axis.normalized();
-}
-
 bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
                      const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
                      double depth, const std::set<uint32_t>& line_skip) {
@@ -39,6 +31,23 @@ bool can_take_pushed(const SkillPlanner& planner, const World& world, const Towe
     if (!takeable) break;
   }
   return takeable;
+}
+
+std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const World& world,
+                                              const TowerRules& rules_after, const TurnDef& def, uint32_t block,
+                                              const BlockState& b, const Eigen::Vector3d& push_dir_W, double depth,
+                                              const std::set<uint32_t>& line_skip) {
+  Eigen::Isometry3d pushed = b.X_WB;
+  pushed.translation() += push_dir_W * depth;
+  const TakePlan t = plan_take(world, rules_after, def, push_dir_W, pushed, b.size);
+  FreeMoveRequest move;
+  move.goals = approach_goals(t);
+  move.what = "reach the protruding end";
+  move.follow_up = t.lines;
+  move.line_skip = line_skip;
+  move.skip = {block};  // (it is not yet where it will be)
+  move.grip = FollowUpGrip{1, block, pushed, b.size};
+  return planner.can_plan_free(ArmId::kStacker, move, world.scene().arms[arm_index(ArmId::kPusher)].q_home);
 }
 
 TakeSkill::TakeSkill(World& world, SkillPlanner& planner, const TowerRules& rules, const TurnDef& def, uint32_t block,
@@ -105,14 +114,15 @@ std::optional<SkillError> TakeSkill::pull() {
   Eigen::Isometry3d out = world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT;
   pull_start_X_WT_ = out;
   const BlockState b = world_.block(BlockId{block_});
-  out.translation() += pull_direction(b.X_WB, push_dir_W_) * pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
+  out.translation() += push_dir_W_ * pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
   return planner_.plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", skip_);
 }
 
 std::optional<Disturbance> TakeSkill::pull_disturbed() const {
   if (!pull_watch_.armed()) return std::nullopt;
-  const Disturbance d = pull_watch_.worst(world_);
-  if (!TowerWatch::too_much(d)) return std::nullopt;
+  const WatchLimits limits{def_.watch_moved, def_.watch_tilt};
+  const Disturbance d = pull_watch_.worst(world_, limits);
+  if (!TowerWatch::too_much(d, limits)) return std::nullopt;
   return d;
 }
 

@@ -26,13 +26,13 @@ namespace jenga::game {
 bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
                      const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
                      double depth, const std::set<uint32_t>& line_skip);
-
-// the direction a block lying at X_WB is pulled out in, pushed along the
-// horizontal `push_dir_W`: along its own long axis when it tilts down on the
-// way out (a pushed-out block cantilevers over the edge of the level below,
-// its inner end up against the level above; pulled straight out it would drag
-// that level along, pulled along itself it slides off it), else straight out
-Eigen::Vector3d pull_direction(const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& push_dir_W);
+// and can the stacker's free move over the pushed-out end be planned from
+// where it stands now, the pusher at home (the search of the approach, with
+// nothing started)? nullopt: it can; else why not
+std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const World& world,
+                                              const TowerRules& rules_after, const TurnDef& def, uint32_t block,
+                                              const BlockState& b, const Eigen::Vector3d& push_dir_W, double depth,
+                                              const std::set<uint32_t>& line_skip);
 
 // what the cup found on the block
 enum class GripVerdict {

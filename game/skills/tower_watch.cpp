@@ -11,15 +11,13 @@ void TowerWatch::arm(const World& world, const std::set<uint32_t>& ignore) {
     if (!ignore.count(b.id.index)) reference_[b.id.index] = b.X_WB;
 }
 
-Disturbance TowerWatch::worst(const World& world) const {
+Disturbance TowerWatch::worst(const World& world, const WatchLimits& l) const {
   Disturbance out;
   for (const auto& [id, X_WB0] : reference_) {
     const Eigen::Isometry3d X_WB = world.block(BlockId{id}).X_WB;
     const double moved = (X_WB.translation() - X_WB0.translation()).norm();
     const double c = std::clamp(X_WB.linear().col(2).dot(X_WB0.linear().col(2)), -1.0, 1.0);
     const double tilt = std::acos(c);
-    // judged against the limits each as a fraction of its own (WatchLimits)
-    const WatchLimits l;
     if (std::max(moved / l.moved, tilt / l.tilt) > std::max(out.moved / l.moved, out.tilt / l.tilt))
       out = {id, moved, tilt};
   }

@@ -37,8 +37,8 @@ class TowerWatch {
   void arm(const World& world, const std::set<uint32_t>& ignore);
   void ignore(uint32_t block) { reference_.erase(block); }
   bool armed() const { return !reference_.empty(); }
-  // the worst block now (by moved, then tilt)
-  Disturbance worst(const World& world) const;
+  // the worst block now, each of moved and tilt judged as a fraction of its limit
+  Disturbance worst(const World& world, const WatchLimits& limits = {}) const;
   // whether `d` goes past the limits
   static bool too_much(const Disturbance& d, const WatchLimits& limits = {}) {
     return d.moved > limits.moved || d.tilt > limits.tilt;

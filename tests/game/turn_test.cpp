@@ -54,6 +54,49 @@ TEST(Turn, MiddleBlockIsPushedPulledAndPlacedOnTop) {
   EXPECT_EQ(r.phases.back().first, Phase::kSettling);
   EXPECT_DOUBLE_EQ(r.phases.front().second, r.start_time);
   for (size_t i = 1; i < r.phases.size(); ++i) EXPECT_GE(r.phases[i].second, r.phases[i - 1].second);
+  // the placement was verified: the block lies where it was put down
+  ASSERT_TRUE(r.placed.has_value());
+  EXPECT_LT(r.placed->lateral, 0.003);
+  EXPECT_LT(std::abs(r.placed->vertical), 0.003);
+  EXPECT_EQ(r.reason.find("slid"), std::string::npos) << r.reason;
+  // the tower was watched through every phase, and no arm touched it unplanned
+  EXPECT_GE(r.watch.size(), r.phases.size());
+  EXPECT_TRUE(r.touches.empty()) << "an arm touched block " << r.touches.front().block << " while "
+                                 << to_string(r.touches.front().phase);
+}
+
+TEST(Turn, ANeighbourDraggedAlongByThePushMakesThePusherBackOffRisky) {
+  // a loaded edge block: it carries the level above, which its push drags
+  // along. The tight threshold is set above its force, so that only the
+  // watch can stop the push
+  GameOptions o = eight_levels();
+  o.turn.tight_force = 1.2;
+  o.turn.tight_force_per_level = 0.0;
+  Game game(default_arm_model(), default_scene_def(), o);
+  const uint32_t block = 2 * 3 + 0;  // level 2, an edge block
+  const Eigen::Vector3d start = game.world().block(BlockId{block}).X_WB.translation();
+  ASSERT_FALSE(game.select(block).has_value());
+  game.run_turn(static_cast<uint64_t>(kTurnLimit / game.world().dt()));
+  ASSERT_FALSE(game.busy());
+  const TurnResult& r = game.history().back();
+  ASSERT_EQ(r.outcome, Outcome::kRisky) << r.reason;
+  EXPECT_NE(r.reason.find("the pusher backed off"), std::string::npos) << r.reason;
+  // it stopped early: the block is short of pushed out, and nothing else of
+  // the turn ran (no stacker phase)
+  const Eigen::Vector3d now = game.world().block(BlockId{block}).X_WB.translation();
+  EXPECT_LT((now - start).norm(), o.turn.push_depth - 0.005);
+  for (const auto& [phase, t] : r.phases) EXPECT_EQ(phase_arm(phase), ArmId::kPusher) << to_string(phase);
+  // the stick is out of the tower
+  const Eigen::Vector3d tip = game.world().tool_pose(ArmId::kPusher).translation();
+  EXPECT_GT(std::abs(tip.x()) + std::abs(tip.y()), 0.5 * game.world().tower().length);
+  // no penalty; the block is back in its slot, and now refused as risky
+  EXPECT_FALSE(game.over());
+  EXPECT_EQ(game.score(0), 0);
+  EXPECT_EQ(game.rules().slot_of(block)->level, 2);
+  const auto again = game.select(block);
+  ASSERT_TRUE(again.has_value());
+  EXPECT_EQ(again->code, "risky");
+  EXPECT_TRUE(game.snapshot().blocks[block].risky);
 }
 
 TEST(Turn, ABlockTheStackerCouldNotTakeIsRefusedBeforeAnythingMoves) {
@@ -198,6 +241,8 @@ double turn_disturbance(const SceneDef& scene, uint32_t block, TurnResult* resul
   GameOptions o = eight_levels();
   o.turn.tight_force = 1.2;
   o.turn.tight_force_per_level = 0.0;
+  // nor the watch: the loaded edge block drags the level above a few mm
+  o.turn.watch_moved = 0.05;
   Game game(default_arm_model(), scene, o);
   EXPECT_FALSE(game.select(block).has_value());
   const auto positions = [&] {
