@@ -8,6 +8,8 @@ namespace jenga::game {
 namespace {
 
 constexpr double kReleaseWait = 0.2;      // s with the suction off before retreating
+constexpr double kBackOutMore = 0.01;     // m past the pre-push pose the stick backs out after a failure
+constexpr double kFreeBackOut = 0.05;     // m the stick backs out when a turn finds it in the tower
 // a placed block further than this from where it was put down has slid (m, rad)
 constexpr double kPlaceSlid = 0.003;
 constexpr double kPlaceTurned = 0.06;
@@ -23,6 +25,7 @@ const char* to_string(Phase p) {
     case Phase::kPushingOut: return "pushing out";
     case Phase::kPusherClear: return "clearing";
     case Phase::kPusherRetract: return "retracting";
+    case Phase::kPusherRecovering: return "backing out";
     case Phase::kStackerApproach: return "approaching";
     case Phase::kStackerDescend: return "descending";
     case Phase::kGripping: return "gripping";
@@ -42,7 +45,7 @@ const char* to_string(Phase p) {
 
 ArmId phase_arm(Phase p) {
   const bool pusher = p == Phase::kPusherApproach || p == Phase::kPushing || p == Phase::kPushingOut ||
-                      p == Phase::kPusherRetract || p == Phase::kPusherClear;
+                      p == Phase::kPusherRetract || p == Phase::kPusherClear || p == Phase::kPusherRecovering;
   return pusher ? ArmId::kPusher : ArmId::kStacker;
 }
 
@@ -118,6 +121,13 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
   }
   rules_.take(block);
   since_start_.arm(world_, {block});
+  if (!start.queued && planner_.start_blocked(ArmId::kPusher)) {
+    // the stick was left among the blocks (or against the stacker): it
+    // backs out along its axis and goes home before the approach
+    freeing_ = true;
+    enter(Phase::kPusherRecovering);
+    return;
+  }
   enter(Phase::kPusherApproach);
   // the pusher could not plan its way to the block: nothing has moved (the
   // books went back as they were), so it is a refusal, not a failed turn
@@ -166,6 +176,14 @@ void Turn::fail(const std::string& failure, const std::string& reason) {
     recover_failure_ = failure;
     recover_reason_ = reason;
     enter(Phase::kRecovering);
+    return;
+  }
+  // the same for the stick in the tower: it backs out along the push, then home
+  const bool stick_in = p == Phase::kPushing || p == Phase::kPushingOut || p == Phase::kPusherRetract;
+  if (stick_in) {
+    recover_failure_ = failure;
+    recover_reason_ = reason;
+    enter(Phase::kPusherRecovering);
     return;
   }
   result_.failure = failure;
@@ -267,10 +285,33 @@ void Turn::enter(Phase p) {
     case Phase::kRecovering:
       recover();
       break;
+    case Phase::kPusherRecovering:
+      recover_pusher();
+      break;
     case Phase::kIdle:
     case Phase::kDone:
       break;
   }
+}
+
+void Turn::recover_pusher() {
+  planner_.hold_all();
+  // back along the push axis, out of the tower: the stick is in contact with
+  // its block and slides between the levels next to it, so the blocks are
+  // left out of the check (physics has them)
+  std::set<uint32_t> all;
+  for (const BlockState& b : world_.blocks()) all.insert(b.id.index);
+  // (along the stick's own axis: after a failure it lies on the push line;
+  // left in the tower by an earlier turn, on that turn's)
+  const Eigen::Isometry3d X_WT = world_.tool_pose(ArmId::kPusher);
+  const Eigen::Vector3d axis = X_WT.linear().col(2);
+  const double in = freeing_ ? kFreeBackOut
+                             : (X_WT.translation() - opening_.line.contact_W).dot(axis) + def_.approach_clearance +
+                                   kBackOutMore;
+  const Eigen::Isometry3d out = translated(X_WT, -axis * std::max(in, kBackOutMore));
+  recovery_ = Recovery::kRising;
+  const auto error = planner_.plan_line(ArmId::kPusher, out, def_.cartesian_speed, "back out of the tower", all);
+  if (error && error->code == kWaitForOtherArm) runner_.wait();
 }
 
 void Turn::recover() {
@@ -454,6 +495,22 @@ void Turn::after_step() {
       }
       result_.failure = recover_failure_;
       finish(recover_outcome_, recover_reason_);
+      break;
+    case Phase::kPusherRecovering:
+      if (!motion_done(ArmId::kPusher)) break;
+      if (recovery_ == Recovery::kRising) {
+        recovery_ = Recovery::kGoingHome;
+        // the turn ends once home (if even home cannot be planned, where it is)
+        if (!planner_.plan_home(ArmId::kPusher)) break;
+      }
+      if (freeing_) {
+        // free and home: now the turn's own approach
+        freeing_ = false;
+        enter(Phase::kPusherApproach);
+        break;
+      }
+      result_.failure = recover_failure_;
+      finish(Outcome::kFailed, recover_reason_);
       break;
     case Phase::kSettling:
       if (motion_done(ArmId::kStacker) && t > def_.settle_min &&

@@ -40,6 +40,7 @@ enum class Phase {
   kPushingOut,       // the rest of the push, faster, once the block gave
   kPusherRetract,    // back out along the axis
   kPusherClear,      // home, when the stacker could not take the block with the pusher where it was
+  kPusherRecovering, // after a failure with the stick in the tower: back out along the push, home
   kStackerApproach,  // free move above the protruding end
   kStackerDescend,   // down onto the top face
   kGripping,         // suction on, waiting for the grip
@@ -196,6 +197,7 @@ class Turn {
 
   void enter(Phase p);
   void recover();
+  void recover_pusher();  // the stick out of the tower along the push, then home
   void fail(const std::string& failure, const std::string& reason);
   void finish(Outcome outcome, const std::string& reason);
   bool motion_done(ArmId arm) const { return planner_.motion_done(arm); }
@@ -228,6 +230,7 @@ class Turn {
   Outcome recover_outcome_ = Outcome::kFailed;    // (risky: the block was put back)
   bool stacker_wanted_ = false;  // the next turn waits for the stacker: no way home
   bool push_held_ = false;       // the turn before is not over: the push waits
+  bool freeing_ = false;         // the turn began with the stick in the tower: it backs out first
 };
 
 }  // namespace jenga::game

@@ -118,6 +118,11 @@ SkillError SkillPlanner::failure_or_wait(ArmId arm, SkillError error) const {
   return other_moving(arm) ? wait_error(arm, "(" + error.message + ")") : error;
 }
 
+bool SkillPlanner::start_blocked(ArmId arm) const {
+  const LineChecker lc(*this, arm, {}, {});
+  return !lc.checker.is_valid(world_.joint_state(arm).q);
+}
+
 const planners::ArmSpheres& SkillPlanner::spheres_of(ArmId arm) const {
   return arm == ArmId::kPusher ? pusher_spheres_ : stacker_spheres_;
 }

@@ -148,6 +148,10 @@ class SkillPlanner {
   std::optional<SkillError> plan_line(ArmId arm, const Eigen::Isometry3d& X_WT, double speed, const std::string& what,
                                       const std::set<uint32_t>& skip, const std::vector<Capsule>& attached = {});
 
+  // the arm stands in collision with a block or the other arm now (e.g. a
+  // stick left in the tower): every plan from here would fail to start
+  bool start_blocked(ArmId arm) const;
+
   const planners::ArmSpheres& spheres_of(ArmId arm) const;
   World& world() { return world_; }
 

@@ -10,6 +10,7 @@
 #include "game/game.h"
 #include "game/replay.h"
 #include "planners/arm_spheres.h"
+#include "robots/ik.h"
 #include "robots/model_io.h"
 #include "tests/game/skills/skill_world.h"
 
@@ -63,6 +64,57 @@ TEST(Turn, MiddleBlockIsPushedPulledAndPlacedOnTop) {
   EXPECT_GE(r.watch.size(), r.phases.size());
   EXPECT_TRUE(r.touches.empty()) << "an arm touched block " << r.touches.front().block << " while "
                                  << to_string(r.touches.front().phase);
+}
+
+// the pusher's joints with the stick tip `depth` past the end face of
+// `block`, on its push line, on the branch nearest to where the arm is
+JointVector stick_in(const Game& game, uint32_t block, double depth) {
+  const World& w = game.world();
+  const PushLine line = tower_push_line(w, game.options().turn, w.block(BlockId{block}));
+  const Eigen::Isometry3d X_WT = push_to(pre_push_pose(line, 0.0), line, depth);
+  const ArmModel& model = w.model();
+  const AnalyticIk ik(model);
+  const AnalyticIkResult sols =
+      ik.solve(w.base_pose(ArmId::kPusher).inverse() * X_WT, model.tool(w.scene().arms[0].tool).X_FT);
+  const JointVector q0 = w.joint_state(ArmId::kPusher).q;
+  JointVector best = q0;
+  double best_d = 1e9;
+  for (const IkSolution& s : sols.solutions) {
+    const JointVector q = unwrap_near(model, s.q, q0);
+    if ((q - q0).norm() < best_d) best_d = (q - q0).norm(), best = q;
+  }
+  EXPECT_LT(best_d, 1e9) << "no IK solution";
+  return best;
+}
+
+TEST(Turn, AStickLeftInTheTowerBacksOutAndGoesHomeBeforeTheNextPush) {
+  Game game(default_arm_model(), default_scene_def(), eight_levels());
+  // the lab drives the stick 1 cm into the end face of level 3's middle block
+  const uint32_t stuck_in = 3 * 3 + 1;
+  const JointVector q_before = stick_in(game, stuck_in, -0.02);
+  const JointVector q_in = stick_in(game, stuck_in, 0.01);
+  ASSERT_FALSE(game.move_arm(ArmId::kPusher, {game.world().joint_state(ArmId::kPusher).q, q_before, q_in}));
+  const auto limit = static_cast<uint64_t>(kTurnLimit / game.world().dt());
+  for (uint64_t i = 0; i < limit && game.moving(); ++i) game.step();
+  ASSERT_FALSE(game.moving());
+  // the stick is against the block, in the tower: every plan from here
+  // would start in collision
+  const planners::ArmSpheres pusher = planners::build_arm_spheres(game.world().model(), "stick");
+  const planners::ArmSpheres stacker = planners::build_arm_spheres(game.world().model(), "suction");
+  const SkillPlanner planner(game.world(), pusher, stacker, game.options().turn, 1);
+  ASSERT_TRUE(planner.start_blocked(ArmId::kPusher)) << "the stick is not in the tower";
+  // a player's next block gets a real attempt: the stick backs out along
+  // its axis and goes home first
+  const uint32_t block = 4 * 3 + 1;
+  ASSERT_FALSE(game.select(block).has_value());
+  game.run_turn(limit);
+  ASSERT_FALSE(game.busy());
+  const TurnResult& r = game.history().back();
+  ASSERT_GE(r.phases.size(), 2u);
+  EXPECT_EQ(r.phases[0].first, Phase::kPusherRecovering);
+  EXPECT_EQ(r.phases[1].first, Phase::kPusherApproach);
+  EXPECT_NE(r.outcome, Outcome::kFailed) << r.reason;
+  EXPECT_NE(r.outcome, Outcome::kFallen) << r.reason;
 }
 
 TEST(Turn, ANeighbourDraggedAlongByThePushMakesThePusherBackOffRisky) {
