@@ -152,7 +152,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
                               {"standing", standing},
                               {"tight", tight},
                               {"risky", risky},
-                              {"fallen", g->over()},
+                              {"fallen", g->over() && g->over_reason().empty()},
                               {"mode", game::to_string(o.mode)},
                               {"score", g->score(0)},
                               {"sim_seconds", g->world().time()},
@@ -160,6 +160,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
                               {"real_time_factor", g->world().time() / std::max(wall, 1e-9)},
                               {"state_hash", game::hash_to_hex(g->world().state_hash())}};
     if (!a->record.empty()) summary["session"] = a->record;
+    if (!g->over_reason().empty()) summary["over_reason"] = g->over_reason();
     std::cout << summary.dump() << std::endl;
     if (a->build && !g->build_progress()->ok) return kExitFailure;
     return kExitOk;
