@@ -36,6 +36,9 @@ struct TurnDef {
   // without the watch had moved a neighbour 6-27 mm first)
   double watch_moved = 0.004;  // m
   double watch_tilt = 0.05;    // rad (about 3 degrees)
+  // the pull watched too: when the level above comes along, the stacker puts
+  // the block back and lets go (the turn is risky)
+  bool watch_pull = true;
   // stacker
   double grip_inset = 0.0155;     // m from the protruding end to the cup centre (cup radius 10.5 mm)
   double hover = 0.030;           // m above a grip or place pose before descending

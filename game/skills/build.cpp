@@ -313,7 +313,16 @@ void Build::enter(BuildPhase p) {
       const Eigen::Isometry3d up = translated(world_.tool_pose(ArmId::kStacker), kUp_W * def_.hover);
       std::set<uint32_t> skip;
       if (!aborting_) skip.insert(held_);
-      check(planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise", skip));
+      auto error = planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise", skip);
+      if (error && error->code != kWaitForOtherArm) {
+        // a straight rise can meet a joint limit on the way (the wrist near
+        // the end of its turn): a third of it, and home from there
+        const Eigen::Isometry3d short_up = translated(world_.tool_pose(ArmId::kStacker), kUp_W * (def_.hover / 3));
+        // (and if even that leaves the limits, the way home starts from here)
+        const auto short_error = planner_.plan_line(ArmId::kStacker, short_up, def_.cartesian_speed, "rise a little", skip);
+        if (!short_error || short_error->code != kWaitForOtherArm) error.reset();
+      }
+      check(error);
       break;
     }
     case BuildPhase::kSettle:

@@ -147,10 +147,19 @@ void PlaceSkill::release() { world_.set_suction(ArmId::kStacker, false); }
 void PlaceSkill::land() { rules_.place(block_, *target_); }
 
 std::optional<SkillError> PlaceSkill::rise() {
-  const Eigen::Isometry3d up =
-      translated(world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT, kUp_W * def_.hover);
-  return planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "rise from the tower",
-                            blocks_in_levels(rules_, target_->level - 1, target_->level, block_));
+  const Eigen::Isometry3d X_WT = world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT;
+  const std::set<uint32_t> skip = blocks_in_levels(rules_, target_->level - 1, target_->level, block_);
+  auto error = planner_.plan_line(ArmId::kStacker, translated(X_WT, kUp_W * def_.hover), def_.cartesian_speed,
+                                  "rise from the tower", skip);
+  if (error && error->code != kWaitForOtherArm) {
+    // a straight rise can meet a joint limit on the way (the wrist near the
+    // end of its turn): a third of it, and home from there
+    // (and if even that leaves the limits, the way home starts from here)
+    const auto short_error = planner_.plan_line(ArmId::kStacker, translated(X_WT, kUp_W * (def_.hover / 3)),
+                                                def_.cartesian_speed, "rise a little from the tower", skip);
+    if (!short_error || short_error->code != kWaitForOtherArm) error.reset();
+  }
+  return error;
 }
 
 }  // namespace jenga::game

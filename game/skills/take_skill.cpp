@@ -119,7 +119,7 @@ std::optional<SkillError> TakeSkill::pull() {
 }
 
 std::optional<Disturbance> TakeSkill::pull_disturbed() const {
-  if (!pull_watch_.armed()) return std::nullopt;
+  if (!def_.watch_pull || !pull_watch_.armed()) return std::nullopt;
   const WatchLimits limits{def_.watch_moved, def_.watch_tilt};
   const Disturbance d = pull_watch_.worst(world_, limits);
   if (!TowerWatch::too_much(d, limits)) return std::nullopt;
