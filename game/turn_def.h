@@ -37,8 +37,11 @@ struct TurnDef {
   double watch_moved = 0.004;  // m
   double watch_tilt = 0.05;    // rad (about 3 degrees)
   // the pull watched too: when the level above comes along, the stacker puts
-  // the block back and lets go (the turn is risky)
+  // the block back and lets go (the turn is risky). Its limit is wider: a
+  // light level above jiggles by 4 mm as the pull starts and then stays,
+  // while one that is dragged along comes at the pull's speed, 30 mm/s
   bool watch_pull = true;
+  double watch_pull_moved = 0.006;  // m
   // stacker
   double grip_inset = 0.0155;     // m from the protruding end to the cup centre (cup radius 10.5 mm)
   double hover = 0.030;           // m above a grip or place pose before descending

@@ -1,5 +1,6 @@
 #include "game/skills/take_skill.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "game/skills/take.h"
@@ -120,7 +121,7 @@ std::optional<SkillError> TakeSkill::pull() {
 
 std::optional<Disturbance> TakeSkill::pull_disturbed() const {
   if (!def_.watch_pull || !pull_watch_.armed()) return std::nullopt;
-  const WatchLimits limits{def_.watch_moved, def_.watch_tilt};
+  const WatchLimits limits{std::max(def_.watch_moved, def_.watch_pull_moved), def_.watch_tilt};
   const Disturbance d = pull_watch_.worst(world_, limits);
   if (!TowerWatch::too_much(d, limits)) return std::nullopt;
   return d;
