@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace jenga::game {
 
@@ -294,13 +295,27 @@ void Turn::enter(Phase p) {
   }
 }
 
+bool Turn::recovered_home(ArmId arm) {
+  if (!motion_done(arm)) return false;
+  if (recovery_ == Recovery::kRising) {
+    recovery_ = Recovery::kGoingHome;
+    // the turn ends once home (if even home cannot be planned, where it is)
+    if (!planner_.plan_home(arm)) return false;
+  }
+  return true;
+}
+
+std::set<uint32_t> Turn::all_blocks() const {
+  std::set<uint32_t> all;
+  for (const BlockState& b : world_.blocks()) all.insert(b.id.index);
+  return all;
+}
+
 void Turn::recover_pusher() {
   planner_.hold_all();
   // back along the push axis, out of the tower: the stick is in contact with
   // its block and slides between the levels next to it, so the blocks are
   // left out of the check (physics has them)
-  std::set<uint32_t> all;
-  for (const BlockState& b : world_.blocks()) all.insert(b.id.index);
   // (along the stick's own axis: after a failure it lies on the push line;
   // left in the tower by an earlier turn, on that turn's)
   const Eigen::Isometry3d X_WT = world_.tool_pose(ArmId::kPusher);
@@ -310,7 +325,7 @@ void Turn::recover_pusher() {
                                    kBackOutMore;
   const Eigen::Isometry3d out = translated(X_WT, -axis * std::max(in, kBackOutMore));
   recovery_ = Recovery::kRising;
-  const auto error = planner_.plan_line(ArmId::kPusher, out, def_.cartesian_speed, "back out of the tower", all);
+  const auto error = planner_.plan_line(ArmId::kPusher, out, def_.cartesian_speed, "back out of the tower", all_blocks());
   if (error && error->code == kWaitForOtherArm) runner_.wait();
 }
 
@@ -319,12 +334,10 @@ void Turn::recover() {
   planner_.hold_all();
   // straight up: the cup works beside the tower, so nothing is above it;
   // the planner's blocks are left out (physics has them)
-  std::set<uint32_t> all;
-  for (const BlockState& b : world_.blocks()) all.insert(b.id.index);
   const Eigen::Isometry3d up = translated(world_.tool_pose(ArmId::kStacker), kUp_W * (def_.hover + def_.lift_extra));
   // (if even that cannot be planned, it goes home from where it is)
   recovery_ = Recovery::kRising;
-  const auto error = planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "back off", all);
+  const auto error = planner_.plan_line(ArmId::kStacker, up, def_.cartesian_speed, "back off", all_blocks());
   if (error && error->code == kWaitForOtherArm) runner_.wait();
 }
 
@@ -333,7 +346,7 @@ std::string Turn::disturbed(const Disturbance& d, const std::string& verb) const
   std::string which = "block " + std::to_string(d.block);
   if (slot) which += " of level " + std::to_string(slot->level);
   return which + " moved " + std::to_string(std::lround(d.moved * 1000)) + " mm and tilted " +
-         std::to_string(std::lround(d.tilt * 180 / 3.14159265358979)) + " deg while block " +
+         std::to_string(std::lround(d.tilt * 180 / std::numbers::pi)) + " deg while block " +
          std::to_string(result_.block) + " was " + verb;
 }
 
@@ -487,22 +500,12 @@ void Turn::after_step() {
       if (motion_done(ArmId::kStacker)) enter(Phase::kSettling);
       break;
     case Phase::kRecovering:
-      if (!motion_done(ArmId::kStacker)) break;
-      if (recovery_ == Recovery::kRising) {
-        recovery_ = Recovery::kGoingHome;
-        // the turn ends once home (if even home cannot be planned, where it is)
-        if (!planner_.plan_home(ArmId::kStacker)) break;
-      }
+      if (!recovered_home(ArmId::kStacker)) break;
       result_.failure = recover_failure_;
       finish(recover_outcome_, recover_reason_);
       break;
     case Phase::kPusherRecovering:
-      if (!motion_done(ArmId::kPusher)) break;
-      if (recovery_ == Recovery::kRising) {
-        recovery_ = Recovery::kGoingHome;
-        // the turn ends once home (if even home cannot be planned, where it is)
-        if (!planner_.plan_home(ArmId::kPusher)) break;
-      }
+      if (!recovered_home(ArmId::kPusher)) break;
       if (freeing_) {
         // free and home: now the turn's own approach
         freeing_ = false;
@@ -529,7 +532,7 @@ void Turn::after_step() {
                           std::to_string(place_.target()->level) + "; the tower stands";
         if (e.lateral > kPlaceSlid || std::abs(e.vertical) > kPlaceSlid || e.yaw > kPlaceTurned)
           how += " (but the block slid " + std::to_string(std::lround(e.lateral * 1000)) + " mm and turned " +
-                 std::to_string(std::lround(e.yaw * 180 / 3.14159265358979)) + " deg from where it was put down)";
+                 std::to_string(std::lround(e.yaw * 180 / std::numbers::pi)) + " deg from where it was put down)";
         finish(Outcome::kStanding, how);
       }
       break;

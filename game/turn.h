@@ -198,6 +198,10 @@ class Turn {
   void enter(Phase p);
   void recover();
   void recover_pusher();  // the stick out of the tower along the push, then home
+  // a recovering arm's motion is over and it is home (planning the way home
+  // once risen); false while it is still on its way
+  bool recovered_home(ArmId arm);
+  std::set<uint32_t> all_blocks() const;  // every block of the world (the recovery leaves them out)
   void fail(const std::string& failure, const std::string& reason);
   void finish(Outcome outcome, const std::string& reason);
   bool motion_done(ArmId arm) const { return planner_.motion_done(arm); }
