@@ -156,7 +156,6 @@ RunResult run(const Args& args, int viewers, const std::string& sessions) {
   GameRuntime runtime(default_arm_model(), default_scene_def(), ro);
   ServerOptions so;
   so.port = 0;
-  so.max_streams = std::max(viewers + 1, 17);
   Server server(runtime, so);
   if (server.bind() <= 0) throw std::runtime_error("bind failed");
   runtime.start();
@@ -245,7 +244,6 @@ CycleResult cycles(const Args& args, const std::string& sessions) {
   GameRuntime runtime(default_arm_model(), default_scene_def(), ro);
   ServerOptions so;
   so.port = 0;
-  so.max_streams = 17;
   Server server(runtime, so);
   if (server.bind() <= 0) throw std::runtime_error("bind failed");
   runtime.start();

@@ -238,7 +238,7 @@ bool read_view_query(const httplib::Request& req, OrbitView& v, httplib::Respons
   return true;
 }
 
-json list_sessions(const std::string& dir, const std::string& live) {
+json list_sessions(const std::string& dir, const std::set<std::string>& live) {
   std::vector<fs::directory_entry> files;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
@@ -250,7 +250,7 @@ json list_sessions(const std::string& dir, const std::string& live) {
   json out = json::array();
   for (const auto& f : files) {
     const std::string name = f.path().filename().string();
-    out.push_back({{"id", name}, {"bytes", f.file_size()}, {"live", name == live}});
+    out.push_back({{"id", name}, {"bytes", f.file_size()}, {"live", live.count(name) > 0}});
   }
   return out;
 }

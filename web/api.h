@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "engine/render/camera.h"
@@ -57,7 +58,7 @@ bool send_file(httplib::Response& res, const std::string& path, const std::strin
                const std::string& download_name);
 
 // the recordings in `dir`, newest first; `live` marks the one being written
-nlohmann::json list_sessions(const std::string& dir, const std::string& live);
+nlohmann::json list_sessions(const std::string& dir, const std::set<std::string>& live);
 // the file of session `id` in `dir`, if the id is well-formed and exists
 std::optional<std::string> session_path(const std::string& dir, const std::string& id);
 

@@ -12,7 +12,7 @@ namespace jenga::web {
 
 using nlohmann::json;
 
-void register_export_routes(Router& r, ExportJobs& jobs, GameRuntime& rt) {
+void register_export_routes(Router& r, ExportJobs& jobs, const Rooms& rooms) {
   const json job_schema = {
       {"type", "object"},
       {"properties",
@@ -66,11 +66,11 @@ void register_export_routes(Router& r, ExportJobs& jobs, GameRuntime& rt) {
          {"429", error_response("too many exports waiting")},
          {"503", error_response(
                      "this server runs no export jobs (started without a jenga executable)")}}}},
-      [&jobs, &rt](const httplib::Request& req, httplib::Response& res) {
+      [&jobs, &rooms](const httplib::Request& req, httplib::Response& res) {
         json body = json::object();
         if (!req.body.empty() && !parse_body(req, res, body)) return;
         ExportRequest q;
-        q.view = rt.view();  // what the user is looking at
+        q.view = rooms.main()->view();  // what the default room shows
         if (body.contains("width")) {
           const auto v = read_int(body, "width", kMinVideoSide, kMaxVideoSide, res);
           if (!v) return;
@@ -87,7 +87,8 @@ void register_export_routes(Router& r, ExportJobs& jobs, GameRuntime& rt) {
           q.fps = static_cast<int>(*v);
         }
         if (!read_view(body, q.view, res)) return;
-        const auto answer = jobs.submit(req.matches[1], q, rt.published()->session_id);
+        const std::string session = req.matches[1];
+        const auto answer = jobs.submit(session, q, rooms.is_live(session) ? session : "");
         if (const auto* refusal = std::get_if<JobRefusal>(&answer))
           return set_error(res, refusal->status, refusal->code, refusal->message);
         const auto status = jobs.status(std::get<std::string>(answer));

@@ -4,12 +4,15 @@
 #pragma once
 
 #include "web/export_jobs.h"
+#include "web/rooms.h"
 #include "web/routes.h"
 #include "web/runtime.h"
 
 namespace jenga::web {
 
 // `runtime` names the live session (refused: it is still being recorded)
-void register_export_routes(Router& router, ExportJobs& jobs, GameRuntime& runtime);
+// `rooms`: the default room's view is an export's default camera, and a
+// session a room is recording cannot be exported yet
+void register_export_routes(Router& router, ExportJobs& jobs, const Rooms& rooms);
 
 }  // namespace jenga::web

@@ -31,19 +31,73 @@ std::string joined(const std::vector<std::string>& words) {
   return out;
 }
 
+// where a pixel is read: the camera and state of the frame the user clicked,
+// or a viewer's camera (on the latest state), or the default stream's
+struct PickView {
+  Camera camera;
+  std::shared_ptr<const Published> state;
+};
+
+std::optional<PickView> pick_view(GameRuntime& rt, const std::string& viewer, std::optional<uint64_t> frame,
+                                  httplib::Response& res) {
+  if (frame) {
+    const auto f = rt.frame(*frame);
+    if (!f) {
+      set_error(res, 410, "frame_gone",
+                "frame " + std::to_string(*frame) +
+                    " is not kept any more (or never went out): frames are kept for about two seconds; click again");
+      return std::nullopt;
+    }
+    return PickView{f->camera, f->state};
+  }
+  if (!viewer.empty() && !rt.viewers().contains(viewer)) {
+    set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room (POST api/viewers makes one)");
+    return std::nullopt;
+  }
+  return PickView{rt.viewer_camera(viewer), rt.published()};
+}
+
+// "viewer" and "frame" of a select's body
+bool read_pick_fields(const json& body, std::string& viewer, std::optional<uint64_t>& frame, httplib::Response& res) {
+  if (body.contains("viewer")) {
+    if (!body["viewer"].is_string()) {
+      set_error(res, 400, "bad_request", "viewer: expected a viewer id (a string)");
+      return false;
+    }
+    viewer = body["viewer"];
+  }
+  if (body.contains("frame")) {
+    const auto f = read_int(body, "frame", 1, 1LL << 53, res);
+    if (!f) return false;
+    frame = static_cast<uint64_t>(*f);
+  }
+  return true;
+}
+
+json viewer_json(const ViewerInfo& v) {
+  return {{"id", v.id},
+          {"own_camera", v.own.has_value()},
+          {"camera", v.own ? view_json(*v.own) : json(nullptr)},
+          {"follows", v.follows.empty() ? json(nullptr) : json(v.follows)},
+          {"width", v.width},
+          {"height", v.height},
+          {"streams", v.streams}};
+}
+
 }  // namespace
 
-void register_game_routes(Router& r, GameRuntime& rt) {
+void register_game_routes(Router& r) {
   const json e400 = error_response("malformed request (the message names the field)");
 
-  r.get("/api/state",
+  r.room_get("/api/state",
         {{"summary", "The whole game state"},
          {"description",
           "Tower (every block: id, level, slot, pose, legal and why not), arms (joints, tool pose, phase), "
           "the turn in progress and the queued one, score, players, mode, last outcome, simulated time, "
           "real-time factor, camera and stream size."},
          {"responses", {{"200", json_response("the state")}}}},
-        [&rt](const httplib::Request&, httplib::Response& res) {
+        [](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
+        GameRuntime& rt = *room;
           const auto p = rt.published();
           json state = p->state_json();
           state["real_time_factor"] = rt.real_time_factor();
@@ -52,7 +106,7 @@ void register_game_routes(Router& r, GameRuntime& rt) {
           set_json(res, 200, state);
         });
 
-  r.post(
+  r.room_post(
       "/api/select",
       {{"summary", "Select a block to play: starts a turn, or queues the block behind the turn under way"},
        {"description",
@@ -68,17 +122,21 @@ void register_game_routes(Router& r, GameRuntime& rt) {
                                       {"items", {{"type", "number"}}},
                                       {"minItems", 2},
                                       {"maxItems", 2},
-                                      {"description", "[x, y] in the live stream's picture"}}}}}})},
+                                      {"description", "[x, y] in the picture of `viewer` or of `frame`, else of the default stream"}}},
+                                    {"viewer", {{"type", "string"}, {"description", "the viewer whose picture was clicked (its camera and size)"}}},
+                                    {"frame", {{"type", "integer"}, {"description", "the X-Frame-Id of the picture clicked: its camera and the state it showed"}}}}}})},
        {"responses",
         {{"202", json_response("accepted: {accepted, block, queued}; the state's turn or next names the block")},
          {"400", e400},
          {"404", error_response("no such block")},
          {"409", error_response("busy (a turn is under way and a block is already queued, or it is a "
                                 "two-player game), or the tower has fallen")},
+         {"410", error_response("the frame is not kept any more (frame_gone)")},
          {"422", error_response("the block may not be taken (illegal, tight, risky, cannot_take), or no block is "
                                 "under the pixel")},
          {"503", error_response("the simulation did not take the command in time (nothing changed)")}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
+      [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
         json body;
         if (!parse_body(req, res, body)) return;
         uint32_t block = 0;
@@ -89,9 +147,14 @@ void register_game_routes(Router& r, GameRuntime& rt) {
           if (!id) return;
           block = *id;
         } else if (body.contains("pixel")) {
-          const auto px = read_pixel(body, "pixel", rt.options().stream_width, rt.options().stream_height, res);
+          std::string viewer;
+          std::optional<uint64_t> frame;
+          if (!read_pick_fields(body, viewer, frame, res)) return;
+          const auto at = pick_view(rt, viewer, frame, res);
+          if (!at) return;
+          const auto px = read_pixel(body, "pixel", at->camera.width, at->camera.height, res);
           if (!px) return;
-          const auto hit = rt.pick(px->x(), px->y());
+          const auto hit = pick_block(at->camera, px->x(), px->y(), at->state->boxes);
           if (!hit)
             return set_error(res, 422, "no_block",
                              "no block under pixel (" + std::to_string(std::lround(px->x())) + ", " +
@@ -107,20 +170,35 @@ void register_game_routes(Router& r, GameRuntime& rt) {
         set_json(res, 202, {{"accepted", true}, {"block", answer->selection->block}, {"queued", answer->selection->queued}});
       });
 
-  r.get("/api/pick",
+  r.room_get("/api/pick",
         {{"summary", "Which block is under a pixel of the live stream, and whether it may be taken"},
          {"parameters",
           {query_param("x", "pixel column", {{"type", "number"}}, true),
-           query_param("y", "pixel row", {{"type", "number"}}, true)}},
+           query_param("y", "pixel row", {{"type", "number"}}, true),
+           query_param("viewer", "the viewer whose picture it is (its camera and size)", {{"type", "string"}}),
+           query_param("frame", "the X-Frame-Id of the picture: its camera and the state it showed", {{"type", "integer"}})}},
          {"responses",
-          {{"200", json_response("the block (null when none) with level, slot, legal, why_not")}, {"400", e400}}}},
-        [&rt](const httplib::Request& req, httplib::Response& res) {
-          const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
+          {{"200", json_response("the block (null when none) with level, slot, legal, why_not")},
+           {"400", e400},
+           {"404", error_response("no such viewer (unknown_viewer), or no such room")},
+           {"410", error_response("the frame is not kept any more (frame_gone)")}}}},
+        [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
+          const std::string viewer = req.has_param("viewer") ? req.get_param_value("viewer") : "";
+          std::optional<uint64_t> frame;
+          if (req.has_param("frame")) {
+            const auto f = read_query_number(req, "frame", 1, 9.0e15, res);
+            if (!f) return;
+            frame = static_cast<uint64_t>(*f);
+          }
+          const auto at = pick_view(rt, viewer, frame, res);
+          if (!at) return;
+          const auto x = read_query_number(req, "x", 0, at->camera.width, res);
           if (!x) return;
-          const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
+          const auto y = read_query_number(req, "y", 0, at->camera.height, res);
           if (!y) return;
-          const auto p = rt.published();
-          const auto hit = rt.pick(*p, *x, *y);
+          const auto& p = at->state;
+          const auto hit = pick_block(at->camera, *x, *y, p->boxes);
           if (!hit) return set_json(res, 200, {{"block", nullptr}});
           // the selection policy's answer, as of the snapshot the pick used
           const auto refusal = p->game.can_select(hit->id);
@@ -140,7 +218,7 @@ void register_game_routes(Router& r, GameRuntime& rt) {
           set_json(res, 200, out);
         });
 
-  r.post("/api/game",
+  r.room_post("/api/game",
          {{"summary", "Start a new game"},
           {"description", "The simulation makes the new game at its next step; 202 once it has."},
           {"requestBody", json_body({{"type", "object"},
@@ -154,7 +232,8 @@ void register_game_routes(Router& r, GameRuntime& rt) {
             {"400", e400},
             {"422", error_response("unknown mode, or a game that cannot be made")},
             {"503", error_response("the simulation did not take the command in time (nothing changed)")}}}},
-         [&rt](const httplib::Request& req, httplib::Response& res) {
+         [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
            json body;
            if (!parse_body(req, res, body)) return;
            NewGameRequest g;
@@ -181,26 +260,94 @@ void register_game_routes(Router& r, GameRuntime& rt) {
            set_json(res, 202, {{"accepted", true}, {"levels", g.levels}, {"seed", g.seed}, {"mode", game::to_string(g.mode)}});
          });
 
-  r.post("/api/camera",
-         {{"summary", "Move the live stream's camera"},
+  r.room_post("/api/camera",
+         {{"summary", "Move a viewer's camera, or the room's default view"},
+          {"description",
+           "With viewer: only that viewer's picture turns (its own camera), or it follows another viewer "
+           "(follow), or goes back to the room's default view (reset). Without viewer: the room's default view, "
+           "which every viewer without a camera of its own sees."},
           {"requestBody", json_body({{"type", "object"},
                                      {"properties",
-                                      {{"azimuth", {{"type", "number"}, {"description", "rad"}}},
+                                      {{"viewer", {{"type", "string"}}},
+                                       {"follow", {{"type", "string"}, {"description", "a viewer to show the view of"}}},
+                                       {"reset", {{"type", "boolean"}}},
+                                       {"azimuth", {{"type", "number"}, {"description", "rad"}}},
                                        {"elevation", {{"type", "number"}, {"description", "rad"}}},
                                        {"distance", {{"type", "number"}, {"description", "m"}}},
                                        {"target", {{"$ref", "#/components/schemas/Vector3"}}}}}})},
           {"responses",
-           {{"200", json_response("the camera now")},
+           {{"200", json_response("the camera now (of the viewer, or the default view)")},
             {"400", e400},
-            {"422", error_response("a value out of range")}}}},
-         [&rt](const httplib::Request& req, httplib::Response& res) {
+            {"404", error_response("no such viewer (unknown_viewer)")},
+            {"422", error_response("a value out of range, or a follow that cannot be (itself, a cycle)")}}}},
+         [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+           GameRuntime& rt = *room;
            json body;
            if (!parse_body(req, res, body)) return;
-           OrbitView v = rt.view();
-           if (!read_view(body, v, res)) return;
-           rt.set_view(v);
-           set_json(res, 200, view_json(v));
+           if (!body.contains("viewer")) {
+             if (body.contains("follow") || body.contains("reset"))
+               return set_error(res, 400, "bad_request", "follow and reset are for a viewer: give viewer too");
+             OrbitView v = rt.view();
+             if (!read_view(body, v, res)) return;
+             rt.set_view(v);
+             return set_json(res, 200, view_json(v));
+           }
+           if (!body["viewer"].is_string()) return set_error(res, 400, "bad_request", "viewer: expected a viewer id (a string)");
+           const std::string viewer = body["viewer"];
+           if (!rt.viewers().contains(viewer))
+             return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room");
+           const bool moves = body.contains("azimuth") || body.contains("elevation") || body.contains("distance") ||
+                              body.contains("target");
+           if ((body.contains("follow") ? 1 : 0) + (body.contains("reset") ? 1 : 0) + (moves ? 1 : 0) > 1)
+             return set_error(res, 400, "bad_request", "give one of: camera values, follow, reset");
+           if (body.contains("reset")) {
+             if (!body["reset"].is_boolean()) return set_error(res, 400, "bad_request", "reset: expected true or false");
+             if (body["reset"].get<bool>()) rt.viewers().reset(viewer);
+           } else if (body.contains("follow")) {
+             if (!body["follow"].is_string()) return set_error(res, 400, "bad_request", "follow: expected a viewer id");
+             const std::string leader = body["follow"];
+             if (!rt.viewers().contains(leader))
+               return set_error(res, 404, "unknown_viewer", "no viewer '" + leader + "' to follow in this room");
+             if (const auto why = rt.viewers().follow(viewer, leader)) return set_error(res, 422, "bad_follow", *why);
+           } else {
+             // a viewer's first move starts from what it saw
+             OrbitView v = rt.view_of(viewer);
+             if (!read_view(body, v, res)) return;
+             rt.viewers().set_view(viewer, v);
+           }
+           const auto info = rt.viewers().info(viewer);
+           if (!info) return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room");
+           json out = view_json(rt.view_of(viewer));
+           out["viewer"] = viewer_json(*info);
+           set_json(res, 200, out);
          });
+
+  r.room_post("/api/viewers",
+              {{"summary", "A new viewer of the room: an id for its picture stream, camera and clicks"},
+               {"responses",
+                {{"201", json_response("{viewer: id, ...}")},
+                 {"503", error_response("the room has as many viewers as it keeps (too_many_viewers)")}}}},
+              [](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
+                const auto id = room->viewers().add();
+                if (!id) {
+                  res.set_header("Retry-After", "30");
+                  return set_error(res, 503, "too_many_viewers",
+                                   "this room keeps " + std::to_string(room->options().max_viewers) +
+                                       " viewers at most; idle ones are forgotten after two minutes");
+                }
+                json out = viewer_json(*room->viewers().info(*id));
+                out["viewer"] = *id;
+                set_json(res, 201, out);
+              });
+
+  r.room_get("/api/viewers",
+             {{"summary", "The room's viewers: who has a camera of their own, who follows whom"},
+              {"responses", {{"200", json_response("{viewers: [...], renders, draws}")}}}},
+             [](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
+               json list = json::array();
+               for (const ViewerInfo& v : room->viewers().list()) list.push_back(viewer_json(v));
+               set_json(res, 200, {{"viewers", list}, {"renders", room->renders()}, {"draws", room->draws()}});
+             });
 }
 
 }  // namespace jenga::web

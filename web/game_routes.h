@@ -9,6 +9,6 @@
 
 namespace jenga::web {
 
-void register_game_routes(Router& router, GameRuntime& runtime);
+void register_game_routes(Router& router);
 
 }  // namespace jenga::web

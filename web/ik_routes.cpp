@@ -49,10 +49,10 @@ json solution_json(const game::IkReportSolution& s) {
 
 }  // namespace
 
-void register_ik_routes(Router& r, GameRuntime& rt) {
+void register_ik_routes(Router& r) {
   const json e400 = error_response("malformed request (the message names the field)");
 
-  r.post(
+  r.room_post(
       "/api/ik",
       {{"summary", "Every closed-form IK solution of a tool pose, and the seed's Newton-Raphson"},
        {"description",
@@ -76,7 +76,8 @@ void register_ik_routes(Router& r, GameRuntime& rt) {
         {{"200", json_response("solutions, nearest, newton, timings")},
          {"400", e400},
          {"422", error_response("unreachable (with distance_outside, m) or not a rigid pose")}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
+      [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
         json body;
         if (!parse_body(req, res, body)) return;
         const auto arm = read_arm(body, "arm", res);

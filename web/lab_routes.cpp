@@ -61,14 +61,14 @@ bool read_arm_flags(const json& body, const std::string& field, std::array<bool,
 
 }  // namespace
 
-void register_lab_routes(Router& r, GameRuntime& rt) {
+void register_lab_routes(Router& r) {
   // in the order they always were: /api/ik, /api/plan and /api/plans/{id}, then lab's own
-  register_ik_routes(r, rt);
-  register_plan_routes(r, rt);
+  register_ik_routes(r);
+  register_plan_routes(r);
 
   const json e400 = error_response("malformed request (the message names the field)");
 
-  r.post("/api/lab/jog",
+  r.room_post("/api/lab/jog",
          {{"summary",
            "Move an arm's joints through its servos (a straight joint move, collision-checked)"},
           {"description",
@@ -90,7 +90,8 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
             {"409", error_response("a turn is under way, or the tower is being built")},
             {"422", error_response("out of the joint limits, or the move would collide")},
             {"503", error_response("the simulation did not take the command in time (nothing changed)")}}}},
-         [&rt](const httplib::Request& req, httplib::Response& res) {
+         [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
            json body;
            if (!parse_body(req, res, body)) return;
            const auto arm = read_arm(body, "arm", res);
@@ -128,7 +129,7 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
                      {"to", joints_json(target)}});
          });
 
-  r.post(
+  r.room_post(
       "/api/lab/overlays",
       {{"summary",
         "What lab mode draws over the picture: collision spheres, screw axes, ghosts, the plan's "
@@ -157,7 +158,8 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
          {"400", e400},
          {"404", error_response("trace: no such plan")},
          {"422", error_response("a ghost's joints out of the limits")}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
+      [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
         json body;
         if (!parse_body(req, res, body)) return;
         LabOverlays o = rt.overlays();
@@ -207,7 +209,7 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
         set_json(res, 200, overlays_json(o, rt.latest_plan()));
       });
 
-  r.get(
+  r.room_get(
       "/api/lab/pick",
       {{"summary", "The point under a pixel of the live stream: on a block, or on the table"},
        {"description",
@@ -220,7 +222,8 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
          query_param("y", "pixel row", {{"type", "number"}}, true)}},
        {"responses",
         {{"200", json_response("{on: block|table|null, block, point, normal}")}, {"400", e400}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
+      [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
         const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
         if (!x) return;
         const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
@@ -244,11 +247,12 @@ void register_lab_routes(Router& r, GameRuntime& rt) {
         set_json(res, 200, {{"on", nullptr}});
       });
 
-  r.get("/api/lab",
+  r.room_get("/api/lab",
         {{"summary",
           "Lab mode's overlay state, the latest plan, and each arm's joints and tool pose"},
          {"responses", {{"200", json_response("overlays, latest_plan, arms")}}}},
-        [&rt](const httplib::Request&, httplib::Response& res) {
+        [](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
+        GameRuntime& rt = *room;
           const auto p = rt.published();
           json out = overlays_json(rt.overlays(), rt.latest_plan());
           json arms = json::array();

@@ -9,8 +9,8 @@
 namespace jenga::web {
 
 // all of them: the two below, then lab mode's own
-void register_lab_routes(Router& router, GameRuntime& runtime);
-void register_ik_routes(Router& router, GameRuntime& runtime);
-void register_plan_routes(Router& router, GameRuntime& runtime);
+void register_lab_routes(Router& router);
+void register_ik_routes(Router& router);
+void register_plan_routes(Router& router);
 
 }  // namespace jenga::web

@@ -27,10 +27,10 @@ std::optional<uint64_t> read_seed(const json& body, httplib::Response& res) {
 
 }  // namespace
 
-void register_plan_routes(Router& r, GameRuntime& rt) {
+void register_plan_routes(Router& r) {
   const json e400 = error_response("malformed request (the message names the field)");
 
-  r.post(
+  r.room_post(
       "/api/plan",
       {{"summary",
         "Plan a collision-free motion of one arm (queued; the answer gives the plan's id)"},
@@ -64,7 +64,8 @@ void register_plan_routes(Router& r, GameRuntime& rt) {
          {"409", error_response("execute while a turn is under way")},
          {"422", error_response("a joint goal out of the limits, or not a rigid pose")},
          {"503", error_response("too many plans queued")}}}},
-      [&rt](const httplib::Request& req, httplib::Response& res) {
+      [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
         json body;
         if (!parse_body(req, res, body)) return;
         const auto arm = read_arm(body, "arm", res);
@@ -115,7 +116,7 @@ void register_plan_routes(Router& r, GameRuntime& rt) {
             {{"plan", *id}, {"status", "queued"}, {"href", "/api/plans/" + std::to_string(*id)}});
       });
 
-  r.get("/api/plans/{id}",
+  r.room_get("/api/plans/{id}",
         {{"summary", "A plan's status and result"},
          {"description",
           "status queued, planning or done; when done, result: ok, status (ok, start_in_collision, "
@@ -127,7 +128,8 @@ void register_plan_routes(Router& r, GameRuntime& rt) {
           "words)."},
          {"responses",
           {{"200", json_response("the plan")}, {"404", error_response("no such plan")}}}},
-        [&rt](const httplib::Request& req, httplib::Response& res) {
+        [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
           const std::string s = req.matches[1];
           if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
             return set_error(res, 404, "unknown_plan", "no plan '" + s + "'");

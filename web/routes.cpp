@@ -52,6 +52,64 @@ void Router::post(const std::string& path, json operation, Handler handler) {
   http_.Post(path_regex(path), std::move(handler));
 }
 
+void Router::del(const std::string& path, json operation, Handler handler) {
+  add("delete", path, std::move(operation));
+  http_.Delete(path_regex(path), std::move(handler));
+}
+
+namespace {
+
+constexpr const char* kRoomPrefix = "/rooms/{room}";
+
+}  // namespace
+
+std::pair<Handler, Handler> Router::room_handlers(const std::string& method, const std::string& path,
+                                                  json operation, RoomHandler handler) {
+  json in_room = operation;
+  json& params = in_room["parameters"];
+  if (params.is_null()) params = json::array();
+  params.insert(params.begin(), json{{"name", "room"},
+                                     {"in", "path"},
+                                     {"required", true},
+                                     {"description", "the room's id (GET /api/rooms); \"main\" is the default room"},
+                                     {"schema", {{"type", "string"}, {"pattern", "^[a-z0-9][a-z0-9-]{0,39}$"}}}});
+  if (!in_room["responses"].contains("404"))
+    in_room["responses"]["404"] = error_response("no such room (unknown_room)");
+  in_room["responses"]["400"] = error_response("malformed request, or a room id that is not an id (bad_room_id)");
+  add(method, path, std::move(operation));
+  add(method, std::string(kRoomPrefix) + path, std::move(in_room));
+  const auto own = std::make_shared<std::regex>(path_regex(path));
+  const bool has_params = !path_params(path).empty();
+  Handler main_room = [this, handler](const httplib::Request& req, httplib::Response& res) {
+    const auto room = finder_("main", res);
+    if (room) handler(room, req, res);
+  };
+  Handler any_room = [this, handler, own, has_params](const httplib::Request& req, httplib::Response& res) {
+    const std::string id = req.matches[1];
+    const auto room = finder_(id, res);
+    if (!room) return;
+    if (!has_params) return handler(room, req, res);
+    // the route's own parameters where its handler reads them: [1], [2], ...
+    httplib::Request own_req = req;
+    own_req.path = req.path.substr(std::string("/rooms/").size() + id.size());
+    if (!std::regex_match(own_req.path, own_req.matches, *own)) return;
+    handler(room, own_req, res);
+  };
+  return {main_room, any_room};
+}
+
+void Router::room_get(const std::string& path, json operation, RoomHandler handler) {
+  auto [main_room, any_room] = room_handlers("get", path, std::move(operation), std::move(handler));
+  http_.Get(path_regex(path), std::move(main_room));
+  http_.Get(path_regex(std::string(kRoomPrefix) + path), std::move(any_room));
+}
+
+void Router::room_post(const std::string& path, json operation, RoomHandler handler) {
+  auto [main_room, any_room] = room_handlers("post", path, std::move(operation), std::move(handler));
+  http_.Post(path_regex(path), std::move(main_room));
+  http_.Post(path_regex(std::string(kRoomPrefix) + path), std::move(any_room));
+}
+
 void Router::add(const std::string& method, const std::string& path, json operation) {
   for (const Route& r : routes_)
     if (r.method == method && r.path == path)

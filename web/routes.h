@@ -8,6 +8,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -20,10 +21,18 @@ struct Response;
 
 namespace jenga::web {
 
+class GameRuntime;
+
 using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
+// a route of a room (web/rooms.h): the handler gets the room's runtime, held
+// for as long as the handler runs (a stream's provider keeps its own copy)
+using RoomHandler =
+    std::function<void(const std::shared_ptr<GameRuntime>&, const httplib::Request&, httplib::Response&)>;
+// the room of an id, or nullptr after writing the refusal (400 not an id, 404 unknown)
+using RoomFinder = std::function<std::shared_ptr<GameRuntime>(const std::string& id, httplib::Response&)>;
 
 struct Route {
-  std::string method;        // "get", "post" (OpenAPI's lower case)
+  std::string method;        // "get", "post", "delete" (OpenAPI's lower case)
   std::string path;          // the OpenAPI template
   nlohmann::json operation;  // the OpenAPI operation object
 };
@@ -37,6 +46,15 @@ class Router {
   // when it does not list them
   void get(const std::string& path, nlohmann::json operation, Handler handler);
   void post(const std::string& path, nlohmann::json operation, Handler handler);
+  void del(const std::string& path, nlohmann::json operation, Handler handler);
+
+  // a route of every room: `path` answers for the default room, and
+  // "/rooms/{room}" + path for room `room`. In the handler req.matches holds
+  // `path`'s own parameters at [1], [2], ... in both cases
+  void room_get(const std::string& path, nlohmann::json operation, RoomHandler handler);
+  void room_post(const std::string& path, nlohmann::json operation, RoomHandler handler);
+  // how room routes find their room (before the first request)
+  void set_rooms(RoomFinder finder) { finder_ = std::move(finder); }
 
   const std::vector<Route>& routes() const { return routes_; }
   // the whole OpenAPI 3 document of the routes registered so far
@@ -44,8 +62,12 @@ class Router {
 
  private:
   void add(const std::string& method, const std::string& path, nlohmann::json operation);
+  // the two handlers of a room route (default room, /rooms/{room})
+  std::pair<Handler, Handler> room_handlers(const std::string& method, const std::string& path,
+                                            nlohmann::json operation, RoomHandler handler);
 
   httplib::Server& http_;
+  RoomFinder finder_;
   std::vector<Route> routes_;
 };
 

@@ -39,7 +39,8 @@ const nlohmann::json& Published::state_json() const {
 }
 
 GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options)
-    : model_(model), scene_(scene), options_(options) {
+    : model_(model), scene_(scene), options_(options), viewers_(options.max_viewers) {
+  presence_.touch();
   for (int a = 0; a < kNumArms; ++a)
     spheres_[a] = std::make_unique<planners::ArmSpheres>(planners::build_arm_spheres(model_, scene_.arms[a].tool));
   const planners::ArmSpheres* spheres[kNumArms] = {spheres_[0].get(), spheres_[1].get()};
@@ -250,6 +251,28 @@ Camera GameRuntime::stream_camera() const {
   return orbit_camera(view(), options_.stream_width, options_.stream_height);
 }
 
+OrbitView GameRuntime::view_of(const std::string& viewer) const {
+  if (viewer.empty()) return view();
+  const auto own = viewers_.view_of(viewer);
+  return own ? *own : view();
+}
+
+Camera GameRuntime::viewer_camera(const std::string& viewer) const {
+  const auto info = viewer.empty() ? std::nullopt : viewers_.info(viewer);
+  if (!info || info->width == 0) return orbit_camera(view_of(viewer), options_.stream_width, options_.stream_height);
+  return orbit_camera(view_of(viewer), info->width, info->height);
+}
+
+namespace {
+int64_t steady_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+void Presence::touch() { last_used_ms.store(steady_ms()); }
+
+double Presence::idle_seconds() const { return (steady_ms() - last_used_ms.load()) / 1000.0; }
+
 std::optional<BoxHit> GameRuntime::pick(double x, double y) const { return pick(*published(), x, y); }
 
 std::optional<BoxHit> GameRuntime::pick(const Published& p, double x, double y) const {
@@ -261,7 +284,8 @@ void GameRuntime::make_game(const NewGameRequest& r) {
   o.levels = r.levels;
   o.seed = r.seed;
   o.mode = r.mode;
-  const std::string id = timestamp() + "-" + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) + "-g" +
+  const std::string tag = options_.session_tag.empty() ? "" : options_.session_tag + "-";
+  const std::string id = timestamp() + "-" + tag + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) + "-g" +
                          std::to_string(game_id_ + 1) + ".jsonl";
   o.record_path = (std::filesystem::path(options_.sessions_dir) / id).string();
   // the new game first: if it cannot be made, the game under way goes on as it was

@@ -33,6 +33,12 @@
 #include "planners/arm_spheres.h"
 #include "web/hub.h"
 #include "web/plan_jobs.h"
+#include "web/viewers.h"
+
+namespace jenga {
+class Renderer;
+class JpegEncoder;
+}  // namespace jenga
 
 namespace jenga::web {
 
@@ -56,7 +62,12 @@ struct RuntimeOptions {
   // how long a select, new game or jog waits to be taken by the sim thread
   // before it is dropped (503 sim_busy); tests of the decisions give it room
   std::chrono::milliseconds decision_wait = kDecisionWait;
+  // the room's id in its session files' names ("" for the default room), so
+  // that two rooms starting the same game in the same second do not collide
+  std::string session_tag;
+  size_t max_viewers = 256;  // viewers (tabs with an id) the room keeps at once
 };
+
 
 // what HTTP threads read: the state after some step, never changed once made
 struct Published {
@@ -75,6 +86,47 @@ struct Published {
  private:
   mutable std::once_flag state_once_;
   mutable nlohmann::json state_;
+};
+
+// the size of a picture stream: what a viewer asks, rounded to 16 px (so that
+// tabs of nearly the same size share one render) and held within these limits
+inline constexpr int kMinStreamSide = 160;
+inline constexpr int kMaxStreamWidth = 1920, kMaxStreamHeight = 1080;
+inline constexpr int kMaxStreamPixels = 1280 * 720;  // a bigger ask is scaled down to this area
+struct StreamSize {
+  int width = 0, height = 0;
+};
+StreamSize stream_size(int width, int height);
+
+// one open picture stream: the render thread draws it with its viewer's view
+// (or the room's default) at its size, and puts the frames in its hub
+struct StreamSlot {
+  std::string viewer;  // "" for a stream without a viewer (the default view)
+  StreamSize size;
+  FrameHub hub;
+  // render thread only: what its latest frame showed
+  uint64_t drawn_state = 0, drawn_overlay = 0;
+  OrbitView drawn_view;
+  bool drawn = false;
+  std::chrono::steady_clock::time_point due{};
+};
+
+// a frame that went out (for picking with the camera of the frame a user clicked)
+struct FrameRecord {
+  uint64_t id = 0;
+  Camera camera;
+  std::shared_ptr<const Published> state;  // what it showed
+};
+// frames kept for picking: two seconds of several streams
+inline constexpr size_t kKeptFrames = 512;
+
+// who is in a room: its open streams and when a client last did something in
+// it (a room nobody uses is closed, web/rooms.h)
+struct Presence {
+  std::atomic<int> pictures{0}, events{0};
+  std::atomic<int64_t> last_used_ms{0};  // steady clock, ms
+  void touch();
+  double idle_seconds() const;
 };
 
 // the sim thread's answer to a command a client waits on
@@ -153,14 +205,36 @@ class GameRuntime {
   const planners::ArmSpheres& spheres(ArmId arm) const { return *spheres_[arm_index(arm)]; }
   const ArmModel& model() const { return model_; }
 
-  // the view of the live stream (shared by the renderer and picking)
+  // the room's default view: what a stream without a viewer, and every viewer
+  // without a camera of its own, shows
   OrbitView view() const;
   void set_view(const OrbitView& view);
   Camera stream_camera() const;
-  // the block under a pixel of the live stream, from the latest snapshot
+  // the block under a pixel of the default stream, from the latest snapshot
   std::optional<BoxHit> pick(double x, double y) const;
   // the same on a snapshot the caller holds (its answer then speaks of the same state)
   std::optional<BoxHit> pick(const Published& p, double x, double y) const;
+
+  // the room's viewers and their cameras (web/viewers.h)
+  Viewers& viewers() { return viewers_; }
+  const Viewers& viewers() const { return viewers_; }
+  // what `viewer` sees ("" or unknown: the default view)
+  OrbitView view_of(const std::string& viewer) const;
+  // the camera of a viewer's picture: its view at its latest stream's size
+  // (the default stream's size before it has opened one)
+  Camera viewer_camera(const std::string& viewer) const;
+  // a frame that went out, while it is kept (kKeptFrames): its camera and state
+  std::optional<FrameRecord> frame(uint64_t id) const;
+
+  // a picture stream opens: the render thread draws it from now on, until
+  // close_stream; frames arrive in slot->hub
+  std::shared_ptr<StreamSlot> open_stream(const std::string& viewer, StreamSize size);
+  void close_stream(const std::shared_ptr<StreamSlot>& slot);
+  // the renders of the stream's frames so far, and how many draws they served
+  // (more draws than renders: viewers that share a view share its render)
+  uint64_t renders() const { return renders_.load(); }
+  uint64_t draws() const { return draws_.load(); }
+  Presence& presence() { return presence_; }
 
   // one picture on the render thread (for /frame.jpg and /frame.png); waits
   // for the render thread (a frame's time), never for physics. The future
@@ -241,6 +315,20 @@ class GameRuntime {
 
   mutable std::mutex view_mutex_;
   OrbitView view_;
+  Viewers viewers_;
+  Presence presence_;
+
+  // the open picture streams (render_loop draws them) and the frames that went out
+  mutable std::mutex streams_mutex_;
+  std::vector<std::shared_ptr<StreamSlot>> streams_;
+  std::deque<FrameRecord> sent_frames_;
+  std::atomic<uint64_t> renders_{0}, draws_{0};
+  // render thread: draws the streams that are due; how long that took
+  std::chrono::duration<double> draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_t& frame_seq);
+  // frames of viewers with their own camera come this many periods apart (1, 2, ...):
+  // raised when drawing takes longer than the frame period, so that the default
+  // view keeps its rate and the simulation its CPU
+  int own_view_stride_ = 1;
 
   std::mutex render_mutex_;
   std::deque<std::shared_ptr<RenderJob>> render_jobs_;

@@ -3,6 +3,12 @@
 // lab mode draws over it. Split from runtime.cpp, which holds the sim side.
 #include "web/runtime.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "engine/imaging/jpeg.h"
@@ -17,7 +23,144 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// the render threads run at a lower priority than the simulations: when the
+// CPU runs short, frames drop, and the sims keep real time
+constexpr int kRenderNice = 10;
+// own-camera frames at most this many periods apart (5 fps at 30)
+constexpr int kMaxOwnViewStride = 6;
+
+bool same_view(const OrbitView& a, const OrbitView& b) {
+  return a.target_W == b.target_W && a.azimuth == b.azimuth && a.elevation == b.elevation &&
+         a.distance == b.distance && a.vfov == b.vfov;
+}
+
+int round16(double v) { return static_cast<int>(std::lround(v / 16.0)) * 16; }
+
 }  // namespace
+
+StreamSize stream_size(int width, int height) {
+  double w = std::clamp(width, kMinStreamSide, kMaxStreamWidth);
+  double h = std::clamp(height, kMinStreamSide, kMaxStreamHeight);
+  const double area = w * h;
+  if (area > kMaxStreamPixels) {
+    const double k = std::sqrt(kMaxStreamPixels / area);
+    w *= k;
+    h *= k;
+  }
+  StreamSize s{round16(w), round16(h)};
+  s.width = std::max(s.width, kMinStreamSide);
+  s.height = std::max(s.height, kMinStreamSide);
+  return s;
+}
+
+std::shared_ptr<StreamSlot> GameRuntime::open_stream(const std::string& viewer, StreamSize size) {
+  auto slot = std::make_shared<StreamSlot>();
+  slot->viewer = viewer;
+  slot->size = size;
+  if (!viewer.empty()) viewers_.opened(viewer, size.width, size.height);
+  {
+    std::lock_guard lock(streams_mutex_);
+    streams_.push_back(slot);
+  }
+  frames_.add_viewer();  // wakes the render thread
+  return slot;
+}
+
+void GameRuntime::close_stream(const std::shared_ptr<StreamSlot>& slot) {
+  {
+    std::lock_guard lock(streams_mutex_);
+    streams_.erase(std::remove(streams_.begin(), streams_.end(), slot), streams_.end());
+  }
+  if (!slot->viewer.empty()) viewers_.closed(slot->viewer);
+  frames_.remove_viewer();
+}
+
+std::optional<FrameRecord> GameRuntime::frame(uint64_t id) const {
+  std::lock_guard lock(streams_mutex_);
+  // ids rise along the deque: a binary search
+  const auto it = std::lower_bound(sent_frames_.begin(), sent_frames_.end(), id,
+                                   [](const FrameRecord& r, uint64_t v) { return r.id < v; });
+  if (it == sent_frames_.end() || it->id != id) return std::nullopt;
+  return *it;
+}
+
+std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, JpegEncoder& encoder,
+                                                        uint64_t& frame_seq) {
+  const auto start = Clock::now();
+  const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
+  std::vector<std::shared_ptr<StreamSlot>> slots;
+  {
+    std::lock_guard lock(streams_mutex_);
+    slots = streams_;
+  }
+  const auto p = published();
+  const uint64_t overlay = overlay_seq_.load();
+  const OrbitView room_view = view();
+  // the streams that need a new frame, grouped by what they show: one render
+  // for every group of equal views and sizes
+  struct Group {
+    OrbitView view;
+    StreamSize size;
+    bool own = false;
+    std::vector<StreamSlot*> slots;
+  };
+  std::vector<Group> groups;
+  bool any_own = false;
+  for (const auto& slot : slots) {
+    const std::optional<OrbitView> own = slot->viewer.empty() ? std::nullopt : viewers_.view_of(slot->viewer);
+    const OrbitView v = own ? *own : room_view;
+    any_own = any_own || own.has_value();
+    const bool stale = !slot->drawn || slot->drawn_state != p->seq || slot->drawn_overlay != overlay ||
+                       !same_view(v, slot->drawn_view);
+    if (!stale || (own && start < slot->due)) continue;
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) {
+      return x.size.width == slot->size.width && x.size.height == slot->size.height && same_view(x.view, v);
+    });
+    if (g == groups.end()) {
+      groups.push_back({v, slot->size, own.has_value(), {}});
+      g = groups.end() - 1;
+    }
+    g->slots.push_back(slot.get());
+  }
+  JpegOptions jpeg;
+  jpeg.quality = options_.jpeg_quality;
+  for (const Group& g : groups) {
+    try {
+      const Camera cam = orbit_camera(g.view, g.size.width, g.size.height);
+      const FrameView fv = renderer.render_frame(build_scene(scene_input(*p, cam)));
+      auto frame = std::make_shared<Frame>();
+      frame->jpeg = encoder.encode_pixels(fv.rgba, fv.width, fv.height, 4, true, jpeg);
+      frame->width = fv.width;
+      frame->height = fv.height;
+      frame->seq = ++frame_seq;
+      {
+        std::lock_guard lock(streams_mutex_);
+        sent_frames_.push_back({frame->seq, cam, p});
+        while (sent_frames_.size() > kKeptFrames) sent_frames_.pop_front();
+      }
+      for (StreamSlot* s : g.slots) {
+        s->hub.publish(frame);
+        s->drawn = true;
+        s->drawn_state = p->seq;
+        s->drawn_overlay = overlay;
+        s->drawn_view = g.view;
+        if (g.own)
+          s->due = start + std::chrono::duration_cast<Clock::duration>(period * (own_view_stride_ - 0.5));
+      }
+      renders_.fetch_add(1);
+      draws_.fetch_add(g.slots.size());
+    } catch (const std::exception& e) {
+      events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
+    }
+  }
+  const std::chrono::duration<double> took = Clock::now() - start;
+  // own views give way first: drawing that overran the period spaces them out
+  if (any_own) {
+    if (took > 0.9 * period) own_view_stride_ = std::min(own_view_stride_ + 1, kMaxOwnViewStride);
+    else if (took < 0.5 * period) own_view_stride_ = std::max(own_view_stride_ - 1, 1);
+  }
+  return took;
+}
 
 std::future<Image> GameRuntime::render_once(const OrbitView& view, int width, int height) {
   auto job = std::make_shared<RenderJob>();
@@ -118,13 +261,10 @@ void GameRuntime::render_loop() {
     end_rendering(std::string("the renderer is unavailable: ") + e.what());
     return;
   }
+  // a thread's own nice value (Linux): the sims keep theirs
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kRenderNice);
   JpegEncoder encoder;
-  JpegOptions jpeg;
-  jpeg.quality = options_.jpeg_quality;
   uint64_t frame_seq = 0;
-  uint64_t rendered_state = 0;
-  uint64_t rendered_overlay = 0;
-  OrbitView rendered_view;
   const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
   auto next = Clock::now();
   while (true) {
@@ -156,29 +296,7 @@ void GameRuntime::render_loop() {
     std::this_thread::sleep_until(next);
     next += std::chrono::duration_cast<Clock::duration>(period);
     if (next < Clock::now()) next = Clock::now();
-    const auto p = published();
-    const OrbitView v = view();
-    const bool same_view = v.target_W == rendered_view.target_W && v.azimuth == rendered_view.azimuth &&
-                           v.elevation == rendered_view.elevation && v.distance == rendered_view.distance;
-    // nothing moved and the camera stands still: the last frame is still true
-    const uint64_t overlay_seq = overlay_seq_.load();
-    if (p->seq == rendered_state && same_view && overlay_seq == rendered_overlay && frames_.latest()) continue;
-    try {
-      const Camera cam = orbit_camera(v, options_.stream_width, options_.stream_height);
-      const FrameView fv = renderer->render_frame(build_scene(scene_input(*p, cam)));
-      const std::vector<uint8_t>& bytes = encoder.encode_pixels(fv.rgba, fv.width, fv.height, 4, true, jpeg);
-      auto frame = std::make_shared<Frame>();
-      frame->seq = ++frame_seq;
-      frame->width = fv.width;
-      frame->height = fv.height;
-      frame->jpeg = bytes;
-      frames_.publish(std::move(frame));
-      rendered_state = p->seq;
-      rendered_overlay = overlay_seq;
-      rendered_view = v;
-    } catch (const std::exception& e) {
-      events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
-    }
+    draw_streams(*renderer, encoder, frame_seq);
   }
   end_rendering("the server is stopping");
 }

@@ -44,10 +44,12 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
     : runtime_(runtime),
       options_(options),
       http_(std::make_unique<HardenedHttp>()),
+      rooms_(std::make_unique<Rooms>(runtime, options.rooms)),
       router_(std::make_unique<Router>(*http_)) {
   if (options_.ui_dir.empty()) options_.ui_dir = JENGA_UI_DIR;
-  const size_t workers = static_cast<size_t>(options_.max_streams + options_.rest_threads);
-  http_->new_task_queue = [workers] { return new httplib::ThreadPool(workers); };
+  const size_t workers = static_cast<size_t>(options_.max_pictures + options_.max_events + options_.rest_threads);
+  http_->new_task_queue = [this, workers] { return http_->make_pool(workers); };
+  http_->set_limits(options_.connections);
   http_->set_payload_max_length(options_.max_payload);
   http_->set_keep_alive_timeout(2);
   http_->set_read_timeout(5, 0);
@@ -125,7 +127,7 @@ int Server::bind() {
     port_ = http_->bind_to_port(options_.host, options_.port) ? options_.port : -1;
   }
   // 0.11.4 listens with a backlog of 5: a burst of viewers would be refused
-  if (port_ > 0 && !static_cast<HardenedHttp&>(*http_).set_backlog(options_.listen_backlog))
+  if (port_ > 0 && !http_->set_backlog(options_.listen_backlog))
     port_ = -1;
   return port_;
 }
@@ -139,6 +141,7 @@ void Server::stop() {
   // streams poll their hubs every kStreamPoll and see the hubs closed
   runtime_.frames().close();
   runtime_.events().close();
+  rooms_->end_streams();
   http_->stop();
   if (exports_) exports_->shutdown();  // the running export's child is stopped, its .part removed
 }
@@ -155,7 +158,25 @@ void Server::static_files() {
     if (!mime) continue;
     files_["/" + name] = {entry.path().string(), mime};
   }
-  if (files_.count("/index.html")) files_["/"] = files_["/index.html"];
+  if (files_.count("/index.html")) {
+    files_["/"] = files_["/index.html"];
+    // a room's page is the same page; it finds its room in its own URL
+    const auto index = files_["/index.html"];
+    http_->Get(R"(/rooms/([^/]+)/?)", [index](const httplib::Request& req, httplib::Response& res) {
+      if (!Rooms::valid_id(req.matches[1]))
+        return set_error(res, 400, "bad_room_id", "not a room id: " + std::string(req.matches[1]));
+      if (req.path.back() != '/') {  // relative URLs need the slash
+        res.status = 301;
+        res.set_header("Location", req.path + "/");
+        return;
+      }
+      std::ifstream in(index.first, std::ios::binary);
+      if (!in) return set_error(res, 404, "not_found", "file not found");
+      std::string body((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      res.set_content(body, index.second.c_str());
+      res.set_header("Cache-Control", "no-cache");
+    });
+  }
   for (const auto& [url, file] : files_) {
     const std::string path = file.first, mime = file.second;
     http_->Get(path_regex(url), [path, mime](const httplib::Request&, httplib::Response& res) {
@@ -168,104 +189,281 @@ void Server::static_files() {
   }
 }
 
-void Server::routes() {
-  GameRuntime& rt = runtime_;
+int Server::connections() const { return http_->connections(); }
 
+uint64_t Server::refused_connections() const { return http_->refused_connections(); }
+
+bool Server::take_stream(std::atomic<int>& server_count, int server_max, std::atomic<int>& room_count,
+                         int room_max, const char* code, const char* what, httplib::Response& res) {
+  if (server_count.fetch_add(1) >= server_max) {
+    server_count.fetch_sub(1);
+    res.set_header("Retry-After", "10");
+    set_error(res, 503, code,
+              "this server has " + std::to_string(server_max) + " " + what + " open, its most; try again later");
+    return false;
+  }
+  if (room_count.fetch_add(1) >= room_max) {
+    room_count.fetch_sub(1);
+    server_count.fetch_sub(1);
+    res.set_header("Retry-After", "10");
+    set_error(res, 503, code,
+              "this room has " + std::to_string(room_max) + " " + what + " open, its most; try again later");
+    return false;
+  }
+  return true;
+}
+
+void Server::stream_routes() {
+  Router& r = *router_;
+  r.room_get(
+      "/stream.mjpg",
+      {{"summary", "The live picture as a multipart MJPEG stream"},
+       {"description",
+        "Each part carries X-Frame-Id: a click on it may name that frame (select, pick) to be read with the "
+        "camera and state it showed. With viewer, the picture is that viewer's (its camera); width and height "
+        "ask for a size, rounded to 16 px within 160..1920 x 160..1080 and at most 1280x720 pixels."},
+       {"parameters",
+        {query_param("viewer", "a viewer id (POST api/viewers)", {{"type", "string"}}),
+         query_param("width", "pixels", {{"type", "integer"}}),
+         query_param("height", "pixels", {{"type", "integer"}})}},
+       {"responses",
+        {{"200",
+          {{"description", "multipart/x-mixed-replace JPEG frames"},
+           {"content", {{"multipart/x-mixed-replace", {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
+         {"400", error_response("a size that is not a number")},
+         {"404", error_response("no such viewer (unknown_viewer)")},
+         {"503", error_response("too many streams open (too_many_streams), with Retry-After")}}}},
+      [this](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        const std::string viewer = req.has_param("viewer") ? req.get_param_value("viewer") : "";
+        if (!viewer.empty() && !room->viewers().contains(viewer))
+          return set_error(res, 404, "unknown_viewer",
+                           "no viewer '" + viewer + "' in this room (POST api/viewers makes one)");
+        StreamSize size{room->options().stream_width, room->options().stream_height};
+        if (req.has_param("width") || req.has_param("height")) {
+          int w = size.width, h = size.height;
+          if (req.has_param("width")) {
+            const auto v = read_query_number(req, "width", 1, 100000, res);
+            if (!v) return;
+            w = static_cast<int>(*v);
+          }
+          if (req.has_param("height")) {
+            const auto v = read_query_number(req, "height", 1, 100000, res);
+            if (!v) return;
+            h = static_cast<int>(*v);
+          }
+          size = stream_size(w, h);
+        }
+        if (!take_stream(pictures_, options_.max_pictures, room->presence().pictures, options_.max_room_pictures,
+                         "too_many_streams", "picture streams", res))
+          return;
+        const auto slot = room->open_stream(viewer, size);
+        auto last = std::make_shared<uint64_t>(0);
+        res.set_header("Cache-Control", "no-cache, no-store");
+        res.set_chunked_content_provider(
+            "multipart/x-mixed-replace; boundary=frame",
+            [room, slot, last](size_t, httplib::DataSink& sink) {
+              try {
+                if (room->frames().closed()) return false;
+                if (*last == 0 && !sink.write("--frame\r\n", 9)) return false;
+                const auto frame = slot->hub.wait_newer(*last, kStreamPoll);
+                if (!frame) return !room->frames().closed();
+                *last = frame->seq;
+                const std::string head = "Content-Type: image/jpeg\r\nContent-Length: " +
+                                         std::to_string(frame->jpeg.size()) +
+                                         "\r\nX-Frame-Id: " + std::to_string(frame->seq) + "\r\n\r\n";
+                // the boundary goes right after the JPEG: the browser shows the
+                // frame at once instead of waiting for the next part to begin
+                return sink.write(head.data(), head.size()) &&
+                       sink.write(reinterpret_cast<const char*>(frame->jpeg.data()), frame->jpeg.size()) &&
+                       sink.write("\r\n--frame\r\n", 11);
+              } catch (...) {
+                return false;
+              }
+            },
+            [this, room, slot](bool) {
+              room->close_stream(slot);
+              room->presence().pictures.fetch_sub(1);
+              room->presence().touch();
+              pictures_.fetch_sub(1);
+            });
+      });
+
+  r.room_get(
+      "/api/events",
+      {{"summary", "Server-sent events: state changes, phases, turn results"},
+       {"responses",
+        {{"200",
+          {{"description", "text/event-stream"},
+           {"content", {{"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
+         {"503", error_response("too many event streams open (too_many_events), with Retry-After")}}}},
+      [this](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
+        if (!take_stream(events_, options_.max_events, room->presence().events, options_.max_room_events,
+                         "too_many_events", "event streams", res))
+          return;
+        auto last = std::make_shared<uint64_t>(room->events().last_seq());
+        auto idle = std::make_shared<int>(0);
+        res.set_header("Cache-Control", "no-cache");
+        // nginx passes it on unbuffered (deploy/nginx/)
+        res.set_header("X-Accel-Buffering", "no");
+        res.set_chunked_content_provider(
+            "text/event-stream",
+            [room, last, idle](size_t, httplib::DataSink& sink) {
+              try {
+                if (room->events().closed()) return false;
+                const auto events = room->events().wait_after(*last, kStreamPoll);
+                if (events.empty()) {
+                  // a comment now and then finds out whether the client is gone
+                  if (++*idle % 50 == 0) return sink.write(": ping\n\n", 8);
+                  return !room->events().closed();
+                }
+                for (const Event& e : events) {
+                  *last = e.seq;
+                  const std::string msg =
+                      "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + e.data + "\n\n";
+                  if (!sink.write(msg.data(), msg.size())) return false;
+                }
+                return true;
+              } catch (...) {
+                return false;
+              }
+            },
+            [this, room](bool) {
+              room->presence().events.fetch_sub(1);
+              room->presence().touch();
+              events_.fetch_sub(1);
+            });
+      });
+}
+
+void Server::room_routes() {
+  Router& r = *router_;
+  const json room_schema = {{"type", "object"},
+                            {"properties",
+                             {{"id", {{"type", "string"}}},
+                              {"name", {{"type", "string"}}},
+                              {"url", {{"type", "string"}}},
+                              {"node", {{"type", "string"}}},
+                              {"mode", {{"type", "string"}}},
+                              {"levels", {{"type", "integer"}}},
+                              {"seed", {{"type", "integer"}}},
+                              {"turn", {{"type", "integer"}}},
+                              {"viewers", {{"type", "integer"}}},
+                              {"pictures", {{"type", "integer"}}},
+                              {"events", {{"type", "integer"}}},
+                              {"idle_s", {{"type", "number"}}}}}};
+  r.get("/api/rooms",
+        {{"summary", "The rooms of this server (each one game), the default room first"},
+         {"responses", {{"200", json_response("{node, max_rooms, rooms: [...]}")}}}},
+        [this](const httplib::Request&, httplib::Response& res) { set_json(res, 200, rooms_->list()); });
+
+  r.post("/api/rooms",
+         {{"summary", "Open a new room: a game of its own, at /rooms/{id}/"},
+          {"requestBody",
+           json_body({{"type", "object"},
+                      {"properties",
+                       {{"name", {{"type", "string"}, {"maxLength", 60}}},
+                        {"mode", {{"type", "string"}}},
+                        {"levels", {{"type", "integer"}, {"minimum", 1}}},
+                        {"seed", {{"type", "integer"}, {"minimum", 0}}}}}},
+                     false)},
+          {"responses",
+           {{"201", json_response("{room: {...}}", {{"type", "object"}, {"properties", {{"room", room_schema}}}})},
+            {"400", error_response("malformed request (the message names the field)")},
+            {"422", error_response("an unknown mode, or a game that cannot be made")},
+            {"503", error_response("the server holds as many rooms as it may (too_many_rooms), with Retry-After")}}}},
+         [this](const httplib::Request& req, httplib::Response& res) {
+           json body = json::object();
+           if (!req.body.empty() && !parse_body(req, res, body)) return;
+           RoomRequest q;
+           if (body.contains("name")) {
+             if (!body["name"].is_string() || body["name"].get<std::string>().size() > 60)
+               return set_error(res, 400, "bad_request", "name: a string of at most 60 characters");
+             q.name = body["name"];
+             for (const char c : q.name)
+               if (static_cast<unsigned char>(c) < 0x20)
+                 return set_error(res, 400, "bad_request", "name: no control characters");
+           }
+           if (body.contains("levels")) {
+             const auto v = read_int(body, "levels", 1, runtime_.scene().max_levels, res);
+             if (!v) return;
+             q.levels = static_cast<int>(*v);
+           }
+           if (body.contains("seed")) {
+             const auto v = read_int(body, "seed", 0, 1LL << 53, res);
+             if (!v) return;
+             q.seed = static_cast<uint64_t>(*v);
+           }
+           if (body.contains("mode")) {
+             if (!body["mode"].is_string()) return set_error(res, 400, "bad_request", "mode: expected a string");
+             const auto m = game::mode_from_string(body["mode"]);
+             if (!m) return set_error(res, 422, "bad_mode", "mode: unknown mode '" + body["mode"].get<std::string>() + "'");
+             q.mode = *m;
+           }
+           const auto made = rooms_->create(q);
+           if (const auto* refusal = std::get_if<RoomRefusal>(&made)) {
+             if (refusal->status == 503) res.set_header("Retry-After", "60");
+             return set_error(res, refusal->status, refusal->code, refusal->message);
+           }
+           const std::string id = std::get<std::string>(made);
+           res.set_header("Location", "/rooms/" + id + "/");
+           set_json(res, 201, {{"room", rooms_->describe(id).value_or(json{{"id", id}})}});
+         });
+
+  r.get("/api/rooms/{room}",
+        {{"summary", "One room"},
+         {"responses",
+          {{"200", json_response("the room", room_schema)},
+           {"400", error_response("not a room id (bad_room_id)")},
+           {"404", error_response("no such room (unknown_room)")}}}},
+        [this](const httplib::Request& req, httplib::Response& res) {
+          const std::string id = req.matches[1];
+          if (!Rooms::valid_id(id)) return set_error(res, 400, "bad_room_id", "not a room id: '" + id + "'");
+          const auto room = rooms_->describe(id);
+          if (!room) return set_error(res, 404, "unknown_room", "no room '" + id + "' on this server");
+          set_json(res, 200, *room);
+        });
+
+  r.del("/api/rooms/{room}",
+        {{"summary", "Close a room (its session file stays)"},
+         {"responses",
+          {{"200", json_response("{closed: id}")},
+           {"400", error_response("not a room id (bad_room_id)")},
+           {"404", error_response("no such room (unknown_room)")},
+           {"409", error_response("the default room cannot be closed")}}}},
+        [this](const httplib::Request& req, httplib::Response& res) {
+          const std::string id = req.matches[1];
+          if (!Rooms::valid_id(id)) return set_error(res, 400, "bad_room_id", "not a room id: '" + id + "'");
+          if (id == kDefaultRoom)
+            return set_error(res, 409, "default_room", "the default room stays open as long as the server runs");
+          if (!rooms_->close(id)) return set_error(res, 404, "unknown_room", "no room '" + id + "' on this server");
+          set_json(res, 200, {{"closed", id}});
+        });
+}
+
+void Server::routes() {
   Router& r = *router_;
   const json e400 = error_response("malformed request (the message names the field)");
+  router_->set_rooms([this](const std::string& id, httplib::Response& res) -> std::shared_ptr<GameRuntime> {
+    if (!Rooms::valid_id(id)) {
+      set_error(res, 400, "bad_room_id", "not a room id: '" + id + "' (a-z, 0-9 and '-', at most 40)");
+      return nullptr;
+    }
+    auto room = rooms_->find(id);
+    if (!room) {
+      set_error(res, 404, "unknown_room", "no room '" + id + "' on this server (it may have closed: GET /api/rooms)");
+      return nullptr;
+    }
+    room->presence().touch();
+    return room;
+  });
 
-  register_game_routes(r, rt);  // state, select, pick, new game, camera (web/game_routes.cpp)
+  register_game_routes(r);  // state, select, pick, new game, camera, viewers (web/game_routes.cpp)
+  stream_routes();
+  room_routes();
 
-  r.get("/stream.mjpg",
-        {{"summary", "The live picture as a multipart MJPEG stream"},
-         {"responses",
-          {{"200",
-            {{"description", "multipart/x-mixed-replace JPEG frames"},
-             {"content",
-              {{"multipart/x-mixed-replace",
-                {{"schema", {{"type", "string"}, {"format", "binary"}}}}}}}}},
-           {"503", error_response("too many streams open")}}}},
-        [this, &rt](const httplib::Request&, httplib::Response& res) {
-          if (streams_.fetch_add(1) >= options_.max_streams) {
-            streams_.fetch_sub(1);
-            return set_error(res, 503, "too_many_streams",
-                             "at most " + std::to_string(options_.max_streams) +
-                                 " streams at once; try again later");
-          }
-          rt.frames().add_viewer();
-          auto last = std::make_shared<uint64_t>(0);
-          res.set_header("Cache-Control", "no-cache, no-store");
-          res.set_chunked_content_provider(
-              "multipart/x-mixed-replace; boundary=frame",
-              [&rt, last](size_t, httplib::DataSink& sink) {
-                try {
-                  if (rt.frames().closed()) return false;
-                  if (*last == 0 && !sink.write("--frame\r\n", 9)) return false;
-                  const auto frame = rt.frames().wait_newer(*last, kStreamPoll);
-                  if (!frame) return !rt.frames().closed();
-                  *last = frame->seq;
-                  const std::string head = "Content-Type: image/jpeg\r\nContent-Length: " +
-                                           std::to_string(frame->jpeg.size()) + "\r\n\r\n";
-                  // the boundary goes right after the JPEG: the browser shows the
-                  // frame at once instead of waiting for the next part to begin
-                  return sink.write(head.data(), head.size()) &&
-                         sink.write(reinterpret_cast<const char*>(frame->jpeg.data()),
-                                    frame->jpeg.size()) &&
-                         sink.write("\r\n--frame\r\n", 11);
-                } catch (...) {
-                  return false;
-                }
-              },
-              [this, &rt](bool) {
-                rt.frames().remove_viewer();
-                streams_.fetch_sub(1);
-              });
-        });
-
-  r.get("/api/events",
-        {{"summary", "Server-sent events: state changes, phases, turn results"},
-         {"responses",
-          {{"200",
-            {{"description", "text/event-stream"},
-             {"content", {{"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
-           {"503", error_response("too many streams open")}}}},
-        [this, &rt](const httplib::Request&, httplib::Response& res) {
-          if (streams_.fetch_add(1) >= options_.max_streams) {
-            streams_.fetch_sub(1);
-            return set_error(
-                res, 503, "too_many_streams",
-                "at most " + std::to_string(options_.max_streams) + " streams at once");
-          }
-          auto last = std::make_shared<uint64_t>(rt.events().last_seq());
-          auto idle = std::make_shared<int>(0);
-          res.set_header("Cache-Control", "no-cache");
-          res.set_chunked_content_provider(
-              "text/event-stream",
-              [&rt, last, idle](size_t, httplib::DataSink& sink) {
-                try {
-                  if (rt.events().closed()) return false;
-                  const auto events = rt.events().wait_after(*last, kStreamPoll);
-                  if (events.empty()) {
-                    // a comment now and then finds out whether the client is gone
-                    if (++*idle % 50 == 0) return sink.write(": ping\n\n", 8);
-                    return !rt.events().closed();
-                  }
-                  for (const Event& e : events) {
-                    *last = e.seq;
-                    const std::string msg = "id: " + std::to_string(e.seq) + "\nevent: " + e.type +
-                                            "\ndata: " + e.data + "\n\n";
-                    if (!sink.write(msg.data(), msg.size())) return false;
-                  }
-                  return true;
-                } catch (...) {
-                  return false;
-                }
-              },
-              [this](bool) { streams_.fetch_sub(1); });
-        });
-
-  auto frame_handler = [&rt](bool png) {
-    return [&rt, png](const httplib::Request& req, httplib::Response& res) {
+  auto frame_handler = [](bool png) {
+    return [png](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+      GameRuntime& rt = *room;
       OrbitView v = rt.view();
       int width = rt.options().stream_width, height = rt.options().stream_height;
       if (req.has_param("width")) {
@@ -315,16 +513,15 @@ void Server::routes() {
           {"400", e400},
           {"503", error_response("no render thread runs, or none answered in time")}}}};
   };
-  r.get("/frame.jpg", frame_doc("image/jpeg"), frame_handler(false));
-  r.get("/frame.png", frame_doc("image/png"), frame_handler(true));
+  r.room_get("/frame.jpg", frame_doc("image/jpeg"), frame_handler(false));
+  r.room_get("/frame.png", frame_doc("image/png"), frame_handler(true));
 
   r.get("/api/sessions",
         {{"summary", "The recorded sessions, newest first"},
          {"responses", {{"200", json_response("{sessions: [{id, bytes, modified, live}]}")}}}},
-        [&rt](const httplib::Request&, httplib::Response& res) {
-          set_json(
-              res, 200,
-              {{"sessions", list_sessions(rt.options().sessions_dir, rt.published()->session_id)}});
+        [this](const httplib::Request&, httplib::Response& res) {
+          set_json(res, 200,
+                   {{"sessions", list_sessions(runtime_.options().sessions_dir, rooms_->live_sessions())}});
         });
 
   r.get("/api/sessions/{id}",
@@ -334,22 +531,22 @@ void Server::routes() {
             {{"description", "the session file"},
              {"content", {{"application/x-ndjson", {{"schema", {{"type", "string"}}}}}}}}},
            {"404", error_response("no such session")}}}},
-        [&rt](const httplib::Request& req, httplib::Response& res) {
+        [this](const httplib::Request& req, httplib::Response& res) {
           const std::string id = req.matches[1];
-          const auto path = session_path(rt.options().sessions_dir, id);
+          const auto path = session_path(runtime_.options().sessions_dir, id);
           if (!path) return set_error(res, 404, "unknown_session", "no session '" + id + "'");
           if (!send_file(res, *path, "application/x-ndjson", id))
             return set_error(res, 404, "unknown_session", "no session '" + id + "'");
         });
 
-  register_lab_routes(r, rt);  // lab mode, /api/ik, /api/plan (web/lab_routes.cpp)
+  register_lab_routes(r);  // lab mode, /api/ik, /api/plan (web/lab_routes.cpp)
 
   // video exports of recorded sessions, run by a child jenga (web/export_routes.cpp)
   ExportJobsOptions xo;
-  xo.sessions_dir = rt.options().sessions_dir;
+  xo.sessions_dir = runtime_.options().sessions_dir;
   xo.executable = options_.jenga_executable;
   exports_ = std::make_unique<ExportJobs>(xo);
-  register_export_routes(r, *exports_, rt);
+  register_export_routes(r, *exports_, *rooms_);
 
   // the document of every route above (and of itself), from the same table
   r.get("/api/openapi.json",

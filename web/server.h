@@ -15,12 +15,11 @@
 #include <thread>
 
 #include "web/export_jobs.h"
+#include "web/http_transport.h"
+#include "web/rooms.h"
 #include "web/routes.h"
 #include "web/runtime.h"
 
-namespace httplib {
-class Server;
-}
 
 namespace jenga::web {
 
@@ -28,15 +27,23 @@ struct ServerOptions {
   std::string host = "127.0.0.1";
   int port = 8080;                 // 0: any free port (tests)
   std::string ui_dir;              // empty: the source tree's web/ui
-  int max_streams = 8;             // concurrent MJPEG + SSE connections
-  int rest_threads = 8;            // workers beyond the streams, for REST
+  // streams, budgeted apart: a tab holds one of each (its picture and its
+  // events); a room may hold a share of the server's
+  int max_pictures = 96;           // MJPEG streams, all rooms
+  int max_room_pictures = 32;      // MJPEG streams of one room
+  int max_events = 96;             // event streams, all rooms
+  int max_room_events = 32;        // event streams of one room
+  int rest_threads = 16;           // workers beyond the streams, for REST
   size_t max_payload = 64 * 1024;  // bytes of a request body
-  int listen_backlog = 128;        // pending connections the kernel queues (httplib's is 5)
+  int listen_backlog = 512;        // pending connections the kernel queues (httplib's is 5)
+  ConnectionLimits connections;    // slow and hostile clients (web/http_transport.h)
+  RoomsOptions rooms;              // how many, their ids' node, when idle ones close
   std::string jenga_executable;    // runs the export jobs (jenga serve: itself); empty: exports answer 503
 };
 
 class Server {
  public:
+  // `runtime` is the default room ("main"); the server makes the others
   Server(GameRuntime& runtime, const ServerOptions& options);
   ~Server();
 
@@ -47,21 +54,33 @@ class Server {
   // stops listening and ends every stream; returns within a second
   void stop();
   int port() const { return port_; }
-  int active_streams() const { return streams_.load(); }
+  int active_streams() const { return pictures_.load() + events_.load(); }
+  int active_pictures() const { return pictures_.load(); }
+  int active_events() const { return events_.load(); }
+  Rooms& rooms() { return *rooms_; }
+  // open connections, and connections refused for their address's cap
+  int connections() const;
+  uint64_t refused_connections() const;
   // every API route with its OpenAPI operation (what /api/openapi.json serves)
   const Router& router() const { return *router_; }
 
  private:
   void routes();
+  void room_routes();
+  void stream_routes();
   void static_files();
+  // a stream slot of `kind` in `room`, or false after writing the 503
+  bool take_stream(std::atomic<int>& server_count, int server_max, std::atomic<int>& room_count, int room_max,
+                   const char* code, const char* what, httplib::Response& res);
 
   GameRuntime& runtime_;
   ServerOptions options_;
-  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<HardenedHttp> http_;
+  std::unique_ptr<Rooms> rooms_;
   std::unique_ptr<Router> router_;
   std::unique_ptr<ExportJobs> exports_;  // video exports; stopped with the server
   std::map<std::string, std::pair<std::string, std::string>> files_;  // url -> (path, mime)
-  std::atomic<int> streams_{0};
+  std::atomic<int> pictures_{0}, events_{0};
   std::atomic<bool> stopping_{false};
   int port_ = -1;
 };

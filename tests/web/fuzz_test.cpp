@@ -450,7 +450,8 @@ TEST(FuzzTest, HostileRequestsGetJsonErrorsAndChangeNothing) {
   RuntimeOptions ro = testing::small_runtime();
   ro.paused = true;
   ServerOptions so;
-  so.max_streams = 2;
+  so.max_pictures = 2;
+  so.max_events = 2;
   so.max_payload = kMaxPayload;
   TestServer server("fuzz_test", ro, so);
 

@@ -22,7 +22,8 @@ class OpenApiTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     ServerOptions so;
-    so.max_streams = 4;
+    so.max_pictures = 4;
+    so.max_events = 4;
     server_ = new TestServer("openapi_test", testing::small_runtime(), so);
   }
   static void TearDownTestSuite() { delete server_; }

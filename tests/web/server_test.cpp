@@ -37,7 +37,7 @@ class ServerTest : public ::testing::Test {
     runtime_ = new GameRuntime(default_arm_model(), default_scene_def(), ro);
     ServerOptions so;
     so.port = 0;
-    so.max_streams = 3;
+    so.max_pictures = 3;
     so.max_payload = 8 * 1024;
     server_ = new Server(*runtime_, so);
     ASSERT_GT(server_->bind(), 0);
@@ -374,7 +374,7 @@ class PausedServerTest : public ::testing::Test {
     RuntimeOptions ro = testing::small_runtime();
     ro.paused = true;
     ServerOptions so;
-    so.max_streams = 2;
+    so.max_events = 2;
     server_ = new testing::TestServer("server_test_paused", ro, so);
   }
   static void TearDownTestSuite() { delete server_; }
