@@ -25,6 +25,13 @@ struct ServeArgs {
   std::string sessions = "sessions";
   std::string ui;
   int width = 960, height = 540;
+  std::string node = "local";
+  int max_rooms = 8;
+  int room_idle = 600;
+  int max_pictures = 96, max_room_pictures = 32, max_events = 96, max_room_events = 32;
+  int rest_threads = 16;
+  int per_address = 128;
+  double request_deadline = 3.0;
 };
 
 // Ctrl-C and SIGTERM stop the server from a thread of their own, not from a
@@ -85,6 +92,27 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     a->height = std::stoi(v[0].substr(x + 1));
     return a->width >= 64 && a->height >= 64 && a->width <= 2048 && a->height <= 2048;
   }, "size of the live stream, WxH (default 960x540)");
+  cmd.add_option("--node", a->node, "this server's name in the ids of its rooms (behind a proxy: one per server)")
+      ->capture_default_str();
+  cmd.add_option("--max-rooms", a->max_rooms, "rooms at once, the default room included")
+      ->capture_default_str()->check(CLI::Range(1, 256));
+  cmd.add_option("--room-idle", a->room_idle, "s: a room nobody watches or uses is closed after this")
+      ->capture_default_str()->check(CLI::Range(10, 7 * 24 * 3600));
+  cmd.add_option("--max-pictures", a->max_pictures, "picture streams (MJPEG) of the whole server")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  cmd.add_option("--max-room-pictures", a->max_room_pictures, "picture streams of one room")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  cmd.add_option("--max-events", a->max_events, "event streams (SSE) of the whole server")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  cmd.add_option("--max-room-events", a->max_room_events, "event streams of one room")
+      ->capture_default_str()->check(CLI::Range(1, 1024));
+  cmd.add_option("--rest-threads", a->rest_threads, "workers for REST beyond the streams")
+      ->capture_default_str()->check(CLI::Range(1, 256));
+  cmd.add_option("--max-connections-per-address", a->per_address,
+                 "connections one client address may hold (0: no cap; behind a proxy, which limits per client)")
+      ->capture_default_str()->check(CLI::Range(0, 100000));
+  cmd.add_option("--request-deadline", a->request_deadline, "s from a request's first byte to its last")
+      ->capture_default_str()->check(CLI::Range(0.1, 60.0));
   return [a] {
     const sigset_t stop_signals = block_stop_signals();  // before the runtime's threads
     web::RuntimeOptions ro;
@@ -105,6 +133,17 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     so.port = a->port;
     so.ui_dir = a->ui;
     so.jenga_executable = web::self_executable();  // export jobs run `jenga export` in a child
+    so.max_pictures = a->max_pictures;
+    so.max_room_pictures = a->max_room_pictures;
+    so.max_events = a->max_events;
+    so.max_room_events = a->max_room_events;
+    so.rest_threads = a->rest_threads;
+    so.connections.per_address = a->per_address;
+    so.connections.request_deadline_ms = static_cast<int>(a->request_deadline * 1000.0);
+    so.rooms.node = a->node;
+    so.rooms.max_rooms = a->max_rooms;
+    so.rooms.idle = std::chrono::seconds(a->room_idle);
+    if (!web::Rooms::valid_node(a->node)) throw BadInput("--node: 1 to 16 of a-z and 0-9, got '" + a->node + "'");
     web::Server server(*runtime, so);
     if (server.bind() < 0) {
       std::cerr << "jenga serve: cannot listen on " << a->host << ":" << a->port << " (in use?)\n";
@@ -113,7 +152,8 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     runtime->start();
     {
       SignalStopper stopper(stop_signals, [&server] { server.stop(); });
-      std::cout << "jenga: serving on http://" << a->host << ":" << server.port() << "  (Ctrl-C stops)" << std::endl;
+      std::cout << "jenga: serving on http://" << a->host << ":" << server.port() << "  (node " << a->node
+                << ", up to " << a->max_rooms << " rooms; Ctrl-C stops)" << std::endl;
       server.listen();
     }  // the stopper's thread is joined here, before the server goes
     runtime->stop();

@@ -219,23 +219,30 @@ void register_lab_routes(Router& r) {
         "both."},
        {"parameters",
         {query_param("x", "pixel column", {{"type", "number"}}, true),
-         query_param("y", "pixel row", {{"type", "number"}}, true)}},
+         query_param("y", "pixel row", {{"type", "number"}}, true),
+         query_param("viewer", "the viewer whose picture it is (its camera and size)", {{"type", "string"}})}},
        {"responses",
-        {{"200", json_response("{on: block|table|null, block, point, normal}")}, {"400", e400}}}},
+        {{"200", json_response("{on: block|table|null, block, point, normal}")},
+         {"400", e400},
+         {"404", error_response("no such viewer (unknown_viewer), or no such room")}}}},
       [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
         GameRuntime& rt = *room;
-        const auto x = read_query_number(req, "x", 0, rt.options().stream_width, res);
+        const std::string viewer = req.has_param("viewer") ? req.get_param_value("viewer") : "";
+        if (!viewer.empty() && !rt.viewers().contains(viewer))
+          return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room");
+        const Camera cam = rt.viewer_camera(viewer);
+        const auto x = read_query_number(req, "x", 0, cam.width, res);
         if (!x) return;
-        const auto y = read_query_number(req, "y", 0, rt.options().stream_height, res);
+        const auto y = read_query_number(req, "y", 0, cam.height, res);
         if (!y) return;
         auto vec = [](const Eigen::Vector3d& v) { return json{v.x(), v.y(), v.z()}; };
-        if (const auto hit = rt.pick(*x, *y))
+        if (const auto hit = pick_block(cam, *x, *y, rt.published()->boxes))
           return set_json(res, 200,
                           {{"on", "block"},
                            {"block", hit->id},
                            {"point", vec(hit->point_W)},
                            {"normal", vec(hit->normal_W)}});
-        const Ray ray = rt.stream_camera().pixel_to_ray(*x, *y);
+        const Ray ray = cam.pixel_to_ray(*x, *y);
         const double z = rt.scene().table_top_z;
         const Eigen::Vector3d half = 0.5 * rt.scene().table_size;
         if (std::abs(ray.direction_W.z()) > 1e-9) {

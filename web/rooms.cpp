@@ -74,7 +74,6 @@ std::variant<std::string, RoomRefusal> Rooms::create(const RoomRequest& request)
   o.seed = request.seed.value_or(o.seed);
   o.mode = request.mode.value_or(o.mode);
   o.session_tag = id;
-  o.paused = false;
   std::shared_ptr<GameRuntime> room;
   try {
     room = std::make_shared<GameRuntime>(m.model(), m.scene(), o);

@@ -57,6 +57,7 @@ World::Impl::~Impl() {
   if (contact_group) dJointGroupDestroy(contact_group);
   if (space) dSpaceDestroy(space);  // destroys its geoms (cleanup mode)
   if (world) dWorldDestroy(world);  // destroys bodies and joints
+  if (threading) dThreadingFreeImplementation(threading);
 }
 
 namespace {
@@ -123,6 +124,8 @@ World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower
   const PhysicsDef& p = scene.physics;
 
   w.world = dWorldCreate();
+  w.threading = dThreadingAllocateSelfThreadedImplementation();
+  dWorldSetStepThreadingImplementation(w.world, dThreadingImplementationGetFunctions(w.threading), w.threading);
   dWorldSetGravity(w.world, 0, 0, -p.gravity);
   dWorldSetERP(w.world, p.erp);
   dWorldSetCFM(w.world, p.cfm);
@@ -197,11 +200,18 @@ void World::step() {
     apply_servo(w, arm);
   }
   collide(w);
-  const unsigned long outer_seed = dRandGetSeed();
-  dRandSetSeed(w.rand_seed);
-  dWorldQuickStep(w.world, w.scene.physics.dt);
-  w.rand_seed = dRandGetSeed();
-  dRandSetSeed(outer_seed);
+  {
+    // ODE's solver draws from one random seed per process: each world keeps
+    // its own and swaps it in, and worlds stepping on other threads (rooms,
+    // forks) wait, so that a world's steps never see another's draws
+    static std::mutex seed_mutex;
+    std::lock_guard lock(seed_mutex);
+    const unsigned long outer_seed = dRandGetSeed();
+    dRandSetSeed(w.rand_seed);
+    dWorldQuickStep(w.world, w.scene.physics.dt);
+    w.rand_seed = dRandGetSeed();
+    dRandSetSeed(outer_seed);
+  }
   read_contacts_after_step(w);
   dJointGroupEmpty(w.contact_group);
   for (Arm& arm : w.arms) {

@@ -82,6 +82,9 @@ struct World::Impl {
   std::vector<BlockPose> layout;
 
   dWorldID world = nullptr;
+  // the world's own (single-threaded) job list: ODE's default one is one per
+  // process, and two worlds stepping on two threads corrupt it (rooms, issue 18)
+  dThreadingImplementationID threading = nullptr;
   dSpaceID space = nullptr;
   dJointGroupID contact_group = nullptr;
   std::deque<physics_detail::GeomTag> tags;  // stable addresses for geom data
