@@ -152,8 +152,8 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     runtime->start();
     {
       SignalStopper stopper(stop_signals, [&server] { server.stop(); });
-      std::cout << "jenga: serving on http://" << a->host << ":" << server.port() << "  (node " << a->node
-                << ", up to " << a->max_rooms << " rooms; Ctrl-C stops)" << std::endl;
+      std::cout << "jenga: serving on http://" << a->host << ":" << server.port() << "  (Ctrl-C stops)  node "
+                << a->node << ", up to " << a->max_rooms << " rooms" << std::endl;
       server.listen();
     }  // the stopper's thread is joined here, before the server goes
     runtime->stop();

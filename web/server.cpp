@@ -104,6 +104,13 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
     // a body comes with its length. httplib reads a body framed by nothing
     // until the connection closes (RFC 9112: there is none), and applies no
     // payload limit to a chunked one; browsers send Content-Length anyway
+    // a DELETE without framing has no body (curl and httplib's client send
+    // none): it is read as empty instead of until the connection closes.
+    // httplib hands this handler its own, non-const request
+    if (req.method == "DELETE" && lengths == 0 && codings == 0) {
+      const_cast<httplib::Request&>(req).set_header("Content-Length", "0");
+      return httplib::Server::HandlerResponse::Unhandled;
+    }
     if (reads_body && (lengths == 0 || codings > 0)) {
       set_error(res, 411, "length_required",
                 "a " + req.method + " request needs Content-Length (0 for no body)" +

@@ -1,9 +1,11 @@
-// The browser UI: the live MJPEG view, picking by click, hover info, orbit
-// by drag, zoom by wheel, and a side panel fed by /api/state and /api/events.
+// The browser UI's game page: the side panel fed by api/state and
+// api/events of this page's room, toasts and banners; the live picture and
+// its camera are view.js's, the rooms card lobby.js's.
+import { api, url, room, onRoomGone, isRoomGone } from '/room.js';
+import { installView } from '/view.js';
+
 const $ = (id) => document.getElementById(id);
-const view = $('view');
 let state = null;
-let stream = { width: 960, height: 540 };
 
 function toast(message, kind = 'error') {
   const el = document.createElement('div');
@@ -13,32 +15,9 @@ function toast(message, kind = 'error') {
   setTimeout(() => el.remove(), kind === 'error' ? 6000 : 3500);
 }
 
-// a fetch that answers JSON or throws an Error whose message is for people:
-// the server's own words when it sent an error, else what went wrong
-async function api(method, path, body) {
-  let res;
-  try {
-    res = await fetch(path, {
-      method,
-      headers: body ? { 'Content-Type': 'application/json' } : {},
-      body: body ? JSON.stringify(body) : undefined,
-    });
-  } catch {
-    throw new Error('The server is not answering. Is jenga serve still running?');
-  }
-  let data = null;
-  try { data = await res.json(); } catch { /* empty */ }
-  if (!res.ok) {
-    const msg = data && data.error ? data.error.message : `The server answered ${res.status} ${res.statusText}`.trim();
-    const err = new Error(msg.charAt(0).toUpperCase() + msg.slice(1));
-    err.code = data?.error?.code;
-    throw err;
-  }
-  return data;
-}
-
 // a banner over the view while the server or the live picture is away
 function banner(id, message) {
+  if (isRoomGone()) return;  // the page says so instead
   let el = document.getElementById(id);
   if (!message) { el?.remove(); return; }
   if (!el) {
@@ -51,97 +30,7 @@ function banner(id, message) {
   el.textContent = message;
 }
 
-// the live picture: a refused or broken stream says so and is retried
-let streamRetry = null;
-view.addEventListener('error', () => {
-  banner('stream-banner', 'The live picture is not available (the server may be busy with other viewers). Retrying…');
-  clearTimeout(streamRetry);
-  streamRetry = setTimeout(() => { view.src = `/stream.mjpg?t=${Date.now()}`; }, 3000);
-});
-view.addEventListener('load', () => banner('stream-banner', null));
-
-// pixel of the stream under a mouse event (the image is scaled to fit)
-function streamPixel(ev) {
-  const r = view.getBoundingClientRect();
-  const x = ((ev.clientX - r.left) / r.width) * stream.width;
-  const y = ((ev.clientY - r.top) / r.height) * stream.height;
-  if (x < 0 || y < 0 || x >= stream.width || y >= stream.height) return null;
-  return [x, y];
-}
-
-// click selects, drag orbits
-let drag = null;
-view.addEventListener('mousedown', (ev) => {
-  if (ev.button !== 0) return;
-  drag = { x: ev.clientX, y: ev.clientY, moved: false, az: state?.camera?.azimuth ?? 0, el: state?.camera?.elevation ?? 0.4 };
-});
-window.addEventListener('mousemove', (ev) => {
-  if (drag) {
-    const dx = ev.clientX - drag.x, dy = ev.clientY - drag.y;
-    if (Math.hypot(dx, dy) > 4) { drag.moved = true; view.classList.add('dragging'); }
-    if (drag.moved) orbit(drag.az - dx * 0.008, Math.max(-0.2, Math.min(1.45, drag.el + dy * 0.006)));
-  }
-});
-window.addEventListener('mouseup', async (ev) => {
-  if (!drag) return;
-  const wasDrag = drag.moved;
-  drag = null;
-  view.classList.remove('dragging');
-  if (wasDrag) return;
-  const px = streamPixel(ev);
-  if (!px) return;
-  try {
-    const r = await api('POST', '/api/select', { pixel: px });
-    toast(r.queued ? `Block ${r.block} is next: the pusher starts on it once the stacker has the block in play`
-                   : `Block ${r.block}: the robots are on it`, 'info');
-  } catch (e) { toast(e.message); }
-});
-
-let orbitPending = null, orbitBusy = false;
-async function orbit(azimuth, elevation, distance) {
-  orbitPending = { azimuth, elevation, ...(distance ? { distance } : {}) };
-  if (orbitBusy) return;
-  orbitBusy = true;
-  while (orbitPending) {
-    const body = orbitPending; orbitPending = null;
-    try {
-      const cam = await api('POST', '/api/camera', body);
-      if (state) state.camera = cam;
-    } catch (e) { toast(e.message); }
-  }
-  orbitBusy = false;
-}
-view.addEventListener('wheel', (ev) => {
-  ev.preventDefault();
-  const c = state?.camera; if (!c) return;
-  const d = Math.max(0.4, Math.min(3.0, c.distance * (ev.deltaY > 0 ? 1.1 : 1 / 1.1)));
-  c.distance = d;
-  orbit(c.azimuth, c.elevation, d);
-}, { passive: false });
-
-// hover: which block, and may it be taken
-let hoverTimer = null;
-view.addEventListener('mousemove', (ev) => {
-  if (drag) return;
-  clearTimeout(hoverTimer);
-  hoverTimer = setTimeout(async () => {
-    const px = streamPixel(ev);
-    const tip = $('tip');
-    if (!px) { tip.hidden = true; return; }
-    try {
-      const p = await api('GET', `/api/pick?x=${px[0].toFixed(1)}&y=${px[1].toFixed(1)}`);
-      if (p.block === null) { tip.hidden = true; return; }
-      const where = p.level === null || p.level === undefined ? 'in play' : `level ${p.level}, slot ${p.slot}`;
-      tip.innerHTML = `<b>Block ${p.block}</b> · ${where}<br>` +
-        (p.legal ? '<span class="ok">may be taken: click</span>' : `<span class="no">${escapeHtml(p.why_not || 'may not be taken')}</span>`);
-      const r = $('stage').getBoundingClientRect();
-      tip.style.left = `${ev.clientX - r.left}px`;
-      tip.style.top = `${ev.clientY - r.top}px`;
-      tip.hidden = false;
-    } catch { tip.hidden = true; }
-  }, 60);
-});
-view.addEventListener('mouseleave', () => { $('tip').hidden = true; });
+const picture = installView({ toast, banner, defaultCamera: () => state?.camera });
 
 function escapeHtml(s) { return String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c])); }
 
@@ -150,14 +39,14 @@ $('new-game').addEventListener('submit', async (ev) => {
   ev.preventDefault();
   const f = new FormData(ev.target);
   try {
-    await api('POST', '/api/game', { mode: f.get('mode'), levels: Number(f.get('levels')), seed: Number(f.get('seed')) });
+    await api('POST', url('api/game'), { mode: f.get('mode'), levels: Number(f.get('levels')), seed: Number(f.get('seed')) });
     toast('New game', 'info');
   } catch (e) { toast(e.message); }
 });
 $('autoplay').addEventListener('click', async () => {
   const f = new FormData($('new-game'));
   try {
-    await api('POST', '/api/game', { mode: 'autoplay', levels: Number(f.get('levels')), seed: Number(f.get('seed')) });
+    await api('POST', url('api/game'), { mode: 'autoplay', levels: Number(f.get('levels')), seed: Number(f.get('seed')) });
   } catch (e) { toast(e.message); }
 });
 
@@ -165,7 +54,6 @@ $('autoplay').addEventListener('click', async () => {
 const modeNames = { 'one-player': 'One player', 'two-player': 'Two players', autoplay: 'Autoplay', build: 'Build' };
 function render(s) {
   state = s;
-  stream = s.stream || stream;
   $('mode').textContent = modeNames[s.mode] || s.mode;
   $('whose').textContent = s.over ? 'game over' : s.players === 2 ? `Player ${s.current_player + 1}` : (s.turn ? `turn ${s.turns + 1}` : 'your move');
   if (!s.over && s.turn) {
@@ -246,21 +134,45 @@ function turnItem(t) {
   return li;
 }
 
+let away = false;  // the last poll found no server: on its return, check this tab's viewer
 async function poll() {
   try {
-    render(await api('GET', '/api/state'));
+    render(await api('GET', url('api/state')));
     banner('server-banner', null);
+    if (away && (await picture.checkViewer())) picture.openStream();
+    away = false;
   } catch (e) {
+    if (isRoomGone()) return;
+    away = true;
     banner('server-banner', `${e.message} Retrying…`);
   }
   setTimeout(poll, 300);
 }
 
+let events = null;
 function listen() {
-  const es = new EventSource('/api/events');
-  es.addEventListener('refused', (ev) => toast(JSON.parse(ev.data).message));
-  es.addEventListener('error', (ev) => { if (ev.data) toast(JSON.parse(ev.data).message); });
+  events = new EventSource(url('api/events'));
+  events.addEventListener('refused', (ev) => toast(JSON.parse(ev.data).message));
+  events.addEventListener('error', (ev) => { if (ev.data) toast(JSON.parse(ev.data).message); });
 }
+
+// a room that is not (or no longer) on the server: the page says so, plainly
+onRoomGone(() => {
+  events?.close();
+  const view = $('view');
+  view.removeAttribute('src');
+  const box = document.createElement('section');
+  box.id = 'room-gone';
+  box.setAttribute('role', 'alert');
+  const h = Object.assign(document.createElement('h1'), { textContent: `There is no room “${room.id}” here` });
+  const p = Object.assign(document.createElement('p'), {
+    textContent: 'This server has no room with that id: it may have closed (a room closes when nobody has used it ' +
+      'for a while), or the link is mistyped. The lobby lists the rooms there are, and opens new ones.' });
+  const a = Object.assign(document.createElement('a'), { href: '/#rooms-card', className: 'button primary', textContent: 'Go to the lobby' });
+  box.append(h, p, a);
+  document.body.replaceChildren(box);
+  document.title = 'No such room — Jenga';
+});
 
 poll();
 listen();

@@ -3,6 +3,9 @@
 // (POST /api/sessions/{id}/export, with the size, the frame rate and the
 // view the stream has now); the card polls GET /api/exports/{job} for its
 // progress and offers the finished MP4 for download (streamed from disk).
+// Sessions and exports are the server's, not a room's: absolute URLs.
+import { picture } from '/view.js';
+
 const POLL_MS = 500;
 
 async function api(method, path, body) {
@@ -90,9 +93,12 @@ async function follow(job, slot) {
 async function startExport(id, slot, button) {
   const [width, height] = document.getElementById('export-size').value.split('x').map(Number);
   const fps = Number(document.getElementById('export-fps').value);
+  // the view this tab sees now (its own camera, or the room's)
+  const c = picture.camera();
+  const view = c ? { azimuth: c.azimuth, elevation: c.elevation, distance: c.distance, target: c.target } : {};
   button.disabled = true;
   try {
-    const job = await api('POST', `/api/sessions/${encodeURIComponent(id)}/export`, { width, height, fps });
+    const job = await api('POST', `/api/sessions/${encodeURIComponent(id)}/export`, { width, height, fps, ...view });
     await follow(job, slot);
   } catch (e) {
     slot.replaceChildren(el('span', { className: 'export-error', textContent: e.message }));

@@ -3,27 +3,15 @@
 // target pose (typed, or picked in the picture with an approach direction),
 // see every closed-form IK solution and Newton-Raphson's run, preview
 // solutions as ghosts, plan with RRT-Connect and execute, and show the
-// collision spheres and screw axes. Everything goes through the REST API.
+// collision spheres and screw axes. Everything goes through the REST API of
+// the page's room; the picture is this tab's (view.js): a drag orbits its
+// own camera, a click picks a target point with it.
+import { api, url, withViewer } from '/room.js';
+import { picture } from '/view.js';
+
 const $ = (id) => document.getElementById(id);
 const DEG = 180 / Math.PI;
 const JOINTS = 6;
-
-async function api(method, path, body) {
-  const res = await fetch(path, {
-    method,
-    headers: body ? { 'Content-Type': 'application/json' } : {},
-    body: body ? JSON.stringify(body) : undefined,
-  });
-  let data = null;
-  try { data = await res.json(); } catch { /* empty */ }
-  if (!res.ok) {
-    const err = new Error(data && data.error ? data.error.message : `${res.status} ${res.statusText}`);
-    err.data = data;
-    err.status = res.status;
-    throw err;
-  }
-  return data;
-}
 
 const esc = (s) => String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c]));
 const fmt = (v, d = 3) => (v === null || v === undefined ? '—' : Number(v).toFixed(d));
@@ -31,12 +19,11 @@ const fmt = (v, d = 3) => (v === null || v === undefined ? '—' : Number(v).toF
 const lab = {
   active: false,
   arm: 'pusher',
-  info: null,         // GET /api/lab
+  info: null,         // GET api/lab
   dragging: -1,       // the slider being dragged
   ik: null,           // the last IK answer
   previews: new Set(),
   plan: null,         // the plan being followed
-  drag: null,         // a drag on the picture orbits the camera
 };
 
 function panelHtml() {
@@ -120,7 +107,7 @@ function say(message, kind = 'error') {
 
 function armInfo() { return lab.info?.arms?.find((a) => a.name === lab.arm); }
 
-// the panel from GET /api/lab
+// the panel from GET api/lab
 function renderInfo() {
   const a = armInfo();
   if (!a) return;
@@ -144,14 +131,14 @@ function renderInfo() {
 
 async function poll() {
   if (lab.active) {
-    try { lab.info = await api('GET', '/api/lab'); renderInfo(); } catch { /* restarting */ }
+    try { lab.info = await api('GET', url('api/lab')); renderInfo(); } catch { /* restarting */ }
   }
   setTimeout(poll, lab.active ? 250 : 1000);
 }
 
 async function jog(joint, value) {
   try {
-    await api('POST', '/api/lab/jog', { arm: lab.arm, joint, value });
+    await api('POST', url('api/lab/jog'), { arm: lab.arm, joint, value });
     say('');
   } catch (e) { say(e.message); }
 }
@@ -192,14 +179,10 @@ function approachDir(hit) {
   return { down: [0, 0, -1], '+x': [1, 0, 0], '-x': [-1, 0, 0], '+y': [0, 1, 0], '-y': [0, -1, 0] }[a];
 }
 
-async function pickAt(ev) {
-  const view = $('view');
-  const r = view.getBoundingClientRect();
-  const w = view.naturalWidth || 960, h = view.naturalHeight || 540;
-  const x = ((ev.clientX - r.left) / r.width) * w, y = ((ev.clientY - r.top) / r.height) * h;
-  if (x < 0 || y < 0 || x >= w || y >= h) return;
+async function pickAt([x, y]) {
   try {
-    const hit = await api('GET', `/api/lab/pick?x=${x.toFixed(1)}&y=${y.toFixed(1)}`);
+    const q = `x=${x.toFixed(1)}&y=${y.toFixed(1)}`;
+    const hit = await withViewer((id) => api('GET', url(`api/lab/pick?${q}&viewer=${encodeURIComponent(id)}`)));
     if (!hit.on) return say('Nothing there: click on the table or a block.');
     const pose = approachPose(hit.point, approachDir(hit), Number($('lab-standoff').value) / 1000);
     setTarget(pose.position, pose.rpy);
@@ -208,56 +191,10 @@ async function pickAt(ev) {
   } catch (e) { say(e.message); }
 }
 
-// in the lab the picture is the lab's: a click picks a target point (not a
-// block to play), a drag orbits and the wheel zooms as in the game
-let cameraPending = null, cameraBusy = false;
-async function moveCamera(body) {
-  cameraPending = body;
-  if (cameraBusy) return;
-  cameraBusy = true;
-  while (cameraPending) {
-    const b = cameraPending; cameraPending = null;
-    try { await api('POST', '/api/camera', b); } catch (e) { say(e.message); }
-  }
-  cameraBusy = false;
-}
-function pictureLayer() {
-  const layer = document.createElement('div');
-  layer.id = 'lab-pick-layer';
-  layer.hidden = true;
-  layer.addEventListener('mousedown', async (ev) => {
-    if (ev.button !== 0) return;
-    lab.drag = { x: ev.clientX, y: ev.clientY, moved: false, camera: null };
-    const d = lab.drag;
-    try { d.camera = (await api('GET', '/api/state')).camera; } catch { /* no orbit then */ }
-  });
-  window.addEventListener('mousemove', (ev) => {
-    const d = lab.drag;
-    if (!d) return;
-    const dx = ev.clientX - d.x, dy = ev.clientY - d.y;
-    if (Math.hypot(dx, dy) > 4) d.moved = true;
-    if (d.moved && d.camera)
-      moveCamera({ azimuth: d.camera.azimuth - dx * 0.008, elevation: Math.max(-0.2, Math.min(1.45, d.camera.elevation + dy * 0.006)) });
-  });
-  window.addEventListener('mouseup', (ev) => {
-    const d = lab.drag;
-    lab.drag = null;
-    if (d && !d.moved && lab.active) pickAt(ev);
-  });
-  layer.addEventListener('wheel', async (ev) => {
-    ev.preventDefault();
-    try {
-      const c = (await api('GET', '/api/state')).camera;
-      moveCamera({ distance: Math.max(0.4, Math.min(3.0, c.distance * (ev.deltaY > 0 ? 1.1 : 1 / 1.1))) });
-    } catch { /* ignore */ }
-  }, { passive: false });
-  return layer;
-}
-
 async function solve() {
   const tbody = $('lab-rows').querySelector('tbody');
   try {
-    lab.ik = await api('POST', '/api/ik', { arm: lab.arm, pose: targetPose() });
+    lab.ik = await api('POST', url('api/ik'), { arm: lab.arm, pose: targetPose() });
     say('');
   } catch (e) {
     lab.ik = null;
@@ -289,7 +226,7 @@ async function solve() {
 
 async function sendGhosts() {
   const ghosts = [...lab.previews].map((k) => ({ arm: lab.arm, joints: lab.ik.solutions[k].joints }));
-  try { await api('POST', '/api/lab/overlays', { ghosts }); } catch (e) { say(e.message); }
+  try { await api('POST', url('api/lab/overlays'), { ghosts }); } catch (e) { say(e.message); }
 }
 
 async function planTo(k, execute) {
@@ -297,16 +234,16 @@ async function planTo(k, execute) {
   if (!s) return;
   $('lab-plan-stats').textContent = 'Planning…';
   try {
-    const r = await api('POST', '/api/plan', { arm: lab.arm, goal: { joints: s.joints }, execute });
+    const r = await api('POST', url('api/plan'), { arm: lab.arm, goal: { joints: s.joints }, execute });
     lab.plan = r.plan;
-    if ($('lab-trace').checked) await api('POST', '/api/lab/overlays', { trace: r.plan });
+    if ($('lab-trace').checked) await api('POST', url('api/lab/overlays'), { trace: r.plan });
     followPlan(r.plan);
   } catch (e) { $('lab-plan-stats').textContent = e.message; say(e.message); }
 }
 
 async function followPlan(id) {
   let job;
-  try { job = await api('GET', `/api/plans/${id}`); } catch (e) { return say(e.message); }
+  try { job = await api('GET', url(`api/plans/${id}`)); } catch (e) { return say(e.message); }
   if (id !== lab.plan) return;
   const el = $('lab-plan-stats');
   if (job.status !== 'done' || (job.execute && job.execution === 'pending')) {
@@ -330,7 +267,7 @@ async function followPlan(id) {
 
 async function overlays() {
   try {
-    await api('POST', '/api/lab/overlays', {
+    await api('POST', url('api/lab/overlays'), {
       spheres: { pusher: $('lab-spheres-pusher').checked, stacker: $('lab-spheres-stacker').checked },
       screw_axes: { pusher: $('lab-axes-pusher').checked, stacker: $('lab-axes-stacker').checked },
       trace: $('lab-trace').checked ? (lab.plan || true) : false,
@@ -344,15 +281,13 @@ function setMode(mode) {
   $('mode-game').setAttribute('aria-pressed', String(!lab.active));
   $('mode-lab').setAttribute('aria-pressed', String(lab.active));
   $('lab-panel').hidden = !lab.active;
-  $('lab-pick-layer').hidden = !lab.active;
+  picture.onPick = lab.active ? pickAt : null;
   history.replaceState(null, '', lab.active ? '#lab' : '#');
 }
 
 function init() {
   const panel = $('lab-panel');
   panel.innerHTML = panelHtml();
-  // a layer over the picture: in the lab a click picks a target point
-  $('stage').appendChild(pictureLayer());
 
   $('mode-game').addEventListener('click', async () => {
     if (!lab.active) return;
@@ -361,7 +296,7 @@ function init() {
     for (const id of ['lab-spheres-pusher', 'lab-spheres-stacker', 'lab-axes-pusher', 'lab-axes-stacker']) $(id).checked = false;
     lab.previews.clear();
     document.querySelectorAll('.lab-preview').forEach((b) => b.setAttribute('aria-pressed', 'false'));
-    await api('POST', '/api/lab/overlays', { spheres: false, screw_axes: false, ghosts: [], trace: false }).catch(() => {});
+    await api('POST', url('api/lab/overlays'), { spheres: false, screw_axes: false, ghosts: [], trace: false }).catch(() => {});
   });
   $('mode-lab').addEventListener('click', () => setMode('lab'));
   $('lab-arm').addEventListener('change', async (ev) => {
@@ -369,7 +304,7 @@ function init() {
     lab.previews.clear();
     lab.ik = null;
     $('lab-rows').querySelector('tbody').innerHTML = '';
-    await api('POST', '/api/lab/overlays', { ghosts: [] }).catch(() => {});
+    await api('POST', url('api/lab/overlays'), { ghosts: [] }).catch(() => {});
     renderInfo();
   });
   for (let i = 0; i < JOINTS; ++i) {
@@ -386,7 +321,7 @@ function init() {
   $('lab-home').addEventListener('click', async () => {
     const a = armInfo();
     if (!a) return;
-    try { await api('POST', '/api/lab/jog', { arm: lab.arm, joints: a.home }); say(''); } catch (e) { say(e.message); }
+    try { await api('POST', url('api/lab/jog'), { arm: lab.arm, joints: a.home }); say(''); } catch (e) { say(e.message); }
   });
   $('lab-use-current').addEventListener('click', () => {
     const a = armInfo();
