@@ -17,6 +17,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libompl-dev
   chromium
+  nginx   # scripts/cluster.sh and tests/cluster: several servers behind one proxy
 )
 # node and npm: the machine may ship its own (which conflicts with Debian's npm)
 command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
@@ -30,7 +31,17 @@ if ((${#missing[@]})); then
   [[ $(id -u) -ne 0 ]] && SUDO="sudo"
   export DEBIAN_FRONTEND=noninteractive
   $SUDO apt-get update -q
+  # installing nginx would start the system's nginx on port 80: no package
+  # may start a service here (policy-rc.d's 101), scripts/cluster.sh runs its own
+  policy=""
+  if [[ ! -e /usr/sbin/policy-rc.d ]]; then
+    policy=/usr/sbin/policy-rc.d
+    trap '$SUDO rm -f "$policy"' EXIT  # removed also when the install fails
+    printf '#!/bin/sh\nexit 101\n' | $SUDO tee "$policy" >/dev/null
+    $SUDO chmod +x "$policy"
+  fi
   $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
+  [[ -n "$policy" ]] && $SUDO rm -f "$policy"
 fi
 
 if ((DEPS_ONLY)); then exit 0; fi

@@ -29,3 +29,12 @@ if(NODE_EXECUTABLE AND EXISTS /usr/bin/chromium AND EXISTS ${CMAKE_CURRENT_SOURC
     set_tests_properties(e2e_${e2e_name} PROPERTIES ENVIRONMENT "JENGA_BIN=$<TARGET_FILE:jenga>" TIMEOUT 600 LABELS e2e)
   endforeach()
 endif()
+
+# the cluster behind nginx (scripts/cluster.sh): node's test runner and plain
+# fetch, no browser; it skips itself when there is no nginx and it may not install one
+if(NODE_EXECUTABLE)
+  add_test(NAME cluster COMMAND ${NODE_EXECUTABLE} --test --test-reporter=tap ${CMAKE_CURRENT_SOURCE_DIR}/cluster/cluster.test.mjs
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster PROPERTIES ENVIRONMENT "JENGA_BIN=$<TARGET_FILE:jenga>" TIMEOUT 600 LABELS cluster
+                       SKIP_REGULAR_EXPRESSION "# SKIP")
+endif()
