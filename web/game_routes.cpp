@@ -39,7 +39,7 @@ struct PickView {
 };
 
 std::optional<PickView> pick_view(GameRuntime& rt, const std::string& viewer, std::optional<uint64_t> frame,
-                                  httplib::Response& res) {
+                                  std::optional<StreamSize> shown, httplib::Response& res) {
   if (frame) {
     const auto f = rt.frame(*frame);
     if (!f) {
@@ -54,7 +54,26 @@ std::optional<PickView> pick_view(GameRuntime& rt, const std::string& viewer, st
     set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room (POST api/viewers makes one)");
     return std::nullopt;
   }
-  return PickView{rt.viewer_camera(viewer), rt.published()};
+  return PickView{shown ? rt.viewer_camera(viewer, *shown) : rt.viewer_camera(viewer), rt.published()};
+}
+
+// the size of the picture the client shows, [w, h], within the streams' limits
+bool read_shown_size(const json& body, std::optional<StreamSize>& shown, httplib::Response& res) {
+  if (!body.contains("size")) return true;
+  const json& v = body["size"];
+  if (!v.is_array() || v.size() != 2 || !v[0].is_number_integer() || !v[1].is_number_integer()) {
+    set_error(res, 400, "bad_request", "size: expected [width, height] in pixels (the picture clicked)");
+    return false;
+  }
+  const int w = v[0], h = v[1];
+  if (w < kMinStreamSide || w > kMaxStreamWidth || h < kMinStreamSide || h > kMaxStreamHeight) {
+    set_error(res, 422, "out_of_range",
+              "size: " + std::to_string(kMinStreamSide) + ".." + std::to_string(kMaxStreamWidth) + " x " +
+                  std::to_string(kMinStreamSide) + ".." + std::to_string(kMaxStreamHeight) + " pixels");
+    return false;
+  }
+  shown = StreamSize{w, h};
+  return true;
 }
 
 // "viewer" and "frame" of a select's body
@@ -74,10 +93,11 @@ bool read_pick_fields(const json& body, std::string& viewer, std::optional<uint6
   return true;
 }
 
-json viewer_json(const ViewerInfo& v) {
+json viewer_json(const GameRuntime& rt, const ViewerInfo& v) {
   return {{"id", v.id},
           {"own_camera", v.own.has_value()},
           {"camera", v.own ? view_json(*v.own) : json(nullptr)},
+          {"view", view_json(rt.view_of(v.id))},  // what it shows (its own, the one it follows, or the default)
           {"follows", v.follows.empty() ? json(nullptr) : json(v.follows)},
           {"width", v.width},
           {"height", v.height},
@@ -124,7 +144,9 @@ void register_game_routes(Router& r) {
                                       {"maxItems", 2},
                                       {"description", "[x, y] in the picture of `viewer` or of `frame`, else of the default stream"}}},
                                     {"viewer", {{"type", "string"}, {"description", "the viewer whose picture was clicked (its camera and size)"}}},
-                                    {"frame", {{"type", "integer"}, {"description", "the X-Frame-Id of the picture clicked: its camera and the state it showed"}}}}}})},
+                                    {"frame", {{"type", "integer"}, {"description", "the X-Frame-Id of the picture clicked: its camera and the state it showed"}}},
+                                    {"size", {{"type", "array"}, {"items", {{"type", "integer"}}}, {"minItems", 2}, {"maxItems", 2},
+                                              {"description", "[width, height] of the viewer's picture clicked (default: its stream's size now)"}}}}}})},
        {"responses",
         {{"202", json_response("accepted: {accepted, block, queued}; the state's turn or next names the block")},
          {"400", e400},
@@ -149,8 +171,9 @@ void register_game_routes(Router& r) {
         } else if (body.contains("pixel")) {
           std::string viewer;
           std::optional<uint64_t> frame;
-          if (!read_pick_fields(body, viewer, frame, res)) return;
-          const auto at = pick_view(rt, viewer, frame, res);
+          std::optional<StreamSize> shown;
+          if (!read_pick_fields(body, viewer, frame, res) || !read_shown_size(body, shown, res)) return;
+          const auto at = pick_view(rt, viewer, frame, shown, res);
           if (!at) return;
           const auto px = read_pixel(body, "pixel", at->camera.width, at->camera.height, res);
           if (!px) return;
@@ -176,7 +199,9 @@ void register_game_routes(Router& r) {
           {query_param("x", "pixel column", {{"type", "number"}}, true),
            query_param("y", "pixel row", {{"type", "number"}}, true),
            query_param("viewer", "the viewer whose picture it is (its camera and size)", {{"type", "string"}}),
-           query_param("frame", "the X-Frame-Id of the picture: its camera and the state it showed", {{"type", "integer"}})}},
+           query_param("frame", "the X-Frame-Id of the picture: its camera and the state it showed", {{"type", "integer"}}),
+           query_param("width", "of the viewer's picture (with height; default: its stream's size now)", {{"type", "integer"}}),
+           query_param("height", "of the viewer's picture", {{"type", "integer"}})}},
          {"responses",
           {{"200", json_response("the block (null when none) with level, slot, legal, why_not")},
            {"400", e400},
@@ -191,7 +216,15 @@ void register_game_routes(Router& r) {
             if (!f) return;
             frame = static_cast<uint64_t>(*f);
           }
-          const auto at = pick_view(rt, viewer, frame, res);
+          std::optional<StreamSize> shown;
+          if (req.has_param("width") || req.has_param("height")) {
+            const auto w = read_query_number(req, "width", kMinStreamSide, kMaxStreamWidth, res);
+            if (!w) return;
+            const auto h = read_query_number(req, "height", kMinStreamSide, kMaxStreamHeight, res);
+            if (!h) return;
+            shown = StreamSize{static_cast<int>(*w), static_cast<int>(*h)};
+          }
+          const auto at = pick_view(rt, viewer, frame, shown, res);
           if (!at) return;
           const auto x = read_query_number(req, "x", 0, at->camera.width, res);
           if (!x) return;
@@ -318,7 +351,7 @@ void register_game_routes(Router& r) {
            const auto info = rt.viewers().info(viewer);
            if (!info) return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room");
            json out = view_json(rt.view_of(viewer));
-           out["viewer"] = viewer_json(*info);
+           out["viewer"] = viewer_json(rt, *info);
            set_json(res, 200, out);
          });
 
@@ -335,7 +368,7 @@ void register_game_routes(Router& r) {
                                    "this room keeps " + std::to_string(room->options().max_viewers) +
                                        " viewers at most; idle ones are forgotten after two minutes");
                 }
-                json out = viewer_json(*room->viewers().info(*id));
+                json out = viewer_json(*room, *room->viewers().info(*id));
                 out["viewer"] = *id;
                 set_json(res, 201, out);
               });
@@ -345,7 +378,7 @@ void register_game_routes(Router& r) {
               {"responses", {{"200", json_response("{viewers: [...], renders, draws}")}}}},
              [](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
                json list = json::array();
-               for (const ViewerInfo& v : room->viewers().list()) list.push_back(viewer_json(v));
+               for (const ViewerInfo& v : room->viewers().list()) list.push_back(viewer_json(*room, v));
                set_json(res, 200, {{"viewers", list}, {"renders", room->renders()}, {"draws", room->draws()}});
              });
 }

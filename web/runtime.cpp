@@ -248,7 +248,7 @@ void GameRuntime::set_view(const OrbitView& view) {
 }
 
 Camera GameRuntime::stream_camera() const {
-  return orbit_camera(view(), options_.stream_width, options_.stream_height);
+  return picture_camera(view(), options_.stream_width, options_.stream_height);
 }
 
 OrbitView GameRuntime::view_of(const std::string& viewer) const {
@@ -259,8 +259,12 @@ OrbitView GameRuntime::view_of(const std::string& viewer) const {
 
 Camera GameRuntime::viewer_camera(const std::string& viewer) const {
   const auto info = viewer.empty() ? std::nullopt : viewers_.info(viewer);
-  if (!info || info->width == 0) return orbit_camera(view_of(viewer), options_.stream_width, options_.stream_height);
-  return orbit_camera(view_of(viewer), info->width, info->height);
+  if (!info || info->width == 0) return picture_camera(view_of(viewer), options_.stream_width, options_.stream_height);
+  return picture_camera(view_of(viewer), info->width, info->height);
+}
+
+Camera GameRuntime::viewer_camera(const std::string& viewer, StreamSize shown) const {
+  return picture_camera(view_of(viewer), shown.width, shown.height);
 }
 
 namespace {

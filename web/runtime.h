@@ -98,6 +98,12 @@ struct StreamSize {
 };
 StreamSize stream_size(int width, int height);
 
+// the camera of a picture of the live game: the view's vertical field of view
+// at 16:9 and wider, widened for a taller picture so that it shows at least
+// what a 16:9 one does across (a phone's or a tall window's picture would
+// otherwise cut the arms off at the sides)
+Camera picture_camera(OrbitView view, int width, int height);
+
 // one open picture stream: the render thread draws it with its viewer's view
 // (or the room's default) at its size, and puts the frames in its hub
 struct StreamSlot {
@@ -223,6 +229,9 @@ class GameRuntime {
   // the camera of a viewer's picture: its view at its latest stream's size
   // (the default stream's size before it has opened one)
   Camera viewer_camera(const std::string& viewer) const;
+  // the same at the size of the picture the client shows (a stream being
+  // re-opened at a new size: the click is in the old picture)
+  Camera viewer_camera(const std::string& viewer, StreamSize shown) const;
   // a frame that went out, while it is kept (kKeptFrames): its camera and state
   std::optional<FrameRecord> frame(uint64_t id) const;
 

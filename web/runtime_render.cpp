@@ -39,18 +39,24 @@ int round16(double v) { return static_cast<int>(std::lround(v / 16.0)) * 16; }
 }  // namespace
 
 StreamSize stream_size(int width, int height) {
-  double w = std::clamp(width, kMinStreamSide, kMaxStreamWidth);
-  double h = std::clamp(height, kMinStreamSide, kMaxStreamHeight);
-  const double area = w * h;
-  if (area > kMaxStreamPixels) {
-    const double k = std::sqrt(kMaxStreamPixels / area);
-    w *= k;
-    h *= k;
-  }
-  StreamSize s{round16(w), round16(h)};
+  // scaled evenly (the picture keeps its shape) into the limits, then rounded
+  double w = std::max(width, 1), h = std::max(height, 1);
+  const double k = std::min({1.0, kMaxStreamWidth / w, kMaxStreamHeight / h, std::sqrt(kMaxStreamPixels / (w * h))});
+  w *= k;
+  h *= k;
+  StreamSize s{std::min(round16(w), kMaxStreamWidth), std::min(round16(h), kMaxStreamHeight)};
   s.width = std::max(s.width, kMinStreamSide);
   s.height = std::max(s.height, kMinStreamSide);
   return s;
+}
+
+Camera picture_camera(OrbitView view, int width, int height) {
+  constexpr double kWide = 16.0 / 9.0;
+  constexpr double kMaxVfov = 1.9;  // rad (109 deg): a very tall picture stops widening here
+  const double aspect = static_cast<double>(width) / height;
+  if (aspect < kWide)
+    view.vfov = std::min(kMaxVfov, 2.0 * std::atan(std::tan(0.5 * view.vfov) * kWide / aspect));
+  return orbit_camera(view, width, height);
 }
 
 std::shared_ptr<StreamSlot> GameRuntime::open_stream(const std::string& viewer, StreamSize size) {
@@ -126,7 +132,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
   jpeg.quality = options_.jpeg_quality;
   for (const Group& g : groups) {
     try {
-      const Camera cam = orbit_camera(g.view, g.size.width, g.size.height);
+      const Camera cam = picture_camera(g.view, g.size.width, g.size.height);
       const FrameView fv = renderer.render_frame(build_scene(scene_input(*p, cam)));
       auto frame = std::make_shared<Frame>();
       frame->jpeg = encoder.encode_pixels(fv.rgba, fv.width, fv.height, 4, true, jpeg);
@@ -285,7 +291,7 @@ void GameRuntime::render_loop() {
     if (job) {
       try {
         const auto p = published();
-        job->done.set_value(renderer->render(build_scene(scene_input(*p, orbit_camera(job->view, job->width, job->height)))));
+        job->done.set_value(renderer->render(build_scene(scene_input(*p, picture_camera(job->view, job->width, job->height)))));
       } catch (...) {
         job->done.set_exception(std::current_exception());
       }

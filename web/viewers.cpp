@@ -1,5 +1,8 @@
 #include "web/viewers.h"
 
+#include <cstdio>
+#include <random>
+
 namespace jenga::web {
 
 namespace {
@@ -9,11 +12,19 @@ constexpr int kMaxFollowDepth = 8;
 
 }  // namespace
 
+Viewers::Viewers(size_t max_viewers) : max_(max_viewers) {
+  char hex[8];
+  std::snprintf(hex, sizeof hex, "%04x", static_cast<unsigned>(std::random_device{}() & 0xffff));
+  epoch_ = hex;
+}
+
 std::optional<std::string> Viewers::add() {
   std::lock_guard lock(mutex_);
   if (viewers_.size() >= max_) return std::nullopt;
   std::string id = std::to_string(next_++);
   id.insert(id.begin(), 'v');  // (not "v" + ...: g++ 12 warns of a false -Wrestrict there)
+  id += '-';
+  id += epoch_;
   viewers_[id] = {ViewerInfo{id, std::nullopt, "", 0, 0, 0}, Clock::now()};
   return id;
 }

@@ -2,7 +2,7 @@
 // viewer with its own camera, or none (it sees the room's default view, and
 // shares that view's one render with every other such viewer of its size).
 // A viewer may follow another (a presenter): it then sees what that one sees.
-// Ids are handed out here ("v1", "v2", ...) so that a client cannot grow the
+// Ids are handed out here ("v1-3fa2", "v2-3fa2", ...) so that a client cannot grow the
 // table with ids of its own making; a viewer without a stream for a while is
 // forgotten.
 #pragma once
@@ -29,7 +29,7 @@ struct ViewerInfo {
 class Viewers {
  public:
   using Clock = std::chrono::steady_clock;
-  explicit Viewers(size_t max_viewers = 256) : max_(max_viewers) {}
+  explicit Viewers(size_t max_viewers = 256);
 
   // a new viewer's id; nullopt when the room has max_viewers already
   std::optional<std::string> add();
@@ -64,6 +64,10 @@ class Viewers {
   mutable std::mutex mutex_;
   std::map<std::string, Entry> viewers_;
   uint64_t next_ = 1;
+  // a part of every id new with each room (and server start), so that a tab
+  // still holding an id from before a restart is told it is unknown instead
+  // of getting someone else's camera
+  std::string epoch_;
 };
 
 }  // namespace jenga::web

@@ -195,6 +195,16 @@ TEST(Viewers, EachViewerTurnsOnlyItsOwnPictureAndPicksWithIt) {
   EXPECT_EQ(get_json(s, "/api/pick?" + at + "&viewer=" + v1)["block"], block);
   const Eigen::Vector2d px2 = pixel_of(*p, block, rt.viewer_camera(v2));
   EXPECT_NE(get_json(s, "/api/pick?" + at + "&viewer=" + v2)["block"], block);
+  // a click in a picture of another size (a stream re-opening) says the size it saw
+  const Eigen::Vector2d small = pixel_of(*p, block, picture_camera(rt.view_of(v2), 480, 272));
+  EXPECT_EQ(get_json(s, "/api/pick?x=" + std::to_string(small.x()) + "&y=" + std::to_string(small.y()) +
+                        "&viewer=" + v2 + "&width=480&height=272")["block"],
+            block);
+  const auto [sized, chosen] = post_json(s, "/api/select", R"({"viewer":")" + v2 + R"(","size":[480,272],"pixel":[)" +
+                                                               std::to_string(small.x()) + "," +
+                                                               std::to_string(small.y()) + "]}");
+  EXPECT_NE(code_of(chosen), "no_block") << chosen.dump();
+  EXPECT_EQ(post_json(s, "/api/select", R"({"viewer":")" + v2 + R"(","size":[20,20],"pixel":[1,1]})").first, 422);
   EXPECT_EQ(get_json(s, "/api/pick?x=" + std::to_string(px2.x()) + "&y=" + std::to_string(px2.y()) +
                         "&viewer=" + v2)["block"],
             block);
@@ -277,6 +287,22 @@ int open_stream(int port, const std::string& path) {
   return fd;
 }
 
+TEST(Streams, TheSizeAskedIsRoundedAndKeepsItsShape) {
+  EXPECT_EQ(stream_size(960, 540).width, 960);
+  const StreamSize big = stream_size(3200, 2000);
+  EXPECT_LE(big.width * big.height, kMaxStreamPixels + 16 * 2000);
+  EXPECT_NEAR(static_cast<double>(big.width) / big.height, 1.6, 0.03);
+  const StreamSize tall = stream_size(390, 5000);
+  EXPECT_LE(tall.height, kMaxStreamHeight);
+  EXPECT_GE(tall.width, kMinStreamSide);
+  EXPECT_EQ(stream_size(10, 10).width, kMinStreamSide);
+  // a 16:9 picture is the view as it is; a taller one shows at least as much across
+  const OrbitView v;
+  EXPECT_DOUBLE_EQ(picture_camera(v, 960, 540).fy, orbit_camera(v, 960, 540).fy);
+  const Camera wide = picture_camera(v, 960, 540), phone = picture_camera(v, 384, 320);
+  EXPECT_NEAR(wide.width / wide.fx, phone.width / phone.fx, 1e-9);
+}
+
 TEST(Streams, PicturesAndEventsAreBudgetedApartPerRoom) {
   ServerOptions so;
   so.max_room_pictures = 1;
@@ -350,13 +376,16 @@ std::string outcome(int fd, int ms) {
 TEST(Connections, AnAddressOverItsCapIsRefusedAndAStalledRequestLosesItsConnection) {
   ServerOptions so;
   so.connections.per_address = 3;
-  so.connections.request_deadline_ms = 300;
+  so.connections.request_deadline_ms = 1500;  // long enough to see all three held on a loaded machine
   TestServer s("rooms_connections", paused_runtime(), so);
+  // the server's own ready check has gone (its connection counted against the cap)
+  for (int i = 0; i < 500 && s.server->connections() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::vector<int> stalled;
   for (int i = 0; i < 3; ++i) stalled.push_back(half_open(s.port()));
   for (int i = 0; i < 500 && s.server->connections() < 3; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(s.server->connections(), 3);
+  ASSERT_EQ(s.server->connections(), 3) << "refused " << s.server->refused_connections();
   // the fourth from the same address is answered 503 and closed
   const auto refused = testing::raw_exchange(s.port(), "GET /api/state HTTP/1.1\r\nHost: x\r\n\r\n");
   EXPECT_EQ(refused.status, 503) << refused.bytes;

@@ -134,16 +134,16 @@ function turnItem(t) {
   return li;
 }
 
-let away = false;  // the last poll found no server: on its return, check this tab's viewer
+let away = false;  // a poll found no server: on its return, this tab takes a new viewer
 async function poll() {
   try {
     render(await api('GET', url('api/state')));
     banner('server-banner', null);
-    if (away && (await picture.checkViewer())) picture.openStream();
+    if (away) picture.renewViewer();
     away = false;
   } catch (e) {
     if (isRoomGone()) return;
-    away = true;
+    away = away || e.status === undefined;  // no answer at all (not a busy one): it may restart
     banner('server-banner', `${e.message} Retrying…`);
   }
   setTimeout(poll, 300);

@@ -78,7 +78,7 @@ function roomItem(r) {
   const a = el('a', { href: r.url, textContent: r.name || r.id, className: 'room-name' });
   if (here) a.setAttribute('aria-current', 'page');
   const facts = r.starting ? 'starting…' : [modeName[r.mode] || r.mode, r.over ? 'over' : `turn ${r.turn}`,
-    `${r.viewers} viewer${r.viewers === 1 ? '' : 's'}`].join(' · ');
+    `${r.pictures} watching`].join(' · ');  // open pictures: a viewer is kept a while after its tab closed
   const li = el('li', { className: `room${here ? ' here' : ''}` }, [
     el('div', { className: 'row' }, [a, el('span', { className: 'small muted', textContent: here ? 'this room' : '' })]),
     el('div', { className: 'small muted', textContent: facts }),

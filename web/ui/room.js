@@ -95,16 +95,19 @@ export function noteViewer(info, camera) {
 }
 
 // what this tab sees: the viewer's own camera, the one of whom it follows
-// (from a GET api/viewers list), else the room's default view (the state's)
+// (from a GET api/viewers list, else as the follow's answer said), else the
+// room's default view (the state's)
 export function seenCamera(viewers, defaultCamera) {
   if (viewer.own && viewer.camera) return viewer.camera;
+  if (!viewer.follows) return defaultCamera ?? viewer.camera;
   const byId = new Map((viewers || []).map((v) => [v.id, v]));
-  let v = viewer.follows ? byId.get(viewer.follows) : null;
+  let v = byId.get(viewer.follows);
   for (let hops = 0; v && hops < 16; ++hops) {
     if (v.own_camera && v.camera) return v.camera;
-    v = v.follows ? byId.get(v.follows) : null;
+    if (!v.follows) return defaultCamera ?? viewer.camera;
+    v = byId.get(v.follows);
   }
-  return defaultCamera;
+  return viewer.camera ?? defaultCamera;
 }
 
 // the picture fills its box (object-fit: cover, centred): the pixel of the

@@ -13,6 +13,7 @@ const MAX_PIXEL_RATIO = 2;      // a sharper picture than this costs the server 
 const RESIZE_SLACK = 0.1;       // the box may change this much before the stream is re-opened
 const RESIZE_DEBOUNCE_MS = 400;
 const VIEWERS_POLL_MS = 4000;   // the Follow list, and whether the server still knows this viewer
+const STREAM_RETRY_MS = 3000;
 const DRAG_SLOP = { mouse: 4, pen: 6, touch: 10 };  // px a press may move and still be a click
 const ZOOM = { min: 0.4, max: 3.0, step: 1.1 };
 
@@ -24,6 +25,8 @@ export function installView({ toast, banner, defaultCamera }) {
   const view = document.getElementById('view');
   const tip = document.getElementById('tip');
   const stage = document.getElementById('stage');
+  if (matchMedia('(pointer: coarse)').matches)
+    document.getElementById('hint').textContent = 'Tap a block to take it · drag to orbit · pinch to zoom';
   let asked = null;  // the CSS box the open stream was sized for
   let viewers = [];  // the last GET api/viewers
 
@@ -37,6 +40,7 @@ export function installView({ toast, banner, defaultCamera }) {
     return { width: w, height: h, cssWidth: r.width, cssHeight: r.height };
   }
   function openStream() {
+    clearTimeout(streamRetry);
     if (!viewer.id || isRoomGone()) return;
     const s = wantedSize();
     if (!(s.width > 0 && s.height > 0)) return;  // not laid out (hidden)
@@ -44,44 +48,66 @@ export function installView({ toast, banner, defaultCamera }) {
     view.dataset.viewer = viewer.id;
     view.src = url(`stream.mjpg?viewer=${encodeURIComponent(viewer.id)}&width=${s.width}&height=${s.height}`);
   }
-  onViewer(openStream);
+  // a new viewer (the first, or one made because the server forgot the
+  // last): its stream, and the view the last one had of its own
+  let ownView = null;  // this tab's own camera, kept across new viewers
+  onViewer(() => {
+    openStream();
+    drawFollow();
+    if (ownView) {
+      const { azimuth, elevation, distance, target } = ownView;
+      moveCamera({ azimuth, elevation, distance, target });
+    }
+  });
 
-  let resizeTimer = null;
-  new ResizeObserver(() => {
+  // the box resized by more than the slack: the stream again at its new size
+  const resized = () => {
+    if (!asked) return Boolean(viewer.id);  // (it was not laid out when its stream was due)
     const r = view.getBoundingClientRect();
     const off = (now, then) => Math.abs(now - then) > RESIZE_SLACK * then;
-    if (!asked) { clearTimeout(resizeTimer); resizeTimer = setTimeout(openStream, RESIZE_DEBOUNCE_MS); return; }
-    if (!off(r.width, asked.cssWidth) && !off(r.height, asked.cssHeight)) return;
+    return off(r.width, asked.cssWidth) || off(r.height, asked.cssHeight);
+  };
+  let resizeTimer = null;
+  new ResizeObserver(() => {
+    if (!resized()) return;
     clearTimeout(resizeTimer);
-    resizeTimer = setTimeout(openStream, RESIZE_DEBOUNCE_MS);
+    resizeTimer = setTimeout(() => { if (resized()) openStream(); }, RESIZE_DEBOUNCE_MS);
   }).observe(view);
 
   // a refused or broken stream says so and is retried, with a new viewer
   // when the server has forgotten this one
   let streamRetry = null;
+  async function retryStream() {
+    const known = await checkViewer();
+    if (known === true) openStream();
+    else if (known === null && !isRoomGone()) streamRetry = setTimeout(retryStream, STREAM_RETRY_MS);
+    // (false: a new viewer is on its way, and opens its own stream)
+  }
   view.addEventListener('error', () => {
     if (isRoomGone() || !view.getAttribute('src')) return;
     banner('stream-banner', 'The live picture is not available (the server may be busy with other viewers). Retrying…');
     clearTimeout(streamRetry);
-    streamRetry = setTimeout(async () => {
-      if (await checkViewer()) openStream();
-    }, 3000);
+    streamRetry = setTimeout(retryStream, STREAM_RETRY_MS);
   });
   view.addEventListener('load', () => banner('stream-banner', null));
 
-  // is this tab's viewer still known? a new one (which opens its stream) if not; true when it is
+  // is this tab's viewer still known? true; false when not (a new one is
+  // being made, which opens its stream); null when the server did not say
   async function checkViewer() {
     try {
       const r = await fetch(url('api/viewers'));
-      if (!r.ok) return false;
+      if (!r.ok) return null;
       viewers = (await r.json()).viewers;
-    } catch { return false; }
+    } catch { return null; }
     const me = viewers.find((v) => v.id === viewer.id);
     if (!me) { newViewer().catch(() => {}); return false; }
     noteViewer(me);
     drawFollow();
     return true;
   }
+  // after the server was away: it may have restarted, and handed this id to
+  // another tab since, so this tab takes a new one
+  function renewViewer() { newViewer().catch(() => {}); }
   async function pollViewers() {
     if (!document.hidden && viewer.id && !isRoomGone()) await checkViewer();
     if (!isRoomGone()) setTimeout(pollViewers, VIEWERS_POLL_MS);
@@ -99,12 +125,15 @@ export function installView({ toast, banner, defaultCamera }) {
         const cam = await withViewer((id) => api('POST', url('api/camera'), { viewer: id, ...b }));
         const { viewer: info, ...camera } = cam;
         noteViewer(info, camera);
+        ownView = viewer.own ? { ...camera } : null;
         drawFollow();
       } catch (e) { toast(e.message); }
     }
     cameraBusy = false;
   }
-  const seen = () => seenCamera(viewers, defaultCamera()) || viewer.camera;
+  const seen = () => seenCamera(viewers, defaultCamera());
+  // the same, asked of the server when the page knows none yet (its first state is not in)
+  const seenNow = async () => seen() ?? (await api('GET', url('api/state')).catch(() => ({}))).camera;
 
   // pointers: one drags (orbit) or clicks (select); two pinch (zoom)
   const pointers = new Map();
@@ -116,13 +145,13 @@ export function installView({ toast, banner, defaultCamera }) {
     pointers.set(ev.pointerId, { x: ev.clientX, y: ev.clientY });
     tip.hidden = true;
     if (pointers.size === 1) {
-      const c = seen();
-      drag = { id: ev.pointerId, x: ev.clientX, y: ev.clientY, moved: false, slop: DRAG_SLOP[ev.pointerType] ?? 4,
-        camera: c ? { ...c } : null };
+      const d = drag = { id: ev.pointerId, x: ev.clientX, y: ev.clientY, moved: false,
+        slop: DRAG_SLOP[ev.pointerType] ?? 4, camera: null };
+      seenNow().then((c) => { if (c) d.camera = { ...c }; });
     } else if (pointers.size === 2) {
       const [a, b] = [...pointers.values()];
-      const c = seen();
-      pinch = { span: Math.hypot(a.x - b.x, a.y - b.y), distance: c?.distance };
+      const p = pinch = { span: Math.hypot(a.x - b.x, a.y - b.y), distance: null };
+      seenNow().then((c) => { p.distance = c?.distance; });
       if (drag) drag.moved = true;  // a pinch is never a click
     }
   });
@@ -142,7 +171,12 @@ export function installView({ toast, banner, defaultCamera }) {
   });
   const release = (ev) => {
     if (!pointers.delete(ev.pointerId)) return;
-    if (pointers.size < 2) pinch = null;
+    if (pinch && pointers.size < 2) {  // a pinch ends the gesture: the finger left does not orbit
+      pinch = null;
+      drag = null;
+      view.classList.remove('dragging');
+      return;
+    }
     if (!drag || drag.id !== ev.pointerId) return;
     const wasDrag = drag.moved;
     drag = null;
@@ -153,11 +187,11 @@ export function installView({ toast, banner, defaultCamera }) {
   view.addEventListener('pointercancel', release);
 
   const clampZoom = (d) => Math.max(ZOOM.min, Math.min(ZOOM.max, d));
-  view.addEventListener('wheel', (ev) => {
+  view.addEventListener('wheel', async (ev) => {
     ev.preventDefault();
-    const c = seen(); if (!c) return;
+    const c = await seenNow(); if (!c) return;
+    // (kept in the object seen: the next notch zooms on from here before the answer is in)
     c.distance = clampZoom(c.distance * (ev.deltaY > 0 ? ZOOM.step : 1 / ZOOM.step));
-    if (viewer.camera) viewer.camera.distance = c.distance;
     moveCamera({ distance: c.distance });
   }, { passive: false });
 
@@ -166,7 +200,9 @@ export function installView({ toast, banner, defaultCamera }) {
     if (!px) return;
     if (picture.onPick) return picture.onPick(px);
     try {
-      const r = await withViewer((id) => api('POST', url('api/select'), { pixel: px, viewer: id }));
+      // the size of the picture clicked: while a resized stream re-opens it is not the stream's yet
+      const size = [view.naturalWidth, view.naturalHeight];
+      const r = await withViewer((id) => api('POST', url('api/select'), { pixel: px, viewer: id, size }));
       toast(r.queued ? `Block ${r.block} is next: the pusher starts on it once the stacker has the block in play`
                      : `Block ${r.block}: the robots are on it`, 'info');
     } catch (e) { toast(e.message); }
@@ -180,7 +216,7 @@ export function installView({ toast, banner, defaultCamera }) {
       const px = picturePixel(view, ev.clientX, ev.clientY);
       if (!px || !viewer.id) { tip.hidden = true; return; }
       try {
-        const q = `x=${px[0].toFixed(1)}&y=${px[1].toFixed(1)}`;
+        const q = `x=${px[0].toFixed(1)}&y=${px[1].toFixed(1)}&width=${view.naturalWidth}&height=${view.naturalHeight}`;
         const p = await withViewer((id) => api('GET', url(`api/pick?${q}&viewer=${encodeURIComponent(id)}`)));
         if (p.block === null) { tip.hidden = true; return; }
         const where = p.level === null || p.level === undefined ? 'in play' : `level ${p.level}, slot ${p.slot}`;
@@ -230,7 +266,7 @@ export function installView({ toast, banner, defaultCamera }) {
   picture.camera = seen;
   newViewer().catch((e) => banner('stream-banner', `No live picture: ${e.message}`));
   setTimeout(pollViewers, 1000);
-  return { openStream, checkViewer, camera: seen };
+  return { renewViewer, camera: seen };
 }
 
 function escapeHtml(s) { return String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c])); }
