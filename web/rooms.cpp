@@ -1,5 +1,7 @@
 #include "web/rooms.h"
 
+#include <malloc.h>
+
 #include <cstdio>
 #include <regex>
 
@@ -99,6 +101,11 @@ bool Rooms::close(const std::string& id) {
   }
   // its streams see the hubs closed and end; the last of them frees the room
   room->stop();
+  room.reset();
+  // a room's world and renderer are freed on the threads that made them,
+  // into glibc's per-thread arenas, which keep the pages: give them back so
+  // that the server's size says what it holds
+  malloc_trim(0);
   return true;
 }
 

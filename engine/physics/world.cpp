@@ -15,14 +15,24 @@ const char* to_string(ArmId a) {
 
 namespace physics_detail {
 
+namespace {
+
+// ODE's per-thread data, made on a thread's first use of ODE and freed when
+// the thread ends: a server makes a sim thread for every room it opens, and
+// the data of each ended thread was otherwise kept for good (issue 18)
+struct OdeThreadData {
+  OdeThreadData() { dAllocateODEDataForThread(dAllocateMaskAll); }
+  ~OdeThreadData() { dCleanupODEAllDataForThread(); }
+  OdeThreadData(const OdeThreadData&) = delete;
+  OdeThreadData& operator=(const OdeThreadData&) = delete;
+};
+
+}  // namespace
+
 void ensure_ode_ready() {
   static std::once_flag once;
   std::call_once(once, [] { dInitODE2(0); });
-  thread_local bool allocated = false;
-  if (!allocated) {
-    dAllocateODEDataForThread(dAllocateMaskAll);
-    allocated = true;
-  }
+  thread_local OdeThreadData data;
 }
 
 Eigen::Isometry3d body_pose(dBodyID b) {
