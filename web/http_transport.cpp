@@ -189,8 +189,10 @@ void WorkerPool::work() {
       fn = std::move(jobs_.front());
       jobs_.pop_front();
       waiting_.store(jobs_.size());
+      busy_.fetch_add(1);
     }
     fn();
+    busy_.fetch_sub(1);
   }
 }
 
@@ -267,7 +269,7 @@ bool HardenedHttp::serve(socket_t sock) {
     bool ready = strm.buffered();
     while (!ready && svr_sock_ != INVALID_SOCKET && Clock::now() < deadline) {
       const WorkerPool* pool = pool_.load();
-      if (served && pool && pool->waiting() > 0) break;
+      if (served && pool && pool->starved()) break;
       pollfd p{sock, POLLIN, 0};
       const int n = ::poll(&p, 1, kIdlePollMs);
       if (n < 0 || (n > 0 && (p.revents & (POLLERR | POLLNVAL)))) break;

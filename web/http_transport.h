@@ -36,6 +36,9 @@ class WorkerPool final : public httplib::TaskQueue {
   void enqueue(std::function<void()> fn) override;
   void shutdown() override;
   size_t waiting() const { return waiting_.load(); }
+  // connections wait and every worker is busy (a job just queued while a
+  // worker is free is not: that worker takes it in a moment)
+  bool starved() const { return waiting_.load() > 0 && busy_.load() >= threads_.size(); }
   size_t workers() const { return threads_.size(); }
 
  private:
@@ -43,7 +46,7 @@ class WorkerPool final : public httplib::TaskQueue {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::function<void()>> jobs_;
-  std::atomic<size_t> waiting_{0};
+  std::atomic<size_t> waiting_{0}, busy_{0};
   bool shutdown_ = false;
   std::vector<std::thread> threads_;
 };

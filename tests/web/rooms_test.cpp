@@ -404,5 +404,36 @@ TEST(Connections, AnAddressOverItsCapIsRefusedAndAStalledRequestLosesItsConnecti
   EXPECT_EQ(s.client().Get("/api/state")->status, 200);
 }
 
+TEST(Connections, IdleKeepAliveConnectionsGiveTheirWorkersUpToWaitingOnes) {
+  ServerOptions so;
+  so.max_pictures = 1;  // three workers in all
+  so.max_events = 1;
+  so.rest_threads = 1;
+  TestServer s("rooms_keepalive", paused_runtime(), so);
+  for (int i = 0; i < 500 && s.server->connections() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  // three clients each get an answer and keep their connections open: every
+  // worker waits for its client's next request (for up to 2 s, keep-alive)
+  std::vector<int> idle;
+  for (int i = 0; i < 3; ++i) {
+    const int fd = open_stream(s.port(), "/api/rooms");
+    ASSERT_GE(fd, 0);
+    char buf[4096];
+    pollfd p{fd, POLLIN, 0};
+    ASSERT_GT(::poll(&p, 1, 10000 * testing::kSlowdown), 0);
+    ASSERT_GT(::recv(fd, buf, sizeof buf, 0), 0);
+    idle.push_back(fd);
+  }
+  ASSERT_EQ(s.server->connections(), 3);
+  // a fourth client is answered as soon as an idle connection gives way, not
+  // when the keep-alive runs out
+  const auto start = std::chrono::steady_clock::now();
+  const auto answer = testing::raw_exchange(s.port(), "GET /api/rooms HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(answer.status, 200);
+  EXPECT_LT(waited, 1.5 * testing::kSlowdown) << "the fourth waited for a keep-alive to run out";
+  for (int fd : idle) ::close(fd);
+}
+
 }  // namespace
 }  // namespace jenga::web
