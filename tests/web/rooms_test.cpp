@@ -327,7 +327,8 @@ TEST(Streams, PicturesAndEventsAreBudgetedApartPerRoom) {
 
 TEST(Rooms, ARoomNobodyUsesClosesAndKeepsItsSession) {
   ServerOptions so;
-  so.rooms.idle = std::chrono::seconds(0);
+  // a second idle closes a room: time enough to open its stream after making it
+  so.rooms.idle = std::chrono::seconds(1 * testing::kSlowdown);
   so.rooms.sweep = std::chrono::milliseconds(50);
   TestServer s("rooms_idle", paused_runtime(), so);
   const json room = post_json(s, "/api/rooms", "{}").second["room"];
@@ -337,7 +338,8 @@ TEST(Rooms, ARoomNobodyUsesClosesAndKeepsItsSession) {
   for (int i = 0; i < 500 && s.server->active_events() < 1; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ASSERT_EQ(s.server->active_events(), 1);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // watched for longer than the idle time, through many sweeps
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500 * testing::kSlowdown));
   ASSERT_TRUE(s.server->rooms().find(id)) << "a watched room closed";
   ::close(held);  // noticed at the stream's next ping
   for (int i = 0; i < 1000 && s.server->rooms().find(id); ++i)
