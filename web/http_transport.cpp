@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -249,6 +250,10 @@ bool HardenedHttp::process_and_close_socket(socket_t sock) {
     linger_close(sock);
     return false;
   }
+  // httplib writes an answer's head and body apart: with Nagle on, the body
+  // waited for the client's delayed ACK of the head (40 ms on loopback)
+  const int one = 1;
+  ::setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   connections_.fetch_add(1);
   const bool ok = serve(sock);
   connections_.fetch_sub(1);

@@ -259,6 +259,10 @@ SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) co
 }
 
 void GameRuntime::render_loop() {
+  // a thread's own nice value (Linux), before the renderer exists: the
+  // rasterizer's threads that llvmpipe starts with the first context inherit
+  // it, and the sims keep theirs
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kRenderNice);
   std::unique_ptr<Renderer> renderer;
   try {
     renderer = std::make_unique<Renderer>();
@@ -267,8 +271,6 @@ void GameRuntime::render_loop() {
     end_rendering(std::string("the renderer is unavailable: ") + e.what());
     return;
   }
-  // a thread's own nice value (Linux): the sims keep theirs
-  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), kRenderNice);
   JpegEncoder encoder;
   uint64_t frame_seq = 0;
   const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
