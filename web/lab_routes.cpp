@@ -220,7 +220,9 @@ void register_lab_routes(Router& r) {
        {"parameters",
         {query_param("x", "pixel column", {{"type", "number"}}, true),
          query_param("y", "pixel row", {{"type", "number"}}, true),
-         query_param("viewer", "the viewer whose picture it is (its camera and size)", {{"type", "string"}})}},
+         query_param("viewer", "the viewer whose picture it is (its camera and size)", {{"type", "string"}}),
+         query_param("width", "of the viewer's picture (with height; default: its stream's size now)", {{"type", "integer"}}),
+         query_param("height", "of the viewer's picture", {{"type", "integer"}})}},
        {"responses",
         {{"200", json_response("{on: block|table|null, block, point, normal}")},
          {"400", e400},
@@ -230,7 +232,15 @@ void register_lab_routes(Router& r) {
         const std::string viewer = req.has_param("viewer") ? req.get_param_value("viewer") : "";
         if (!viewer.empty() && !rt.viewers().contains(viewer))
           return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room");
-        const Camera cam = rt.viewer_camera(viewer);
+        // the size of the picture clicked, while a resized stream re-opens
+        Camera cam = rt.viewer_camera(viewer);
+        if (req.has_param("width") || req.has_param("height")) {
+          const auto w = read_query_number(req, "width", kMinStreamSide, kMaxStreamWidth, res);
+          if (!w) return;
+          const auto h = read_query_number(req, "height", kMinStreamSide, kMaxStreamHeight, res);
+          if (!h) return;
+          cam = rt.viewer_camera(viewer, StreamSize{static_cast<int>(*w), static_cast<int>(*h)});
+        }
         const auto x = read_query_number(req, "x", 0, cam.width, res);
         if (!x) return;
         const auto y = read_query_number(req, "y", 0, cam.height, res);

@@ -181,7 +181,9 @@ function approachDir(hit) {
 
 async function pickAt([x, y]) {
   try {
-    const q = `x=${x.toFixed(1)}&y=${y.toFixed(1)}`;
+    // the size of the picture clicked: while a resized stream re-opens it is not the stream's yet
+    const img = document.getElementById('view');
+    const q = `x=${x.toFixed(1)}&y=${y.toFixed(1)}&width=${img.naturalWidth}&height=${img.naturalHeight}`;
     const hit = await withViewer((id) => api('GET', url(`api/lab/pick?${q}&viewer=${encodeURIComponent(id)}`)));
     if (!hit.on) return say('Nothing there: click on the table or a block.');
     const pose = approachPose(hit.point, approachDir(hit), Number($('lab-standoff').value) / 1000);
