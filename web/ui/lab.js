@@ -197,7 +197,8 @@ async function solve() {
   const tbody = $('lab-rows').querySelector('tbody');
   try {
     lab.ik = await api('POST', url('api/ik'), { arm: lab.arm, pose: targetPose() });
-    say('');
+    // an earlier error is cleared; what the click picked stays in view
+    if ($('lab-msg').classList.contains('error')) say('');
   } catch (e) {
     lab.ik = null;
     tbody.innerHTML = '';
