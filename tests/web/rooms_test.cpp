@@ -228,12 +228,8 @@ TEST(Viewers, EachViewerTurnsOnlyItsOwnPictureAndPicksWithIt) {
 
 // the first part of a picture stream: its X-Frame-Id (0 when none came)
 uint64_t first_frame_id(int port, const std::string& path) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return 0;
+  const int fd = testing::connect_local(port);
+  if (fd < 0) return 0;
   const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
   ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
   std::string got;
@@ -276,12 +272,8 @@ TEST(Viewers, AClickNamesTheFrameItWasAimedAtAndIsReadWithThatFramesCamera) {
 
 // a stream request on a connection of its own, held open until closed
 int open_stream(int port, const std::string& path) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return -1;
+  const int fd = testing::connect_local(port);
+  if (fd < 0) return -1;
   const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
   ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
   return fd;
@@ -351,12 +343,8 @@ TEST(Rooms, ARoomNobodyUsesClosesAndKeepsItsSession) {
 
 // a connection from 127.0.0.1 that sends half a request and stalls
 int half_open(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return -1;
+  const int fd = testing::connect_local(port);
+  if (fd < 0) return -1;
   const std::string partial = "GET /api/state HTTP/1.1\r\nHost: x\r\n";
   ::send(fd, partial.data(), partial.size(), MSG_NOSIGNAL);
   return fd;

@@ -89,6 +89,20 @@ struct RawAnswer {
   std::string after;  // what came after the first response (a second answer?)
 };
 
+// a connection to the test server on loopback; -1 if it cannot be made
+inline int connect_local(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (fd < 0 || ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    if (fd >= 0) ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
 // parses the first response out of `a.bytes`
 inline void parse_first_response(RawAnswer& a) {
   const size_t end = a.bytes.find("\r\n\r\n");
