@@ -2,6 +2,7 @@
 #include <pthread.h>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <functional>
 #include <iostream>
@@ -122,6 +123,10 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     ro.sessions_dir = a->sessions;
     ro.stream_width = a->width;
     ro.stream_height = a->height;
+    // room and viewer ids differ from one start to the next (they name
+    // nothing in a game's state; sessions replay without them)
+    const auto started = static_cast<uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
+    ro.viewer_epoch = static_cast<uint32_t>((started >> 10) & 0xffff);
     std::unique_ptr<web::GameRuntime> runtime;
     try {
       runtime = std::make_unique<web::GameRuntime>(default_arm_model(), default_scene_def(), ro);
@@ -143,6 +148,7 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     so.rooms.node = a->node;
     so.rooms.max_rooms = a->max_rooms;
     so.rooms.idle = std::chrono::seconds(a->room_idle);
+    so.rooms.id_seed = started;
     if (!web::Rooms::valid_node(a->node)) throw BadInput("--node: 1 to 16 of a-z and 0-9, got '" + a->node + "'");
     web::Server server(*runtime, so);
     if (server.bind() < 0) {

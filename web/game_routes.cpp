@@ -93,6 +93,20 @@ bool read_pick_fields(const json& body, std::string& viewer, std::optional<uint6
   return true;
 }
 
+}  // namespace
+
+bool read_shown_size_query(const httplib::Request& req, std::optional<StreamSize>& shown, httplib::Response& res) {
+  if (!req.has_param("width") && !req.has_param("height")) return true;
+  const auto w = read_query_number(req, "width", kMinStreamSide, kMaxStreamWidth, res);
+  if (!w) return false;
+  const auto h = read_query_number(req, "height", kMinStreamSide, kMaxStreamHeight, res);
+  if (!h) return false;
+  shown = StreamSize{static_cast<int>(*w), static_cast<int>(*h)};
+  return true;
+}
+
+namespace {
+
 json viewer_json(const GameRuntime& rt, const ViewerInfo& v) {
   return {{"id", v.id},
           {"own_camera", v.own.has_value()},
@@ -217,13 +231,7 @@ void register_game_routes(Router& r) {
             frame = static_cast<uint64_t>(*f);
           }
           std::optional<StreamSize> shown;
-          if (req.has_param("width") || req.has_param("height")) {
-            const auto w = read_query_number(req, "width", kMinStreamSide, kMaxStreamWidth, res);
-            if (!w) return;
-            const auto h = read_query_number(req, "height", kMinStreamSide, kMaxStreamHeight, res);
-            if (!h) return;
-            shown = StreamSize{static_cast<int>(*w), static_cast<int>(*h)};
-          }
+          if (!read_shown_size_query(req, shown, res)) return;
           const auto at = pick_view(rt, viewer, frame, shown, res);
           if (!at) return;
           const auto x = read_query_number(req, "x", 0, at->camera.width, res);

@@ -9,6 +9,7 @@
 
 #include "robots/kinematics.h"
 #include "web/api.h"
+#include "web/game_routes.h"
 #include "web/lab_inputs.h"
 #include "web/plan_jobs.h"
 // after Eigen: glibc's resolv.h (through httplib) defines _res, a name Eigen uses
@@ -233,14 +234,9 @@ void register_lab_routes(Router& r) {
         if (!viewer.empty() && !rt.viewers().contains(viewer))
           return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room");
         // the size of the picture clicked, while a resized stream re-opens
-        Camera cam = rt.viewer_camera(viewer);
-        if (req.has_param("width") || req.has_param("height")) {
-          const auto w = read_query_number(req, "width", kMinStreamSide, kMaxStreamWidth, res);
-          if (!w) return;
-          const auto h = read_query_number(req, "height", kMinStreamSide, kMaxStreamHeight, res);
-          if (!h) return;
-          cam = rt.viewer_camera(viewer, StreamSize{static_cast<int>(*w), static_cast<int>(*h)});
-        }
+        std::optional<StreamSize> shown;
+        if (!read_shown_size_query(req, shown, res)) return;
+        const Camera cam = shown ? rt.viewer_camera(viewer, *shown) : rt.viewer_camera(viewer);
         const auto x = read_query_number(req, "x", 0, cam.width, res);
         if (!x) return;
         const auto y = read_query_number(req, "y", 0, cam.height, res);

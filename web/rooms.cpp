@@ -24,7 +24,7 @@ Rooms::Rooms(GameRuntime& main, const RoomsOptions& options)
     : options_(options),
       // the default room belongs to the caller: this pointer never deletes it
       main_(std::shared_ptr<GameRuntime>(&main, [](GameRuntime*) {})),
-      ids_(std::random_device{}()) {
+      ids_(options.id_seed) {
   if (!valid_node(options_.node))
     throw std::invalid_argument("node '" + options_.node + "': 1 to 16 of a-z and 0-9");
   if (options_.max_rooms < 1) throw std::invalid_argument("max_rooms: at least 1 (the default room)");
@@ -56,6 +56,7 @@ std::shared_ptr<GameRuntime> Rooms::find(const std::string& id) const {
 
 std::variant<std::string, RoomRefusal> Rooms::create(const RoomRequest& request) {
   std::string id;
+  uint32_t epoch = 0;
   {
     std::lock_guard lock(mutex_);
     if (static_cast<int>(rooms_.size()) >= options_.max_rooms)
@@ -67,6 +68,7 @@ std::variant<std::string, RoomRefusal> Rooms::create(const RoomRequest& request)
       std::snprintf(hex, sizeof hex, "%06llx", static_cast<unsigned long long>(ids_() & 0xffffff));
       id = options_.node + "-" + hex;
     } while (rooms_.count(id));
+    epoch = static_cast<uint32_t>(ids_() & 0xffff);
     // held while the room is made (outside the lock), so that the cap holds
     rooms_[id] = {request.name, nullptr, std::chrono::system_clock::now()};
   }
@@ -76,6 +78,7 @@ std::variant<std::string, RoomRefusal> Rooms::create(const RoomRequest& request)
   o.seed = request.seed.value_or(o.seed);
   o.mode = request.mode.value_or(o.mode);
   o.session_tag = id;
+  o.viewer_epoch = epoch;
   std::shared_ptr<GameRuntime> room;
   try {
     room = std::make_shared<GameRuntime>(m.model(), m.scene(), o);

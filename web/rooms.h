@@ -36,6 +36,10 @@ struct RoomsOptions {
   std::chrono::milliseconds sweep{5000};
   // a viewer (tab) without a stream is forgotten after this
   std::chrono::seconds viewer_idle{120};
+  // draws the hex of new room ids and each room's viewer-id epoch (web/viewers.h).
+  // Not a game's randomness: ids only need to differ between server starts,
+  // so jenga serve passes its start time; tests pass what they like
+  uint64_t id_seed = 1;
 };
 
 struct RoomRequest {

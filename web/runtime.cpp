@@ -39,7 +39,7 @@ const nlohmann::json& Published::state_json() const {
 }
 
 GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options)
-    : model_(model), scene_(scene), options_(options), viewers_(options.max_viewers) {
+    : model_(model), scene_(scene), options_(options), viewers_(options.max_viewers, options.viewer_epoch) {
   presence_.touch();
   for (int a = 0; a < kNumArms; ++a)
     spheres_[a] = std::make_unique<planners::ArmSpheres>(planners::build_arm_spheres(model_, scene_.arms[a].tool));

@@ -66,6 +66,7 @@ struct RuntimeOptions {
   // that two rooms starting the same game in the same second do not collide
   std::string session_tag;
   size_t max_viewers = 256;  // viewers (tabs with an id) the room keeps at once
+  uint32_t viewer_epoch = 0;  // the last part of its viewer ids (web/viewers.h), 16 bits
 };
 
 

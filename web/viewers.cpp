@@ -1,7 +1,6 @@
 #include "web/viewers.h"
 
 #include <cstdio>
-#include <random>
 
 namespace jenga::web {
 
@@ -12,9 +11,9 @@ constexpr int kMaxFollowDepth = 8;
 
 }  // namespace
 
-Viewers::Viewers(size_t max_viewers) : max_(max_viewers) {
+Viewers::Viewers(size_t max_viewers, uint32_t epoch) : max_(max_viewers) {
   char hex[8];
-  std::snprintf(hex, sizeof hex, "%04x", static_cast<unsigned>(std::random_device{}() & 0xffff));
+  std::snprintf(hex, sizeof hex, "%04x", static_cast<unsigned>(epoch & 0xffff));
   epoch_ = hex;
 }
 

@@ -29,7 +29,9 @@ struct ViewerInfo {
 class Viewers {
  public:
   using Clock = std::chrono::steady_clock;
-  explicit Viewers(size_t max_viewers = 256);
+  // `epoch`: the last part of every id (16 bits), new with each room and
+  // server start (the caller's choice: no randomness of its own here)
+  explicit Viewers(size_t max_viewers = 256, uint32_t epoch = 0);
 
   // a new viewer's id; nullopt when the room has max_viewers already
   std::optional<std::string> add();

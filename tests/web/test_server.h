@@ -126,15 +126,8 @@ inline RawAnswer raw_exchange(int port, const std::string& request,
                               std::chrono::milliseconds timeout = std::chrono::seconds(8),
                               bool half_close = true) {
   RawAnswer a;
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (fd < 0 || ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    if (fd >= 0) ::close(fd);
-    return a;
-  }
+  const int fd = connect_local(port);
+  if (fd < 0) return a;
   a.connected = true;
   size_t sent = 0;
   while (sent < request.size()) {
