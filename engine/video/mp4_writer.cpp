@@ -32,6 +32,22 @@ void check(int err, const std::string& what) {
   if (err < 0) throw VideoError(what + ": " + av_words(err));
 }
 
+// x264's macroblock tree (on from the veryfast preset up) is only safe when a
+// row of 16-px macroblocks is a multiple of 8 long, that is the width a
+// multiple of 128 px (1280, 1920, 640 are; 160, 854, 960 are not). Its AVX-512
+// mbtree_propagate_list (libx264 0.164, Debian 12) works 8 macroblocks at a
+// time without masking the tail of a row: the tail of the last row reads past
+// the end of its arrays, whatever the heap held there, into the frames' QPs.
+// So the same frames gave different files depending on the memory the
+// encoder got (a second export in one process, or MALLOC_PERTURB_, differed
+// from the first packet on). Without the tree the output is the same whatever
+// the heap held; at 160x96 the files are larger and of higher quality (a
+// session at crf 18: 186 -> 257 KB, PSNR 46.3 -> 48.6 dB).
+bool mbtree_is_deterministic(int width) {
+  const int mb_columns = (width + 15) / 16;
+  return mb_columns % 8 == 0;
+}
+
 }  // namespace
 
 void VideoOptions::validate() const {
@@ -131,12 +147,18 @@ struct Mp4Writer::Impl {
     if (std::strcmp(enc->name, "libx264") == 0) {
       av_opt_set(codec->priv_data, "preset", options.preset.c_str(), 0);
       av_opt_set(codec->priv_data, "crf", std::to_string(options.crf).c_str(), 0);
+      if (!mbtree_is_deterministic(options.width))
+        check(av_opt_set_int(codec->priv_data, "mbtree", 0, 0), "libx264 mbtree option");
     }
     check(avcodec_open2(codec, enc, nullptr), std::string("opening ") + enc->name);
     check(avcodec_parameters_from_context(stream->codecpar, codec), "codec parameters");
     stream->time_base = codec->time_base;
     stream->avg_frame_rate = codec->framerate;
 
+    // no libavformat version in the file ("encoder" tag), so the bytes do not
+    // change with a library update that leaves the muxer's output alone; the
+    // mp4 muxer writes no creation time unless asked (its times stay 0)
+    format->flags |= AVFMT_FLAG_BITEXACT;
     int err = avio_open(&format->pb, path.c_str(), AVIO_FLAG_WRITE);
     if (err < 0) throw VideoError("cannot create " + path + ": " + av_words(err));
     AVDictionary* mux_opts = nullptr;

@@ -7,6 +7,10 @@
 // frame straight into one of a few YUV frames and queues it, so the caller
 // renders frame k+1 while frame k is encoded (llvmpipe and x264 share the
 // machine's cores).
+//
+// Reproducible: the same frames and options give the same bytes, in one
+// process or in two (no creation time, no library version in the file; x264's
+// macroblock tree off where it would read uninitialised memory, see the .cpp).
 #pragma once
 
 #include <cstdint>

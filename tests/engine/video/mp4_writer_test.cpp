@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#if defined(__GLIBC__)
+#include <malloc.h>  // mallopt(M_PERTURB)
+#endif
+
 #include <fstream>
 #include <iterator>
 
@@ -99,6 +103,48 @@ TEST(Mp4Writer, TheEncoderThreadChangesNothingInTheFile) {
     w.finish();
   }
   EXPECT_EQ(bytes_of(dir.file("s.mp4")), bytes_of(dir.file("t.mp4")));
+}
+
+// Reproducible exports: the same frames give the same file, also the second
+// time in one process. What a later encoder finds in the memory it allocates
+// is what earlier ones left there; glibc's M_PERTURB (MALLOC_PERTURB_ set from
+// inside) fills each block malloc hands out with a byte of the test's choice,
+// so a result that depends on uninitialised memory shows every time instead
+// of now and then. 160 px is 10 macroblocks a row, where x264's AVX-512
+// macroblock tree read past its arrays (the writer turns the tree off there);
+// 256 px is 16, where the tree stays on.
+TEST(Mp4Writer, TheSameFramesGiveTheSameBytesWhateverTheHeapHeld) {
+  TempDir dir;
+  for (const int width : {160, 256}) {
+    VideoOptions o = small();
+    o.width = width;
+    o.height = 96;
+    o.threaded = true;
+    std::vector<std::vector<char>> files;
+    for (const int perturb : {0, 0x11, 0xee, 0}) {
+      const std::string path =
+          dir.file(std::to_string(width) + "_" + std::to_string(files.size()) + ".mp4");
+#if defined(__GLIBC__)
+      mallopt(M_PERTURB, perturb);
+#else
+      (void)perturb;  // without glibc: the same frames written again
+#endif
+      {
+        Mp4Writer w(path, o);
+        for (int k = 0; k < 30; ++k) w.write(test_frame(width, 96, k % 20));
+        w.finish();
+      }
+#if defined(__GLIBC__)
+      mallopt(M_PERTURB, 0);
+#endif
+      files.push_back(bytes_of(path));
+      ASSERT_FALSE(files.back().empty()) << path;
+    }
+    for (size_t k = 1; k < files.size(); ++k)
+      EXPECT_TRUE(files[k] == files[0])
+          << width << " px wide: write " << k << " (" << files[k].size()
+          << " bytes) differs from write 0 (" << files[0].size() << " bytes)";
+  }
 }
 
 TEST(Mp4Writer, RefusesImpossibleOptionsNamingTheField) {
