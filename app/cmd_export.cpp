@@ -29,6 +29,8 @@ struct ExportArgs {
   int crf = 23;
   bool progress_json = false;
   bool no_encoder_thread = false;
+  std::string source = "auto";
+  std::string scene;
 };
 
 std::string clock_text(double s) {
@@ -80,6 +82,11 @@ std::function<int()> setup_export(CLI::App& cmd) {
   cmd.add_option("--crf", a->crf, "x264 quality, 0 (lossless) .. 51")->capture_default_str();
   cmd.add_flag("--progress-json", a->progress_json,
                "progress as JSON lines on stdout (for the server's jobs)");
+  cmd.add_option("--source", a->source,
+                 "where the frames come from: auto (the recorded motion when the session has it), "
+                 "motion, or replay (re-simulate with this build, hashes checked)")
+      ->capture_default_str();
+  cmd.add_option("--scene", a->scene, "the scene file to draw (and replay) with; the built-in one by default");
   cmd.add_flag("--no-encoder-thread", a->no_encoder_thread,
                "render and encode on one thread (for the benchmark)");
   return [a] {
@@ -109,16 +116,22 @@ std::function<int()> setup_export(CLI::App& cmd) {
     o.to_s = a->to;
     o.frames_dir = a->frames;
     o.threaded_encoder = !a->no_encoder_thread;
+    if (a->source == "auto") o.source = web::ExportSource::kAuto;
+    else if (a->source == "motion") o.source = web::ExportSource::kMotion;
+    else if (a->source == "replay") o.source = web::ExportSource::kReplay;
+    else throw BadInput("--source: '" + a->source + "' is not auto, motion or replay");
+    const SceneDef scene = scene_or_default(a->scene);
 
     game::Session session;
     try {
-      session = game::read_session(a->session);
+      // a session cut by a crash is drawn up to its last recorded frame
+      session = game::read_session(a->session, /*allow_truncated=*/true);
     } catch (const game::SessionError& e) {
       throw BadInput(std::string(e.kind_name()) + ": " + e.what());
     }
     // the options are checked before the replay starts
     try {
-      web::plan_export(session, default_scene_def(), o);
+      web::plan_export(session, scene, o);
     } catch (const web::ExportError& e) {
       throw BadInput(std::string("--") + e.what());
     }
@@ -139,8 +152,7 @@ std::function<int()> setup_export(CLI::App& cmd) {
     const auto wall0 = std::chrono::steady_clock::now();
     web::ExportResult r;
     try {
-      r = web::export_session(session, default_arm_model(), default_scene_def(), a->out, o,
-                              progress);
+      r = web::export_session(session, default_arm_model(), scene, a->out, o, progress);
     } catch (const web::ExportError& e) {
       if (bar) std::fprintf(stderr, "\n");
       if (e.kind() == web::ExportError::Kind::kBadInput) throw BadInput(e.what());
@@ -161,6 +173,10 @@ std::function<int()> setup_export(CLI::App& cmd) {
                           {"from", r.plan.from_s},
                           {"to", r.plan.to_s},
                           {"video_seconds", video_s},
+                          {"source", web::to_string(r.plan.source)},
+                          {"recorded_by", session.header.build},
+                          {"format", session.header.format},
+                          {"cut", r.cut},
                           {"steps", r.replay.steps},
                           {"hashes_checked", r.replay.hashes_checked},
                           {"wall_seconds", wall},

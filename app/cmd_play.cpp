@@ -172,20 +172,25 @@ std::function<int()> setup_play(CLI::App& cmd) {
 
 std::function<int()> setup_replay(CLI::App& cmd) {
   auto path = std::make_shared<std::string>();
+  auto scene_path = std::make_shared<std::string>();
   cmd.add_option("session", *path, "a session file (JSON Lines) written by play or serve")->required();
-  return [path] {
+  cmd.add_option("--scene", *scene_path, "the scene file to replay with; the built-in one by default");
+  return [path, scene_path] {
+    const SceneDef scene = scene_or_default(*scene_path);
     game::Session s;
     try {
-      s = game::read_session(*path);
+      // a session cut by a crash replays up to its last line
+      s = game::read_session(*path, /*allow_truncated=*/true);
     } catch (const game::SessionError& e) {
       throw BadInput(std::string(e.kind_name()) + ": " + e.what());
     }
     const auto wall0 = std::chrono::steady_clock::now();
-    const game::ReplayReport r = game::replay_session(s, default_arm_model(), default_scene_def());
+    const game::ReplayReport r = game::replay_session(s, default_arm_model(), scene);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     nlohmann::json out = {{"ok", r.ok},       {"steps", r.steps},     {"hashes_checked", r.hashes_checked},
                           {"commands", r.commands}, {"turns", r.turns.size()}, {"message", r.message},
-                          {"wall_seconds", wall}};
+                          {"wall_seconds", wall},  {"recorded_by", s.header.build},
+                          {"format", s.header.format}, {"motion", s.has_motion()}, {"cut", !s.complete}};
     if (r.first_mismatch_step) out["first_mismatch_step"] = *r.first_mismatch_step;
     std::cout << out.dump(2) << "\n";
     return r.ok ? kExitOk : kExitFailure;

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/physics/scene_def.h"
+
 namespace jenga::app {
 
 // exit codes shared by all subcommands
@@ -55,6 +57,17 @@ inline std::vector<double> parse_numbers(const std::string& s, char sep, size_t 
   if (v.size() != count)
     throw BadInput(std::string(what) + ": expected " + std::to_string(count) + " values");
   return v;
+}
+
+// the scene file given with --scene, or the built-in one when `path` is
+// empty; BadInput naming the field of a bad file
+inline SceneDef scene_or_default(const std::string& path) {
+  if (path.empty()) return default_scene_def();
+  try {
+    return load_scene_def(path);
+  } catch (const SceneError& e) {
+    throw BadInput(std::string("--scene: ") + e.what());
+  }
 }
 
 }  // namespace jenga::app

@@ -64,7 +64,34 @@ Game::Game(const ArmModel& model, const SceneDef& scene, const GameOptions& opti
                                      options.seed * 104729u + 1,
                                      std::make_unique<CameraPerception>(build_vision_config(world_.scene(), target)));
   }
-  if (!options.record_path.empty()) session_ = std::make_unique<SessionWriter>(options.record_path, session_header());
+  if (!options.record_path.empty()) {
+    try {
+      session_ = std::make_unique<SessionWriter>(options.record_path, session_header());
+    } catch (const SessionError& e) {
+      recording_error_ = std::string(e.what()) + "; the game is not recorded";
+    }
+  }
+  next_motion_step_ = motion_frame_step(0, motion_.format().rate, world_.scene().physics.dt);
+}
+
+template <class Write>
+void Game::record(Write&& write) {
+  if (!session_) return;
+  try {
+    write(*session_);
+  } catch (const SessionError& e) {
+    recording_error_ = std::string(e.what()) + "; the recording stopped at step " +
+                       std::to_string(world_.step_count()) + " and the game goes on unrecorded";
+    session_.reset();
+  }
+}
+
+void Game::record_motion() {
+  if (!session_ || world_.step_count() != next_motion_step_) return;
+  const auto chunk = motion_.add(motion_frame(world_.snapshot(), highlighted()));
+  ++motion_frames_;
+  next_motion_step_ = motion_frame_step(motion_frames_, motion_.format().rate, world_.scene().physics.dt);
+  if (chunk) record([&](SessionWriter& w) { w.motion(*chunk); });
 }
 
 Game::~Game() = default;
@@ -79,20 +106,21 @@ SessionHeader Game::session_header() const {
   h.tower = tower_def_json(world_.tower());
   h.scene = {{"levels", options_.levels}};
   h.extra["turn"] = options_.turn;
+  h.motion = motion_.format();
   if (options_.mode == Mode::kBuild)
     h.extra["build"] = {{"blocks", options_.build.blocks}, {"autoplay", options_.autoplay_after_build}};
   return h;
 }
 
 void Game::close_session() {
-  if (session_) {
-    session_->close(world_.step_count());
-    session_.reset();
-  }
+  if (!session_) return;
+  if (const auto chunk = motion_.flush()) record([&](SessionWriter& w) { w.motion(*chunk); });
+  record([&](SessionWriter& w) { w.close(world_.step_count()); });
+  session_.reset();
 }
 
 void Game::record_select(uint32_t block, const std::string& source) {
-  if (session_) session_->command(world_.step_count(), select_command_json(block, source));
+  record([&](SessionWriter& w) { w.command(world_.step_count(), select_command_json(block, source)); });
 }
 
 bool Game::can_queue() const { return turn_ && !next_ && !queued_ && players() == 1 && !over_; }
@@ -200,7 +228,7 @@ std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointV
                                              const std::string& source) {
   if (auto refused = lab_refusal()) return refused;
   if (const auto why = check_move(model_, world_.joint_state(arm).q, waypoints)) return CommandRefusal{"bad_move", *why};
-  if (session_) session_->command(world_.step_count(), move_arm_command_json(arm, waypoints, source));
+  record([&](SessionWriter& w) { w.command(world_.step_count(), move_arm_command_json(arm, waypoints, source)); });
   planners::TimingOptions timing;
   timing.velocity_scale = options_.turn.velocity_scale;
   timing.acceleration_scale = options_.turn.acceleration_scale;
@@ -295,7 +323,7 @@ void Game::end_turn(std::unique_ptr<Turn>& turn) {
       break;
   }
   if (r.outcome != Outcome::kFailed) failed_in_row_ = 0;
-  if (session_) session_->turn(world_.step_count(), turn_result_json(r));
+  record([&](SessionWriter& w) { w.turn(world_.step_count(), turn_result_json(r)); });
   // the other turn under way ends with the game; else a queued push takes
   // over as the turn under way, with both arms once the stacker is free
   for (std::unique_ptr<Turn>* t : {&turn_, &next_}) {
@@ -327,9 +355,7 @@ void Game::end_build() {
     // the game goes on on the tower as built: each block where physics has it
     rules_ = TowerRules(build_tower_def(world_.scene().tower, options_.build), world_.scene(), build_->built_layout());
   }
-  if (session_) {
-    session_->turn(world_.step_count(), build_result_json(p));
-  }
+  record([&](SessionWriter& w) { w.turn(world_.step_count(), build_result_json(p)); });
 }
 
 void Game::step() {
@@ -338,8 +364,9 @@ void Game::step() {
     world_.step();
     build_->after_step();
     if (build_->done()) end_build();
-    if (session_ && world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
-      session_->hash(world_.step_count(), world_.state_hash());
+    if (world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
+      record([&](SessionWriter& w) { w.hash(world_.step_count(), world_.state_hash()); });
+    record_motion();
     return;
   }
   if (autoplays() && !turn_ && !over_ && !(build_ && !build_->progress().ok)) {
@@ -381,8 +408,9 @@ void Game::step() {
   }
   if (turn_ && turn_->done()) end_turn(turn_);
   if (next_ && next_->done()) end_turn(next_);
-  if (session_ && world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
-    session_->hash(world_.step_count(), world_.state_hash());
+  if (world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
+    record([&](SessionWriter& w) { w.hash(world_.step_count(), world_.state_hash()); });
+  record_motion();
 }
 
 void Game::run_turn(uint64_t max_steps) {

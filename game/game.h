@@ -16,6 +16,7 @@
 #include "engine/physics/world.h"
 #include "game/arm_motion.h"
 #include "game/game_snapshot.h"
+#include "game/motion.h"
 #include "game/skills/build.h"
 #include "game/tower_rules.h"
 #include "game/turn.h"
@@ -118,6 +119,11 @@ class Game {
   // the session: the header this game records, closing the file cleanly
   SessionHeader session_header() const;
   void close_session();
+  // the session file is being written (false: not asked for, or stopped by an error)
+  bool recording() const { return session_ != nullptr; }
+  // why the recording stopped or never started (a full disk, an unwritable
+  // folder); empty while all is well. The game goes on unrecorded.
+  const std::string& recording_error() const { return recording_error_; }
 
  private:
   // starts the turn of a selected block (after the turn before, or during it
@@ -131,6 +137,12 @@ class Game {
   void end_build();
   bool autoplays() const;
   void record_select(uint32_t block, const std::string& source);
+  // the motion frame of this step, when one is due
+  void record_motion();
+  // runs a write to the session; an I/O error stops the recording (kept in
+  // recording_error_) and the game goes on
+  template <class Write>
+  void record(Write&& write);
 
   const ArmModel& model_;
   GameOptions options_;
@@ -162,6 +174,10 @@ class Game {
   std::string over_reason_;  // why a game ended with the tower standing (empty: it fell)
   std::optional<int> loser_;
   std::unique_ptr<SessionWriter> session_;
+  std::string recording_error_;
+  MotionEncoder motion_;
+  int64_t motion_frames_ = 0;     // motion frames taken so far
+  uint64_t next_motion_step_ = 1; // the step of the next one
   uint64_t ode_seed_ = 0;  // ODE's random seed when the world was built
 };
 

@@ -68,6 +68,19 @@ std::optional<std::pair<ArmId, std::vector<JointVector>>> move_from_json(const n
 
 }  // namespace
 
+std::string divergence_message(const Session& session, uint64_t step) {
+  const std::string recorded = session.header.build.empty() ? "an unknown build" : session.header.build;
+  const std::string here = build_identity();
+  std::string m = "recorded by " + recorded + "; this build" + (recorded == here ? "" : " (" + here + ")") +
+                  "'s physics diverges at step " + std::to_string(step);
+  if (session.has_motion())
+    m += "; the recorded motion is still viewable and exportable";
+  else
+    m += "; this session (format " + std::to_string(session.header.format) +
+         ") holds no recorded motion, so only the build that recorded it can draw it";
+  return m;
+}
+
 ReplayReport replay_session(const Session& session, const ArmModel& model, const SceneDef& scene,
                             const std::function<void(const Game&)>& on_step) {
   ReplayReport report;
@@ -93,7 +106,8 @@ ReplayReport replay_session(const Session& session, const ArmModel& model, const
           }
           if (const auto refused = game.select(e.body["block"].get<uint32_t>(), source)) {
             report.first_mismatch_step = e.step;
-            report.message = "the recorded selection was refused on replay: " + refused->message;
+            report.message = divergence_message(session, e.step) +
+                             ": the recorded selection was refused on replay: " + refused->message;
             return report;
           }
         }
@@ -107,7 +121,8 @@ ReplayReport replay_session(const Session& session, const ArmModel& model, const
           }
           if (const auto refused = game.move_arm(move->first, move->second, source)) {
             report.first_mismatch_step = e.step;
-            report.message = "the recorded arm motion was refused on replay: " + refused->message;
+            report.message = divergence_message(session, e.step) +
+                             ": the recorded arm motion was refused on replay: " + refused->message;
             return report;
           }
         }
@@ -121,8 +136,8 @@ ReplayReport replay_session(const Session& session, const ArmModel& model, const
           report.first_mismatch_step = e.step;
           report.expected_hash = e.hash;
           report.actual_hash = actual;
-          report.message = "state hash differs at step " + std::to_string(e.step) + ": recorded " +
-                           hash_to_hex(e.hash) + ", replayed " + hash_to_hex(actual);
+          report.message = divergence_message(session, e.step) + " (the state hash differs: recorded " +
+                           hash_to_hex(e.hash) + ", replayed " + hash_to_hex(actual) + ")";
           return report;
         }
         break;

@@ -22,6 +22,11 @@ struct ReplayReport {
   std::string message;
 };
 
+// what a replay that disagrees with `session` at `step` says: which build
+// recorded it, where this one diverges, and whether the recorded motion can
+// still be drawn ("recorded by B; this build's physics diverges at step S; ...")
+std::string divergence_message(const Session& session, uint64_t step);
+
 // the game options a session was recorded with
 GameOptions options_from_header(const SessionHeader& header);
 

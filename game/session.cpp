@@ -1,5 +1,6 @@
 #include "game/session.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -30,10 +31,14 @@ SessionHeader read_header(const json& j, const std::string& source) {
   auto format = j.find("format");
   if (format == j.end() || !format->is_number_integer()) corrupt(source, 1, "format: expected an integer");
   h.format = format->get<int>();
-  if (h.format != kSessionFormat)
+  if (h.format < kOldestSessionFormat || h.format > kSessionFormat)
     throw SessionError(SessionError::Kind::kVersion,
                        source + ": session format version " + std::to_string(h.format) +
-                           " is not supported (this build reads version " + std::to_string(kSessionFormat) + ")");
+                           " is not supported (this build reads versions " + std::to_string(kOldestSessionFormat) +
+                           " to " + std::to_string(kSessionFormat) + ")" +
+                           (j.contains("build") && j["build"].is_string()
+                                ? "; it was recorded by " + j["build"].get<std::string>()
+                                : std::string()));
   try {
     h.build = j.at("build").get<std::string>();
     h.seed = j.at("seed").get<uint64_t>();
@@ -43,6 +48,13 @@ SessionHeader read_header(const json& j, const std::string& source) {
     h.tower = j.at("tower");
     h.scene = j.at("scene");
     h.extra = j.value("extra", json::object());
+    if (h.format >= 2 && j.contains("motion")) {
+      MotionFormat m;
+      m.rate = j.at("motion").at("rate").get<int>();
+      m.chunk_frames = j.at("motion").at("chunk_frames").get<int>();
+      if (m.rate < 1 || m.rate > 1000 || m.chunk_frames < 1) corrupt(source, 1, "motion: rate or chunk_frames out of range");
+      h.motion = m;
+    }
   } catch (const json::exception& e) {
     corrupt(source, 1, std::string("header: ") + e.what());
   }
@@ -85,10 +97,19 @@ std::optional<uint64_t> hash_from_hex(const std::string& s) {
 }
 
 json header_to_json(const SessionHeader& h) {
-  return {{"type", "header"}, {"format", h.format},     {"build", h.build},
+  json j = {{"type", "header"}, {"format", h.format},     {"build", h.build},
           {"seed", h.seed},   {"ode_seed", h.ode_seed}, {"mode", h.mode},
           {"hash_every", h.hash_every}, {"tower", h.tower}, {"scene", h.scene},
           {"extra", h.extra.is_null() ? json::object() : h.extra}};
+  if (h.motion) j["motion"] = {{"rate", h.motion->rate}, {"chunk_frames", h.motion->chunk_frames}};
+  return j;
+}
+
+uint64_t Session::last_step() const {
+  uint64_t s = 0;
+  for (const SessionEntry& e : entries) s = std::max(s, e.step);
+  if (!motion.empty()) s = std::max(s, motion.back().to_step);
+  return s;
 }
 
 SessionWriter::SessionWriter(const std::string& path, const SessionHeader& header)
@@ -96,6 +117,7 @@ SessionWriter::SessionWriter(const std::string& path, const SessionHeader& heade
   if (!out_) throw SessionError(SessionError::Kind::kIo, path + ": cannot create the session file");
   out_ << header_to_json(header).dump() << '\n';
   out_.flush();
+  if (!out_) throw SessionError(SessionError::Kind::kIo, path + ": cannot write the session file (disk full?)");
 }
 
 SessionWriter::~SessionWriter() {
@@ -109,7 +131,10 @@ void SessionWriter::line(const json& j, uint64_t step) {
   last_step_ = step;
   out_ << j.dump() << '\n';
   out_.flush();
-  if (!out_) throw SessionError(SessionError::Kind::kIo, path_ + ": write failed");
+  if (!out_) {
+    closed_ = true;  // a stream that failed once writes nothing sensible again
+    throw SessionError(SessionError::Kind::kIo, path_ + ": write failed (disk full?)");
+  }
 }
 
 void SessionWriter::command(uint64_t step, const json& command) {
@@ -120,6 +145,18 @@ void SessionWriter::hash(uint64_t step, uint64_t h) {
 }
 void SessionWriter::turn(uint64_t step, const json& result) {
   line({{"type", "turn"}, {"step", step}, {"result", result}}, step);
+}
+void SessionWriter::motion(const MotionChunk& c) {
+  // written when its last frame is taken, or at the close (a later step,
+  // after lines of steps past its last frame)
+  const uint64_t step = std::max(c.to_step, last_step_);
+  line({{"type", "motion"},
+        {"step", step},
+        {"from", c.from_step},
+        {"to", c.to_step},
+        {"frames", c.frames},
+        {"data", c.data}},
+       step);
 }
 void SessionWriter::close(uint64_t step) {
   line({{"type", "end"}, {"step", step}}, step);
@@ -174,6 +211,24 @@ Session parse_session(const std::string& text, const std::string& source, bool a
       e.type = EntryType::kTurn;
       if (!j.contains("result")) corrupt(source, n, "result: missing");
       e.body = j["result"];
+    } else if (type == "motion") {
+      if (s.header.format < 2) corrupt(source, n, "motion in a format 1 session");
+      MotionChunk c;
+      c.line = n;
+      try {
+        c.from_step = j.at("from").get<uint64_t>();
+        c.to_step = j.at("to").get<uint64_t>();
+        c.frames = j.at("frames").get<int>();
+        c.data = j.at("data").get<std::string>();
+      } catch (const json::exception&) {
+        corrupt(source, n, "motion: expected from, to, frames and data");
+      }
+      if (c.frames < 1 || c.from_step > c.to_step || c.to_step > e.step)
+        corrupt(source, n, "motion: from, to and step out of order");
+      if (!s.motion.empty() && c.from_step <= s.motion.back().to_step)
+        corrupt(source, n, "motion: overlaps the chunk before");
+      s.motion.push_back(std::move(c));
+      continue;
     } else if (type == "end") {
       e.type = EntryType::kEnd;
       s.complete = true;

@@ -1,14 +1,19 @@
 // Sessions: every game is recorded as JSON Lines so that `jenga replay` can
 // re-run it headless and check it bit for bit.
 //
-//   line 1   {"type":"header","format":1,"build":...,"seed":...,"ode_seed":...,
-//             "tower":{...},"scene":{...},"mode":...,"hash_every":N}
+//   line 1   {"type":"header","format":2,"build":...,"seed":...,"ode_seed":...,
+//             "tower":{...},"scene":{...},"mode":...,"hash_every":N,
+//             "motion":{"rate":30,"chunk_frames":30}}
 //   then     {"type":"command","step":S,"command":{...}}   a command took effect at step S
 //            {"type":"hash","step":S,"hash":"0123456789abcdef"}
 //            {"type":"turn","step":S,"result":{...}}        a turn ended
+//            {"type":"motion","step":S,"from":F,"to":T,"frames":N,"data":...}
+//                                       the picture's motion, steps F..T <= S (game/motion.h)
 //            {"type":"end","step":S}                         the recording closed cleanly
 // Steps never decrease. A file without the end line, or with a cut last
-// line, is "truncated"; a header of another format version is refused.
+// line, is "truncated" (cut: a crash or a kill); a header of another format
+// version is refused. Format 1 (no motion) is still read: such a session is
+// drawn by re-simulating it.
 #pragma once
 
 #include <cstdint>
@@ -19,9 +24,12 @@
 #include <string>
 #include <vector>
 
+#include "game/motion.h"
+
 namespace jenga::game {
 
-constexpr int kSessionFormat = 1;
+constexpr int kSessionFormat = 2;
+constexpr int kOldestSessionFormat = 1;
 
 // a session file that cannot be used; `kind` is machine-readable
 class SessionError : public std::runtime_error {
@@ -45,6 +53,7 @@ struct SessionHeader {
   nlohmann::json tower;    // the TowerDef
   nlohmann::json scene;    // the scene definition used (its JSON)
   nlohmann::json extra;    // anything else the game records
+  std::optional<MotionFormat> motion;  // format 2: the motion is recorded at this rate
 };
 
 enum class EntryType { kCommand, kHash, kTurn, kEnd };
@@ -60,6 +69,10 @@ struct Session {
   SessionHeader header;
   std::vector<SessionEntry> entries;
   bool complete = false;  // has the end line
+  std::vector<MotionChunk> motion;  // the recorded motion, in step order (format 2)
+  // the last step the file records (any entry or motion frame)
+  uint64_t last_step() const;
+  bool has_motion() const { return !motion.empty(); }
 };
 
 // the identity of this build (git commit and compiler), as recorded
@@ -82,6 +95,9 @@ class SessionWriter {
   void command(uint64_t step, const nlohmann::json& command);
   void hash(uint64_t step, uint64_t hash);
   void turn(uint64_t step, const nlohmann::json& result);
+  // a chunk of the motion, written when its last frame is taken (or at the
+  // close, for the last one)
+  void motion(const MotionChunk& chunk);
   // writes the end line and closes the file
   void close(uint64_t step);
   const std::string& path() const { return path_; }

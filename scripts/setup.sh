@@ -12,7 +12,7 @@ BUILD_DIR="${1:-build}"
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libode-dev libcpp-httplib-dev nlohmann-json3-dev libcli11-dev
-  libosmesa6-dev libjpeg62-turbo-dev libturbojpeg0-dev libpng-dev
+  libosmesa6-dev libjpeg62-turbo-dev libturbojpeg0-dev libpng-dev zlib1g-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
   liborocos-kdl-dev libompl-dev

@@ -54,6 +54,7 @@ nlohmann::json to_json(const JobStatus& s) {
       {"height", s.request.height},
       {"fps", s.request.fps},
       {"view", view_json(s.request.view)},
+      {"source", to_string(s.request.source)},
       {"frames_done", s.frames_done},
       {"frames_total", s.frames_total},
       {"progress", s.frames_total > 0 ? static_cast<double>(s.frames_done) / s.frames_total : 0.0}};
@@ -133,9 +134,12 @@ std::variant<std::string, JobRefusal> ExportJobs::submit(const std::string& sess
   o.height = request.height;
   o.fps = request.fps;
   o.view = request.view;
+  o.source = request.source;
   ExportPlan plan;
   try {
-    const game::Session s = game::read_session(*path);
+    // a session cut by a crash exports up to its last recorded frame
+    const game::Session s = game::read_session(*path, /*allow_truncated=*/true);
+    if (s.has_motion() && o.source != ExportSource::kReplay) check_motion(s);
     plan = plan_export(s, default_scene_def(), o);
   } catch (const game::SessionError& e) {
     return JobRefusal{422, "bad_session", std::string(e.kind_name()) + ": " + e.what()};
@@ -223,6 +227,8 @@ void ExportJobs::run_job(Job& job) {
       "--target",
       number(r.view.target_W.x()) + "," + number(r.view.target_W.y()) + "," +
           number(r.view.target_W.z()),
+      "--source",
+      to_string(r.source),
       "--progress-json"};
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));

@@ -30,6 +30,7 @@
 #include <variant>
 
 #include "engine/render/camera.h"
+#include "web/session_export.h"
 
 namespace jenga::web {
 
@@ -52,6 +53,7 @@ struct ExportRequest {
   int height = 720;
   int fps = 30;
   OrbitView view;
+  ExportSource source = ExportSource::kAuto;  // the recorded motion when there is one
 };
 
 enum class JobState { kQueued, kRunning, kDone, kFailed, kCancelled };

@@ -52,7 +52,13 @@ void register_export_routes(Router& r, ExportJobs& jobs, const Rooms& rooms) {
                      {"azimuth",
                       {{"type", "number"}, {"description", "rad; the stream's view by default"}}},
                      {"elevation", {{"type", "number"}, {"description", "rad"}}},
-                     {"distance", {{"type", "number"}, {"description", "m"}}}}}},
+                     {"distance", {{"type", "number"}, {"description", "m"}}},
+                     {"source",
+                      {{"type", "string"},
+                       {"enum", {"auto", "motion", "replay"}},
+                       {"description",
+                        "auto (default): the recorded motion when the session has it; replay: "
+                        "re-simulate with this build, hashes checked"}}}}}},
                   false)},
        {"responses",
         {{"202", json_response("the job is queued", job_schema)},
@@ -87,6 +93,14 @@ void register_export_routes(Router& r, ExportJobs& jobs, const Rooms& rooms) {
           q.fps = static_cast<int>(*v);
         }
         if (!read_view(body, q.view, res)) return;
+        if (body.contains("source")) {
+          const json& src = body["source"];
+          const std::string v = src.is_string() ? src.get<std::string>() : "";
+          if (v == "auto") q.source = ExportSource::kAuto;
+          else if (v == "motion") q.source = ExportSource::kMotion;
+          else if (v == "replay") q.source = ExportSource::kReplay;
+          else return set_error(res, 400, "bad_request", "source: expected auto, motion or replay");
+        }
         const std::string session = req.matches[1];
         const auto answer = jobs.submit(session, q, rooms.is_live(session) ? session : "");
         if (const auto* refusal = std::get_if<JobRefusal>(&answer))

@@ -31,4 +31,31 @@ SceneInput snapshot_scene_input(const WorldSnapshot& snap, const SceneDef& scene
   return in;
 }
 
+SceneInput motion_scene_input(const game::MotionFrame& frame, const SceneDef& scene, const ArmModel& model,
+                              const Camera& camera) {
+  SceneInput in;
+  in.table_size = scene.table_size;
+  in.table_top_z = scene.table_top_z;
+  in.pedestal_size = scene.pedestal_size;
+  in.pedestal_center = scene.pedestal_center;
+  in.model = &model;
+  for (const game::MotionBlock& b : frame.blocks) {
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    X_WB.linear() = b.q_WB.toRotationMatrix();
+    X_WB.translation() = b.p_W;
+    in.blocks.push_back({b.id, X_WB, b.size});
+  }
+  for (int a = 0; a < kNumArms; ++a) {
+    ArmInput arm;
+    arm.name = scene.arms[a].name;
+    arm.tool = scene.arms[a].tool;
+    arm.q = frame.q[a];
+    arm.X_WB = scene.arms[a].X_WB;
+    in.arms.push_back(arm);
+  }
+  in.highlighted = frame.highlighted;
+  in.camera = camera;
+  return in;
+}
+
 }  // namespace jenga::web

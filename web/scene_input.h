@@ -10,10 +10,16 @@
 #include "engine/physics/scene_def.h"
 #include "engine/physics/world_types.h"
 #include "engine/render/scene_builder.h"
+#include "game/motion.h"
 
 namespace jenga::web {
 
 SceneInput snapshot_scene_input(const WorldSnapshot& snap, const SceneDef& scene, const ArmModel& model,
                                 const std::vector<uint32_t>& highlighted, const Camera& camera);
+
+// a recorded motion frame (game/motion.h): the blocks as recorded, the arms
+// drawn from their recorded joints (fk from the scene's bases)
+SceneInput motion_scene_input(const game::MotionFrame& frame, const SceneDef& scene, const ArmModel& model,
+                              const Camera& camera);
 
 }  // namespace jenga::web

@@ -216,7 +216,16 @@ ExportPlan plan_export(const game::Session& session, const SceneDef& scene,
   if (o.render_workers < 1 || o.render_workers > 4) bad("render_workers: must be 1..4");
   p.dt = scene.physics.dt;
   p.fps = o.fps;
-  for (const game::SessionEntry& e : session.entries) p.end_step = std::max(p.end_step, e.step);
+  if (o.source == ExportSource::kMotion && !session.has_motion())
+    bad("source: the session holds no recorded motion (format " + std::to_string(session.header.format) +
+        ", recorded by " + session.header.build + "); export it by replay");
+  p.source = o.source == ExportSource::kReplay || !session.has_motion() ? ExportSource::kReplay
+                                                                        : ExportSource::kMotion;
+  if (p.source == ExportSource::kMotion) {
+    p.end_step = session.motion.back().to_step;
+  } else {
+    for (const game::SessionEntry& e : session.entries) p.end_step = std::max(p.end_step, e.step);
+  }
   p.session_s = static_cast<double>(p.end_step) * p.dt;
   p.from_s = o.from_s;
   p.to_s = o.to_s.value_or(p.session_s);
@@ -236,6 +245,24 @@ ExportPlan plan_export(const game::Session& session, const SceneDef& scene,
     bad("from/to: " + std::to_string(p.to_s - p.from_s) + " s holds no frame at " +
         std::to_string(o.fps) + " fps");
   return p;
+}
+
+const char* to_string(ExportSource s) {
+  switch (s) {
+    case ExportSource::kAuto: return "auto";
+    case ExportSource::kMotion: return "motion";
+    case ExportSource::kReplay: return "replay";
+  }
+  return "auto";
+}
+
+void check_motion(const game::Session& session) {
+  try {
+    game::MotionTrack track(session.motion);
+    for (const game::MotionChunk& c : session.motion) (void)game::decode_motion_chunk(c);
+  } catch (const game::MotionError& e) {
+    bad(std::string("corrupt: ") + e.what());
+  }
 }
 
 SceneInput export_scene_input(const game::Game& game, const SceneDef& scene, const ArmModel& model,
@@ -301,28 +328,45 @@ ExportResult export_session(const game::Session& session, const ArmModel& model,
   prog.frames_total = plan.frames;
   prog.steps_total = plan.end_step;
   int64_t next = 0;  // the next frame to render
+  result.cut = !session.complete;
+  // one frame's picture to the render stage or a PNG file
+  auto emit = [&](const SceneInput& input) {
+    RenderScene rs = build_scene(input);
+    if (mp4) {
+      stage->push(std::move(rs));
+    } else {
+      const fs::path final_name = fs::path(o.frames_dir) / frame_name(next);
+      const fs::path tmp = final_name.string() + ".part";
+      cleanup.paths.push_back(tmp);
+      write_png(tmp.string(), renderer->render(rs));
+      fs::rename(tmp, final_name);
+      cleanup.paths.push_back(final_name);
+    }
+    ++next;
+    prog.frames_done = next;
+    if (progress && !progress(prog)) throw ExportError(ExportError::Kind::kCancelled, "export cancelled");
+  };
   auto on_step = [&](const game::Game& g) {
     prog.steps_done = g.world().step_count();
-    while (next < plan.frames && plan.step_of(next) == prog.steps_done) {
-      RenderScene rs = build_scene(export_scene_input(g, scene, model, camera));
-      if (mp4) {
-        stage->push(std::move(rs));
-      } else {
-        const fs::path final_name = fs::path(o.frames_dir) / frame_name(next);
-        const fs::path tmp = final_name.string() + ".part";
-        cleanup.paths.push_back(tmp);
-        write_png(tmp.string(), renderer->render(rs));
-        fs::rename(tmp, final_name);
-        cleanup.paths.push_back(final_name);
-      }
-      ++next;
-      prog.frames_done = next;
-      if (progress && !progress(prog))
-        throw ExportError(ExportError::Kind::kCancelled, "export cancelled");
-    }
+    while (next < plan.frames && plan.step_of(next) == prog.steps_done)
+      emit(export_scene_input(g, scene, model, camera));
   };
   try {
-    result.replay = game::replay_session(session, model, scene, on_step);
+    if (plan.source == ExportSource::kMotion) {
+      // the recorded motion, drawn as it was: no physics
+      check_motion(session);
+      game::MotionTrack track(session.motion);
+      while (next < plan.frames) {
+        const uint64_t n = plan.step_of(next);
+        prog.steps_done = n;
+        emit(motion_scene_input(track.sample(static_cast<double>(n)), scene, model, camera));
+      }
+      result.replay.ok = true;
+      result.replay.steps = 0;
+      result.replay.message = "drawn from the recorded motion";
+    } else {
+      result.replay = game::replay_session(session, model, scene, on_step);
+    }
     if (stage && result.replay.ok) stage->finish();
   } catch (const game::SessionError& e) {
     throw ExportError(ExportError::Kind::kBadInput, std::string(e.kind_name()) + ": " + e.what());

@@ -1,7 +1,9 @@
-// Exporting a recorded session as video (issue #8): the session is replayed
-// headless, its state hashes checked as `jenga replay` does, every output
-// frame is rendered from the replayed world with the full renderer, and the
-// frames go to an H.264 MP4 (engine/video) or to PNG files.
+// Exporting a recorded session as video (issues #8, #19): a session that
+// carries its motion (format 2) is drawn from the recorded motion, with no
+// physics, whichever build recorded it; a format-1 session (or one exported
+// with source = kReplay) is replayed headless, its state hashes checked as
+// `jenga replay` does. Every output frame is rendered with the full renderer
+// and the frames go to an H.264 MP4 (engine/video) or to PNG files.
 //
 // Frame k shows the simulated state at t_k = from + k / fps, that is after
 // step n_k = max(1, round(t_k / dt)); an export of [from, to) has
@@ -26,7 +28,16 @@
 
 namespace jenga::web {
 
+// where the frames come from
+enum class ExportSource {
+  kAuto,    // the recorded motion when the session has it, else the replay
+  kMotion,  // the recorded motion (a format-1 session is refused)
+  kReplay,  // re-simulate the session with this build (hashes checked)
+};
+const char* to_string(ExportSource s);
+
 struct ExportOptions {
+  ExportSource source = ExportSource::kAuto;
   int width = 1280;  // pixels (even for MP4)
   int height = 720;
   int fps = 30;
@@ -56,6 +67,7 @@ class ExportError : public std::runtime_error {
 
 // the frames an export will produce, checked against the session
 struct ExportPlan {
+  ExportSource source = ExportSource::kReplay;  // resolved: kMotion or kReplay
   double dt = 0.002;      // s a step
   uint64_t end_step = 0;  // the session's last step
   double session_s = 0;   // end_step * dt
@@ -85,6 +97,7 @@ struct ExportResult {
   std::string out;  // the MP4 or the frames directory
   int64_t frames = 0;
   std::string encoder;  // "libx264", or "png"
+  bool cut = false;     // the session has no end line (the recording was cut): drawn up to its last frame
 };
 
 // `progress` is called after every frame; returning false cancels the export
@@ -99,5 +112,9 @@ ExportResult export_session(const game::Session& session, const ArmModel& model,
 // where physics has them, the block in play highlighted (as the live stream)
 SceneInput export_scene_input(const game::Game& game, const SceneDef& scene, const ArmModel& model,
                               const Camera& camera);
+
+// checks every chunk of a session's recorded motion; throws
+// ExportError(kBadInput) naming the chunk's line and what is wrong
+void check_motion(const game::Session& session);
 
 }  // namespace jenga::web

@@ -74,7 +74,8 @@ TEST_F(CmdExport, WritesTheMp4AndASummaryQuietlyOffATerminal) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["ok"], true);
   EXPECT_EQ(j["frames"], 6);  // 1.2 s at 5 fps
-  EXPECT_GE(j["hashes_checked"].get<int>(), 6);
+  EXPECT_EQ(j["source"], "motion");  // drawn from the recorded motion
+  EXPECT_EQ(j["cut"], false);
   const VideoInfo info = probe_video(out);
   EXPECT_EQ(info.codec, "h264");
   EXPECT_EQ(info.width, 96);
@@ -99,6 +100,40 @@ TEST_F(CmdExport, ProgressJsonReportsEveryFrame) {
   EXPECT_EQ(progress[3]["done"], true);
 }
 
+// a session cut short (the server killed, no end line, half a last line) is
+// drawn up to its last recorded frame and said to be cut
+TEST_F(CmdExport, ACutSessionExportsUpToItsLastFrame) {
+  // no end line, and the last line cut in the middle (no newline after it)
+  const std::string cut = edited([](auto& l) { l.pop_back(); });
+  {
+    std::ifstream in(cut);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.pop_back();
+    const size_t last = text.rfind('\n') + 1;
+    text.resize(last + (text.size() - last) / 2);
+    std::ofstream(cut, std::ios::trunc) << text;
+  }
+  const std::string out = work_.file("cut.mp4");
+  const Ran r = jenga(cut + " " + out + " --size 96x64 --fps 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["cut"], true);
+  EXPECT_GE(j["frames"].get<int>(), 1);
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+// two processes, one session: the same MP4, byte for byte
+TEST_F(CmdExport, TwoExportsInTwoProcessesAreTheSameFile) {
+  const std::string a = work_.file("a.mp4"), b = work_.file("b.mp4");
+  ASSERT_EQ(jenga(session() + " " + a + " --size 176x96 --fps 10").code, 0);
+  ASSERT_EQ(jenga(session() + " " + b + " --size 176x96 --fps 10").code, 0);
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  const std::string da((std::istreambuf_iterator<char>(fa)), std::istreambuf_iterator<char>());
+  const std::string db((std::istreambuf_iterator<char>(fb)), std::istreambuf_iterator<char>());
+  EXPECT_GT(da.size(), 1000u);
+  EXPECT_TRUE(da == db);
+}
+
 TEST_F(CmdExport, FramesWritesPngs) {
   const std::string frames = work_.file("frames");
   const Ran r = jenga(session() + " --frames " + frames + " --size 96x64 --fps 5 --to 0.6");
@@ -119,11 +154,19 @@ TEST_F(CmdExport, BadInputIsExitTwoNamingTheProblemAndLeavesNoFile) {
       {work_.file("missing.jsonl") + " " + out, "missing"},
       {edited([](auto& l) { l[2] = "{\"type\": \"hash\", \"step\": oops"; }) + " " + out,
        "corrupt"},
-      {edited([](auto& l) { l.pop_back(); }) + " " + out, "truncated"},
-      {edited([](auto& l) { l[0].replace(l[0].find("\"format\":1"), 10, "\"format\":99"); }) + " " +
+      {edited([](auto& l) {
+         for (auto& line : l)
+           if (line.find("\"type\":\"motion\"") != std::string::npos) {
+             line.replace(line.find("\"data\":\"") + 8, 4, "@@@@");  // not base64
+             break;
+           }
+       }) + " " + out,
+       "motion at line"},
+      {edited([](auto& l) { l[0].replace(l[0].find("\"format\":2"), 10, "\"format\":99"); }) + " " +
            out,
        "version"},
       {session() + " " + out + " --size 0x0", "--size"},
+      {session() + " " + out + " --source film", "--source"},
       {session() + " " + out + " --size 97x64", "--size"},
       {session() + " " + out + " --size big", "--size"},
       {session() + " " + out + " --fps 0", "--fps"},
@@ -157,11 +200,16 @@ TEST_F(CmdExport, AHashMismatchIsExitOneAndLeavesNoFile) {
         l[at] = l[at] == '0' ? '1' : '0';
       }
   });
-  const Ran r = jenga(tampered + " " + out + " --size 96x64 --fps 5");
+  const Ran r = jenga(tampered + " " + out + " --size 96x64 --fps 5 --source replay");
   EXPECT_EQ(r.code, 1) << r.err;
-  EXPECT_NE(r.err.find("hash differs at step 300"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("diverges at step 300"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hash differs"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_FALSE(std::filesystem::exists(out + ".part"));
+  // the recorded motion does not depend on the hashes: the default export draws it
+  const Ran m = jenga(tampered + " " + out + " --size 96x64 --fps 5");
+  EXPECT_EQ(m.code, 0) << m.err;
+  EXPECT_TRUE(std::filesystem::exists(out));
 }
 
 }  // namespace

@@ -123,9 +123,8 @@ TEST_F(ExportJobsTest, BadRequestsAreRefusedBeforeQueueingNamingWhy) {
     for (size_t i = 0; i + 1 < lines.size(); ++i) cut << lines[i] << "\n";
     bad << lines[0] << "\n{not json\n";
   }
-  r = refusal("cut.jsonl", small());
-  EXPECT_EQ(r.status, 422);
-  EXPECT_NE(r.message.find("truncated"), std::string::npos) << r.message;
+  // a session cut short (a crash) is not refused: it exports up to its last frame
+  EXPECT_TRUE(std::holds_alternative<std::string>(ExportJobs(opts_).submit("cut.jsonl", small())));
   r = refusal("bad.jsonl", small());
   EXPECT_EQ(r.status, 422);
   EXPECT_NE(r.message.find("corrupt"), std::string::npos) << r.message;
@@ -134,11 +133,13 @@ TEST_F(ExportJobsTest, BadRequestsAreRefusedBeforeQueueingNamingWhy) {
 
 TEST_F(ExportJobsTest, AMismatchFailsTheJobWithTheReplaysWordsAndNoFile) {
   ExportJobs jobs(opts_);
-  const auto answer = jobs.submit(tampered(), small());
+  ExportRequest q = small();
+  q.source = ExportSource::kReplay;
+  const auto answer = jobs.submit(tampered(), q);
   ASSERT_TRUE(std::holds_alternative<std::string>(answer));
   const JobStatus s = wait_finished(jobs, std::get<std::string>(answer));
   EXPECT_EQ(s.state, JobState::kFailed);
-  EXPECT_NE(s.error.find("hash differs at step 300"), std::string::npos) << s.error;
+  EXPECT_NE(s.error.find("diverges at step 300"), std::string::npos) << s.error;
   EXPECT_TRUE(exports_files().empty());
 }
 

@@ -96,6 +96,7 @@ TEST_F(ExportRoutes, RefusalsAreJsonErrorsNamingWhatWasWrong) {
   refused("/api/sessions/s.jsonl/export", R"({"fps": "fast"})", 400, "fps");
   refused("/api/sessions/s.jsonl/export", R"({"distance": -1})", 422, "distance");
   refused("/api/sessions/s.jsonl/export", "{not json", 400, "");
+  refused("/api/sessions/s.jsonl/export", R"({"source": "video"})", 400, "source");
   // the runtime's own recording is still open
   const std::string live = get_json("/api/state", 200)["session"];
   refused("/api/sessions/" + live + "/export", "{}", 409, "still being recorded");
@@ -114,8 +115,9 @@ TEST_F(ExportRoutes, RefusalsAreJsonErrorsNamingWhatWasWrong) {
     }
   }
   const auto [status, job] =
-      post("/api/sessions/t.jsonl/export", R"({"width": 160, "height": 96, "fps": 10})");
+      post("/api/sessions/t.jsonl/export", R"({"width": 160, "height": 96, "fps": 10, "source": "replay"})");
   ASSERT_EQ(status, 202);
+  EXPECT_EQ(job["source"], "replay");
   const json failed = wait_finished(job["id"]);
   EXPECT_EQ(failed["state"], "failed");
   EXPECT_NE(failed["error"].get<std::string>().find("hash differs"), std::string::npos)

@@ -68,7 +68,8 @@ TEST_F(SessionExport, AShortSessionBecomesAnH264Mp4OfTheRightLength) {
   const ExportResult r = export_session(*session_, default_arm_model(), default_scene_def(),
                                         out.file("a.mp4"), small());
   EXPECT_TRUE(r.replay.ok);
-  EXPECT_GE(r.replay.hashes_checked, 6);  // the hashes were checked, as by jenga replay
+  EXPECT_EQ(r.plan.source, ExportSource::kMotion);  // drawn from the recorded motion
+  EXPECT_EQ(r.replay.steps, 0u);                     // no physics ran
   EXPECT_EQ(r.encoder, "libx264");
   EXPECT_EQ(r.plan.end_step, static_cast<uint64_t>(test::kFixtureSteps));
   EXPECT_EQ(r.frames, 12);  // 1.2 s at 10 fps
@@ -118,10 +119,13 @@ TEST_F(SessionExport, FromAndToCutTheVideo) {
 // picture of its step whichever worker drew it, and the writer gets them in
 // order: every decoded frame matches the one-worker export's, far closer than
 // neighbouring frames match each other (a frame out of order would show).
-// Not byte for byte: two MP4 exports in one process differ by a level here
-// and there (up to 0.5 levels on average, PNG frames are exact), not yet
-// understood
-constexpr double kSameFrameTolerance = 1.0;
+// Byte for byte: x264 once read memory it had not written at widths that are
+// not a multiple of 128 px (engine/video/mp4_writer.h), so that two exports in
+// one process could differ; every export of a session is now the same file.
+std::vector<char> bytes_of(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
 TEST_F(SessionExport, TwoRenderWorkersWriteTheOneWorkerFramesInOrder) {
   TempDir out;
   ExportOptions o = small();
@@ -132,16 +136,32 @@ TEST_F(SessionExport, TwoRenderWorkersWriteTheOneWorkerFramesInOrder) {
       export_session(*session_, default_arm_model(), default_scene_def(), out.file("two.mp4"), o);
   ASSERT_GT(r.frames, 10);
   ASSERT_EQ(probe_video(out.file("two.mp4")).frames, r.frames);
+  EXPECT_TRUE(bytes_of(out.file("one.mp4")) == bytes_of(out.file("two.mp4")));
   double moved = 0.0;  // the largest change from one frame to the next
   Image previous;
   for (int64_t k = 0; k < r.frames; ++k) {
     const Image one = decode_video_frame(out.file("one.mp4"), k);
-    const Image two = decode_video_frame(out.file("two.mp4"), k);
-    EXPECT_LE(test::mean_abs_diff(one, two), kSameFrameTolerance) << "frame " << k;
     if (k > 0) moved = std::max(moved, test::mean_abs_diff(one, previous));
     previous = one;
   }
-  EXPECT_GT(moved, 2.0 * kSameFrameTolerance);  // the arms move: a swapped frame would be caught
+  EXPECT_GT(moved, 1.0);  // the arms move: a swapped frame would be caught
+}
+
+TEST_F(SessionExport, ExportsOfOneSessionInOneProcessAreTheSameFile) {
+  TempDir out;
+  for (const ExportSource source : {ExportSource::kMotion, ExportSource::kReplay}) {
+    ExportOptions o = small();
+    o.source = source;
+    o.width = 176;  // 11 macroblocks a row: the width x264 once got wrong
+    std::vector<char> first;
+    for (int k = 0; k < 3; ++k) {
+      const std::string path = out.file(std::string(to_string(source)) + std::to_string(k) + ".mp4");
+      export_session(*session_, default_arm_model(), default_scene_def(), path, o);
+      if (k == 0) first = bytes_of(path);
+      else EXPECT_TRUE(bytes_of(path) == first) << to_string(source) << " export " << k;
+    }
+    EXPECT_GT(first.size(), 1000u);
+  }
 }
 
 TEST_F(SessionExport, PngFramesAreTheRendererPixelsOfEachStep) {
@@ -149,6 +169,7 @@ TEST_F(SessionExport, PngFramesAreTheRendererPixelsOfEachStep) {
   ExportOptions o = small();
   o.frames_dir = out.file("frames");
   o.from_s = 0.8;
+  o.source = ExportSource::kReplay;  // the replayed world's pixels, exactly
   const ExportResult r = export_session(*session_, default_arm_model(), default_scene_def(), "", o);
   EXPECT_EQ(r.encoder, "png");
   ASSERT_EQ(r.frames, 4);
@@ -160,6 +181,89 @@ TEST_F(SessionExport, PngFramesAreTheRendererPixelsOfEachStep) {
                                              "frame_000002.png", "frame_000003.png"}));
   const Image png = read_png(o.frames_dir + "/frame_000002.png");
   EXPECT_LE(test::mean_abs_diff(png, direct_render(r.plan.step_of(2), o)), kPngTolerance);
+}
+
+TEST_F(SessionExport, ReplayedExportsCheckEveryHashAndDrawTheReplayedPixels) {
+  TempDir out;
+  ExportOptions o = small();
+  o.source = ExportSource::kReplay;
+  const ExportResult r = export_session(*session_, default_arm_model(), default_scene_def(),
+                                        out.file("a.mp4"), o);
+  EXPECT_EQ(r.plan.source, ExportSource::kReplay);
+  EXPECT_GE(r.replay.hashes_checked, 6);  // the hashes were checked, as by jenga replay
+  EXPECT_EQ(r.frames, 12);
+  o.frames_dir = out.file("frames");
+  o.from_s = 0.8;
+  const ExportResult p = export_session(*session_, default_arm_model(), default_scene_def(), "", o);
+  ASSERT_EQ(p.frames, 4);
+  const Image png = read_png(o.frames_dir + "/frame_000002.png");
+  EXPECT_EQ(test::mean_abs_diff(png, direct_render(p.plan.step_of(2), o)), 0.0);  // exact
+}
+
+TEST_F(SessionExport, MotionFramesMatchTheSimulatedStateWithinTheQuantization) {
+  // the recorded motion drawn at a recorded frame's step looks like the
+  // simulated state there (positions to 10 um, joints to 10 urad), and
+  // unlike the state 0.2 s earlier or later
+  TempDir out;
+  ExportOptions o = small();
+  o.width = 320;
+  o.height = 192;
+  o.fps = 30;
+  o.frames_dir = out.file("frames");
+  o.from_s = 0.6;
+  o.to_s = 0.7;
+  const ExportResult r = export_session(*session_, default_arm_model(), default_scene_def(), "", o);
+  ASSERT_EQ(r.frames, 3);
+  const Image png = read_png(o.frames_dir + "/frame_000001.png");
+  const uint64_t n = r.plan.step_of(1);
+  const double same = test::mean_abs_diff(png, direct_render(n, o));
+  const double earlier = test::mean_abs_diff(png, direct_render(n - 100, o));
+  const double later = test::mean_abs_diff(png, direct_render(n + 100, o));
+  EXPECT_LT(same, 0.5);
+  EXPECT_GT(earlier, 2 * same);
+  EXPECT_GT(later, 2 * same);
+}
+
+TEST_F(SessionExport, AFormatOneSessionIsReplayedAndAMotionOnlyExportOfItRefused) {
+  TempDir out;
+  game::Session v1 = *session_;
+  v1.header.format = 1;
+  v1.header.motion.reset();
+  v1.motion.clear();
+  ExportOptions o = small();
+  const ExportResult r = export_session(v1, default_arm_model(), default_scene_def(), out.file("a.mp4"), o);
+  EXPECT_EQ(r.plan.source, ExportSource::kReplay);
+  EXPECT_GE(r.replay.hashes_checked, 6);
+  o.source = ExportSource::kMotion;
+  try {
+    export_session(v1, default_arm_model(), default_scene_def(), out.file("b.mp4"), o);
+    FAIL() << "a motion export of a session without motion";
+  } catch (const ExportError& e) {
+    EXPECT_EQ(e.kind(), ExportError::Kind::kBadInput);
+    EXPECT_NE(std::string(e.what()).find("no recorded motion"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(SessionExport, ACorruptedMotionChunkIsRefusedNamingItsLine) {
+  TempDir out;
+  game::Session bad = *session_;
+  ASSERT_GE(bad.motion.size(), 2u);
+  std::string& data = bad.motion[0].data;
+  data[data.size() / 2] = data[data.size() / 2] == 'A' ? 'B' : 'A';  // a flipped byte inside the deflate stream
+  game::Session cut = *session_;
+  cut.motion[1].data.resize(cut.motion[1].data.size() / 2 / 4 * 4);  // half a chunk
+  for (const game::Session* s : {&bad, &cut}) {
+    try {
+      export_session(*s, default_arm_model(), default_scene_def(), out.file("c.mp4"), small());
+      FAIL() << "exported a session whose motion is damaged";
+    } catch (const ExportError& e) {
+      EXPECT_EQ(e.kind(), ExportError::Kind::kBadInput);
+      const size_t line = s == &bad ? bad.motion[0].line : cut.motion[1].line;
+      EXPECT_NE(std::string(e.what()).find("motion at line " + std::to_string(line)), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_TRUE(out.names().empty());
 }
 
 // each impossible option is refused before anything is written, naming it
@@ -219,13 +323,21 @@ TEST_F(SessionExport, AHashMismatchFailsAndLeavesNoFile) {
   for (game::SessionEntry& e : tampered.entries)
     if (e.type == game::EntryType::kHash && ++seen == 4) e.hash ^= 1;
   try {
-    export_session(tampered, default_arm_model(), default_scene_def(), out.file("d.mp4"), small());
+    ExportOptions o = small();
+    o.source = ExportSource::kReplay;
+    export_session(tampered, default_arm_model(), default_scene_def(), out.file("d.mp4"), o);
     FAIL() << "exported a session whose hash differs";
   } catch (const ExportError& e) {
     EXPECT_EQ(e.kind(), ExportError::Kind::kMismatch);
     EXPECT_NE(std::string(e.what()).find("hash differs"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("recorded by " + tampered.header.build), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("still viewable and exportable"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(out.names().empty());  // neither d.mp4 nor d.mp4.part
+  // drawn from its recorded motion the same session exports whole
+  const ExportResult r =
+      export_session(tampered, default_arm_model(), default_scene_def(), out.file("e.mp4"), small());
+  EXPECT_EQ(r.frames, 12);
 }
 
 TEST_F(SessionExport, CancellingFromProgressLeavesNoFile) {

@@ -103,14 +103,15 @@ TEST(Session, GarbageInTheMiddleIsCorruptAndNamesTheLine) {
 
 TEST(Session, OtherFormatVersionIsRefused) {
   std::string text = slurp(write_sample("version", true));
-  const std::string needle = "\"format\":1";
-  text.replace(text.find(needle), needle.size(), "\"format\":2");
+  const std::string needle = "\"format\":2";
+  text.replace(text.find(needle), needle.size(), "\"format\":3");
   try {
     parse_session(text, "v.jsonl");
     FAIL();
   } catch (const SessionError& e) {
     EXPECT_EQ(e.kind(), SessionError::Kind::kVersion);
-    EXPECT_NE(std::string(e.what()).find("version 2"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("version 3"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("recorded by"), std::string::npos) << e.what();
   }
 }
 
