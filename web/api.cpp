@@ -250,7 +250,30 @@ json list_sessions(const std::string& dir, const std::set<std::string>& live) {
   json out = json::array();
   for (const auto& f : files) {
     const std::string name = f.path().filename().string();
-    out.push_back({{"id", name}, {"bytes", f.file_size()}, {"live", live.count(name) > 0}});
+    const bool is_live = live.count(name) > 0;
+    json entry = {{"id", name}, {"bytes", f.file_size()}, {"live", is_live}};
+    // what the file says of itself, from its first line and its last bytes
+    // (a listing reads no whole session): format, build, and whether it
+    // ended cleanly or was cut (the server died while it recorded)
+    std::ifstream in(f.path(), std::ios::binary);
+    std::string first;
+    std::getline(in, first);
+    if (auto header = json::parse(first, nullptr, false); header.is_object()) {
+      entry["format"] = header.value("format", 0);
+      entry["recorded_by"] = header.value("build", "");
+      entry["mode"] = header.value("mode", "");
+      entry["motion"] = header.contains("motion");
+    }
+    std::string tail(256, '\0');
+    in.clear();
+    in.seekg(0, std::ios::end);
+    const auto size = static_cast<std::streamoff>(in.tellg());
+    in.seekg(std::max<std::streamoff>(0, size - 256));
+    in.read(tail.data(), 256);
+    tail.resize(static_cast<size_t>(in.gcount()));
+    const bool ended = tail.find("\"type\":\"end\"") != std::string::npos;
+    entry["state"] = is_live ? "live" : ended ? "complete" : "cut";
+    out.push_back(entry);
   }
   return out;
 }

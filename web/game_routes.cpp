@@ -48,7 +48,18 @@ std::optional<PickView> pick_view(GameRuntime& rt, const std::string& viewer, st
                     " is not kept any more (or never went out): frames are kept for about two seconds; click again");
       return std::nullopt;
     }
+    if (f->playback) {
+      set_error(res, 409, "frame_is_recording",
+                "frame " + std::to_string(*frame) +
+                    " shows a recorded game, not the live one: go back to the live game to play");
+      return std::nullopt;
+    }
     return PickView{f->camera, f->state};
+  }
+  if (!viewer.empty() && rt.playback_of(viewer)) {
+    set_error(res, 409, "frame_is_recording",
+              "viewer " + viewer + " is watching a recorded game, not the live one: go back to the live game to play");
+    return std::nullopt;
   }
   if (!viewer.empty() && !rt.viewers().contains(viewer)) {
     set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room (POST api/viewers makes one)");
@@ -380,6 +391,107 @@ void register_game_routes(Router& r) {
                 out["viewer"] = *id;
                 set_json(res, 201, out);
               });
+
+  // issue 19: a viewer watches a recorded session through its own stream
+  const json playback_body = {
+      {"type", "object"},
+      {"required", {"viewer"}},
+      {"properties",
+       {{"viewer", {{"type", "string"}, {"description", "the viewer whose picture plays the recording"}}},
+        {"session", {{"type", "string"}, {"description", "a session id (GET /api/sessions): start watching it"}}},
+        {"t", {{"type", "number"}, {"description", "seek: s from the recording's start, 0..duration"}}},
+        {"speed", {{"type", "number"}, {"minimum", kMinPlaybackSpeed}, {"maximum", kMaxPlaybackSpeed}}},
+        {"playing", {{"type", "boolean"}, {"description", "play (true) or pause (false)"}}},
+        {"live", {{"type", "boolean"}, {"description", "true: back to the live game"}}}}}};
+  r.room_post(
+      "/api/playback",
+      {{"summary", "Watch a recorded session in a viewer's picture: start, play, pause, seek, speed, or back to live"},
+       {"description",
+        "The viewer's stream draws the session's recorded motion (format 2) at the viewer's own clock, with "
+        "its own camera; no physics runs. Clicks on such a picture are refused (frame_is_recording). A bad "
+        "field changes nothing."},
+       {"requestBody", json_body(playback_body)},
+       {"responses",
+        {{"200", json_response("{session, t, duration, speed, playing, ended, cut, recorded_by, format, turns}, "
+                               "or {live: true}")},
+         {"400", error_response("malformed body")},
+         {"404", error_response("no such viewer (unknown_viewer) or session (unknown_session)")},
+         {"409", error_response("the viewer watches the live game: give a session (no_playback)")},
+         {"422", error_response("the session cannot be watched (bad_session, no_motion), or t or speed is out "
+                                "of range (out_of_range)")}}}},
+      [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+        GameRuntime& rt = *room;
+        json body;
+        if (!parse_body(req, res, body)) return;
+        if (!body.contains("viewer") || !body["viewer"].is_string())
+          return set_error(res, 400, "bad_request", "viewer: expected a viewer id (a string)");
+        const std::string viewer = body["viewer"];
+        if (!rt.viewers().contains(viewer))
+          return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room (POST api/viewers makes one)");
+        for (const char* f : {"t", "speed"})
+          if (body.contains(f) && !body[f].is_number())
+            return set_error(res, 400, "bad_request", std::string(f) + ": expected a number");
+        for (const char* f : {"playing", "live"})
+          if (body.contains(f) && !body[f].is_boolean())
+            return set_error(res, 400, "bad_request", std::string(f) + ": expected true or false");
+        if (body.contains("session") && !body["session"].is_string())
+          return set_error(res, 400, "bad_request", "session: expected a session id (a string)");
+        const auto now = Playback::Clock::now();
+        if (body.value("live", false)) {
+          rt.set_playback(viewer, nullptr);
+          return set_json(res, 200, {{"live", true}, {"viewer", viewer}});
+        }
+        std::shared_ptr<Playback> pb;
+        bool fresh = false;
+        try {
+          if (body.contains("session")) {
+            pb = Playback::open(rt.options().sessions_dir, body["session"], rt.scene().physics.dt, now);
+            fresh = true;
+          } else {
+            pb = rt.playback_of(viewer);
+            if (!pb)
+              return set_error(res, 409, "no_playback",
+                               "viewer " + viewer + " watches the live game: give a session to watch one");
+          }
+          // every field checked before any is applied: a bad one changes nothing
+          const bool seek = body.contains("t"), respeed = body.contains("speed");
+          const double t = seek ? body["t"].get<double>() : 0.0;
+          const double speed = respeed ? body["speed"].get<double>() : 1.0;
+          if (seek && (!std::isfinite(t) || t < 0 || t > pb->duration() + 1e-9))
+            return set_error(res, 422, "out_of_range",
+                             "t: " + std::to_string(t) + " s is outside the recording (0 to " +
+                                 std::to_string(pb->duration()) + " s)");
+          if (respeed && (!std::isfinite(speed) || speed < kMinPlaybackSpeed || speed > kMaxPlaybackSpeed))
+            return set_error(res, 422, "out_of_range", "speed: " + std::to_string(speed) + " is outside 0.25..8");
+          if (seek) pb->seek(t, now);
+          if (respeed) pb->set_speed(speed, now);
+          if (body.contains("playing")) pb->set_playing(body["playing"].get<bool>(), now);
+        } catch (const PlaybackError& e) {
+          return set_error(res, e.status(), e.code(), e.what());
+        }
+        if (fresh) rt.set_playback(viewer, pb);
+        json out = pb->status(now);
+        out["viewer"] = viewer;
+        set_json(res, 200, out);
+      });
+
+  r.room_get("/api/playback",
+             {{"summary", "What a viewer's picture plays: a recording's clock, or the live game"},
+              {"parameters", {query_param("viewer", "the viewer", {{"type", "string"}}, true)}},
+              {"responses",
+               {{"200", json_response("the playback's status (as POST answers), or {live: true}")},
+                {"400", error_response("no viewer given")},
+                {"404", error_response("no such viewer (unknown_viewer)")}}}},
+             [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+               const std::string viewer = req.get_param_value("viewer");
+               if (viewer.empty()) return set_error(res, 400, "bad_request", "viewer: give ?viewer=ID");
+               if (!room->viewers().contains(viewer))
+                 return set_error(res, 404, "unknown_viewer", "no viewer '" + viewer + "' in this room");
+               const auto pb = room->playback_of(viewer);
+               json out = pb ? pb->status(Playback::Clock::now()) : json{{"live", true}};
+               out["viewer"] = viewer;
+               set_json(res, 200, out);
+             });
 
   r.room_get("/api/viewers",
              {{"summary", "The room's viewers: who has a camera of their own, who follows whom"},

@@ -127,7 +127,10 @@ std::vector<std::string> Rooms::sweep() {
         idle.push_back(id);
     }
   }
-  for (const auto& room : all) room->viewers().reap(Viewers::Clock::now(), options_.viewer_idle);
+  for (const auto& room : all) {
+    room->viewers().reap(Viewers::Clock::now(), options_.viewer_idle);
+    room->forget_playbacks();
+  }
   std::vector<std::string> closed;
   for (const std::string& id : idle)
     if (close(id)) closed.push_back(id);

@@ -34,6 +34,8 @@ const nlohmann::json& Published::state_json() const {
     state_ = web::state_json(game, snapshot);
     state_["real_time_factor"] = real_time_factor;
     state_["session"] = session_id;
+    state_["recording"] = recording_error.empty() ? nlohmann::json{{"on", true}}
+                                                  : nlohmann::json{{"on", false}, {"error", recording_error}};
   });
   return state_;
 }
@@ -51,7 +53,10 @@ GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const Run
         ++overlay_seq_;  // a finished plan may bring its trace into the picture
         events_.publish("plan", event.dump());
       });
-  std::filesystem::create_directories(options_.sessions_dir);
+  // a folder that cannot be made is not fatal: the games go on unrecorded,
+  // and the state, the log and the page say why (the game's recording_error)
+  std::error_code dir_error;
+  std::filesystem::create_directories(options_.sessions_dir, dir_error);
   // build the first game here so a bad --levels fails before the server starts
   make_game({options.levels, options.seed, options.mode});
   publish();
@@ -310,6 +315,15 @@ void GameRuntime::publish() {
   p->game = game_->snapshot(p->snapshot);
   p->real_time_factor = rtf_.load();
   p->session_id = session_id_;
+  p->recording_error = game_->recording_error();
+  if (p->recording_error != logged_recording_error_) {
+    logged_recording_error_ = p->recording_error;
+    if (!p->recording_error.empty()) {
+      std::cerr << "jenga serve: " << (options_.session_tag.empty() ? "" : "room " + options_.session_tag + ": ")
+                << p->recording_error << std::endl;
+      events_.publish("error", nlohmann::json({{"message", p->recording_error}, {"code", "not_recorded"}}).dump());
+    }
+  }
   for (const BlockState& b : p->snapshot.blocks) p->boxes.push_back({b.id.index, b.X_WB, b.size});
   std::lock_guard lock(published_mutex_);
   published_ = std::move(p);

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <map>
 #include <functional>
 #include <future>
 #include <memory>
@@ -33,6 +34,7 @@
 #include "planners/arm_spheres.h"
 #include "web/hub.h"
 #include "web/plan_jobs.h"
+#include "web/playback.h"
 #include "web/viewers.h"
 
 namespace jenga {
@@ -78,6 +80,7 @@ struct Published {
   game::GameSnapshot game;      // the game's state (the selection policy's answers included)
   std::vector<BlockBox> boxes;  // the blocks as pick boxes
   std::string session_id;       // the recording's file name
+  std::string recording_error;  // why the game is not recorded (a full disk, an unwritable folder); "" when it is
   double real_time_factor = 0.0;
 
   // the state as REST JSON (web/codec.h), made on the first reader's thread
@@ -114,6 +117,8 @@ struct StreamSlot {
   // render thread only: what its latest frame showed
   uint64_t drawn_state = 0, drawn_overlay = 0;
   OrbitView drawn_view;
+  const Playback* drawn_playback = nullptr;  // the recording it showed (nullptr: live)
+  double drawn_t = -1;                       // s into it
   bool drawn = false;
   std::chrono::steady_clock::time_point due{};
 };
@@ -123,6 +128,7 @@ struct FrameRecord {
   uint64_t id = 0;
   Camera camera;
   std::shared_ptr<const Published> state;  // what it showed
+  bool playback = false;  // it showed a recorded session, not the live game
 };
 // frames kept for picking: two seconds of several streams
 inline constexpr size_t kKeptFrames = 512;
@@ -236,6 +242,13 @@ class GameRuntime {
   // a frame that went out, while it is kept (kKeptFrames): its camera and state
   std::optional<FrameRecord> frame(uint64_t id) const;
 
+  // a viewer watching a recorded session instead of the live game (issue 19,
+  // web/playback.h): its stream draws the recording; nullptr: the live game
+  std::shared_ptr<Playback> playback_of(const std::string& viewer) const;
+  void set_playback(const std::string& viewer, std::shared_ptr<Playback> playback);
+  // forgets the playbacks of viewers the room no longer has
+  void forget_playbacks();
+
   // a picture stream opens: the render thread draws it from now on, until
   // close_stream; frames arrive in slot->hub
   std::shared_ptr<StreamSlot> open_stream(const std::string& viewer, StreamSize size);
@@ -311,6 +324,7 @@ class GameRuntime {
   std::unique_ptr<game::Game> game_;
   uint64_t game_id_ = 0;
   std::string session_id_;
+  std::string logged_recording_error_;  // sim thread: the recording error last written to the log
   size_t turns_seen_ = 0;
   std::string last_phase_;
 
@@ -326,6 +340,8 @@ class GameRuntime {
   mutable std::mutex view_mutex_;
   OrbitView view_;
   Viewers viewers_;
+  mutable std::mutex playback_mutex_;
+  std::map<std::string, std::shared_ptr<Playback>> playbacks_;  // by viewer
   Presence presence_;
 
   // the open picture streams (render_loop draws them) and the frames that went out

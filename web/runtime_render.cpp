@@ -81,6 +81,26 @@ void GameRuntime::close_stream(const std::shared_ptr<StreamSlot>& slot) {
   frames_.remove_viewer();
 }
 
+std::shared_ptr<Playback> GameRuntime::playback_of(const std::string& viewer) const {
+  std::lock_guard lock(playback_mutex_);
+  const auto it = playbacks_.find(viewer);
+  return it == playbacks_.end() ? nullptr : it->second;
+}
+
+void GameRuntime::set_playback(const std::string& viewer, std::shared_ptr<Playback> playback) {
+  {
+    std::lock_guard lock(playback_mutex_);
+    if (playback) playbacks_[viewer] = std::move(playback);
+    else playbacks_.erase(viewer);
+  }
+}
+
+void GameRuntime::forget_playbacks() {
+  std::lock_guard lock(playback_mutex_);
+  for (auto it = playbacks_.begin(); it != playbacks_.end();)
+    it = viewers_.contains(it->first) ? std::next(it) : playbacks_.erase(it);
+}
+
 std::optional<FrameRecord> GameRuntime::frame(uint64_t id) const {
   std::lock_guard lock(streams_mutex_);
   // ids rise along the deque: a binary search
@@ -104,26 +124,34 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
   const OrbitView room_view = view();
   // the streams that need a new frame, grouped by what they show: one render
   // for every group of equal views and sizes
+  // (a viewer watching a recording shows its own clock's frame of it)
   struct Group {
     OrbitView view;
     StreamSize size;
     bool own = false;
     std::vector<StreamSlot*> slots;
+    std::shared_ptr<Playback> playback;  // nullptr: the live game
+    double t = 0;                        // s into the recording
   };
   std::vector<Group> groups;
   bool any_own = false;
   for (const auto& slot : slots) {
     const std::optional<OrbitView> own = slot->viewer.empty() ? std::nullopt : viewers_.view_of(slot->viewer);
     const OrbitView v = own ? *own : room_view;
-    any_own = any_own || own.has_value();
-    const bool stale = !slot->drawn || slot->drawn_state != p->seq || slot->drawn_overlay != overlay ||
-                       !same_view(v, slot->drawn_view);
-    if (!stale || (own && start < slot->due)) continue;
+    const std::shared_ptr<Playback> playback = slot->viewer.empty() ? nullptr : playback_of(slot->viewer);
+    const double t = playback ? playback->position(start) : 0.0;
+    // a render of its own (a camera or a recording of its own): gives way first
+    const bool distinct = own.has_value() || playback != nullptr;
+    any_own = any_own || distinct;
+    const bool stale = !slot->drawn || slot->drawn_playback != playback.get() || !same_view(v, slot->drawn_view) ||
+                       (playback ? slot->drawn_t != t : slot->drawn_state != p->seq || slot->drawn_overlay != overlay);
+    if (!stale || (distinct && start < slot->due)) continue;
     auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) {
-      return x.size.width == slot->size.width && x.size.height == slot->size.height && same_view(x.view, v);
+      return x.size.width == slot->size.width && x.size.height == slot->size.height && same_view(x.view, v) &&
+             x.playback == playback && x.t == t;
     });
     if (g == groups.end()) {
-      groups.push_back({v, slot->size, own.has_value(), {}});
+      groups.push_back({v, slot->size, distinct, {}, playback, t});
       g = groups.end() - 1;
     }
     g->slots.push_back(slot.get());
@@ -133,7 +161,8 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
   for (const Group& g : groups) {
     try {
       const Camera cam = picture_camera(g.view, g.size.width, g.size.height);
-      const FrameView fv = renderer.render_frame(build_scene(scene_input(*p, cam)));
+      const FrameView fv = renderer.render_frame(build_scene(
+          g.playback ? motion_scene_input(g.playback->frame_at(g.t), scene_, model_, cam) : scene_input(*p, cam)));
       auto frame = std::make_shared<Frame>();
       frame->jpeg = encoder.encode_pixels(fv.rgba, fv.width, fv.height, 4, true, jpeg);
       frame->width = fv.width;
@@ -141,7 +170,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
       frame->seq = ++frame_seq;
       {
         std::lock_guard lock(streams_mutex_);
-        sent_frames_.push_back({frame->seq, cam, p});
+        sent_frames_.push_back({frame->seq, cam, p, g.playback != nullptr});
         while (sent_frames_.size() > kKeptFrames) sent_frames_.pop_front();
       }
       for (StreamSlot* s : g.slots) {
@@ -150,6 +179,8 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
         s->drawn_state = p->seq;
         s->drawn_overlay = overlay;
         s->drawn_view = g.view;
+        s->drawn_playback = g.playback.get();
+        s->drawn_t = g.t;
         if (g.own)
           s->due = start + std::chrono::duration_cast<Clock::duration>(period * (own_view_stride_ - 0.5));
       }

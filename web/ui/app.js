@@ -81,6 +81,10 @@ function render(s) {
     o.textContent = s.last_outcome.reason;
   } else { o.hidden = true; }
   if (s.session) $('download').href = `/api/sessions/${encodeURIComponent(s.session)}`;
+  // a game the server cannot record (a full disk, an unwritable folder) goes on: say so
+  const rec = $('recording');
+  rec.hidden = !s.recording || s.recording.on;
+  if (!rec.hidden) rec.textContent = `Not recorded: ${s.recording.error}`;
   const b = $('build');
   if (s.build) {
     b.hidden = false;

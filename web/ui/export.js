@@ -1,10 +1,12 @@
 // Video exports (issue 8): a "Sessions" card listing the recorded sessions,
-// each with an "Export video" button. An export is a job on the server
+// each with a "Watch" button (playback.js: the recorded game in this tab's
+// picture) and an "Export video" button. An export is a job on the server
 // (POST /api/sessions/{id}/export, with the size, the frame rate and the
 // view the stream has now); the card polls GET /api/exports/{job} for its
 // progress and offers the finished MP4 for download (streamed from disk).
 // Sessions and exports are the server's, not a room's: absolute URLs.
 import { picture } from '/view.js';
+import { watch } from '/playback.js';
 
 const POLL_MS = 500;
 
@@ -129,10 +131,24 @@ async function refreshList(list) {
       title: s.live ? 'still being recorded: start a new game to close it' : 'render this session to an MP4',
     });
     button.addEventListener('click', () => startExport(s.id, slot, button));
+    // watch it in this tab's picture: the recorded motion, no physics (format 2)
+    const play = el('button', {
+      type: 'button',
+      className: 'watch-button',
+      textContent: 'Watch',
+      disabled: !s.motion,
+      title: s.motion ? 'play the recorded game in the picture' : `recorded by ${s.recorded_by} without its motion (format ${s.format}): export it instead`,
+    });
+    play.addEventListener('click', () => watch(s.id, (m) => slot.replaceChildren(el('span', { className: 'export-error', textContent: m }))));
     const name = el('span', { className: 'session-name', textContent: s.id, title: s.id });
-    const meta = el('span', { className: 'muted small', textContent: s.live ? 'live' : kb(s.bytes) });
-    return el('li', { className: 'session', dataset: { id: s.id } }, [
-      el('div', { className: 'row' }, [name, meta]), button, slot]);
+    const state = s.state === 'cut' ? ' · cut short' : '';
+    const meta = el('span', {
+      className: 'muted small',
+      textContent: s.live ? 'live' : kb(s.bytes) + state,
+      title: s.state === 'cut' ? 'the server stopped while it recorded: it plays and exports up to its last frame' : '',
+    });
+    return el('li', { className: 'session', dataset: { id: s.id, state: s.state } }, [
+      el('div', { className: 'row' }, [name, meta]), el('div', { className: 'buttons' }, [play, button]), slot]);
   }));
 }
 
@@ -146,7 +162,7 @@ function install() {
 .session { padding: 6px 0; border-top: 1px solid var(--line); }
 .session .row .small { white-space: nowrap; }
 .session-name { overflow: hidden; text-overflow: ellipsis; white-space: nowrap; font-size: 12px; }
-.export-button { width: 100%; margin-top: 4px; }
+.session .buttons { margin-top: 4px; }
 .export-bar { height: 100%; width: 0; background: var(--accent); transition: width 0.3s; }
 .export-download { display: block; margin-top: 4px; }
 .export-error { color: #d9534f; font-size: 12px; }`,
