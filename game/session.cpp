@@ -1,7 +1,9 @@
 #include "game/session.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 
 #ifndef JENGA_BUILD_ID
@@ -114,7 +116,9 @@ uint64_t Session::last_step() const {
 
 SessionWriter::SessionWriter(const std::string& path, const SessionHeader& header)
     : path_(path), out_(path, std::ios::out | std::ios::trunc) {
-  if (!out_) throw SessionError(SessionError::Kind::kIo, path + ": cannot create the session file");
+  if (!out_)
+    throw SessionError(SessionError::Kind::kIo,
+                       path + ": cannot create the session file (" + std::strerror(errno) + ")");
   out_ << header_to_json(header).dump() << '\n';
   out_.flush();
   if (!out_) throw SessionError(SessionError::Kind::kIo, path + ": cannot write the session file (disk full?)");

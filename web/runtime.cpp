@@ -294,8 +294,14 @@ void GameRuntime::make_game(const NewGameRequest& r) {
   o.seed = r.seed;
   o.mode = r.mode;
   const std::string tag = options_.session_tag.empty() ? "" : options_.session_tag + "-";
-  const std::string id = timestamp() + "-" + tag + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) + "-g" +
-                         std::to_string(game_id_ + 1) + ".jsonl";
+  const std::string stem = timestamp() + "-" + tag + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) +
+                           "-g" + std::to_string(game_id_ + 1);
+  // never over an earlier recording (a server restarted within the same
+  // second names its first game as the last one's)
+  std::string id = stem + ".jsonl";
+  std::error_code ec;
+  for (int n = 2; std::filesystem::exists(std::filesystem::path(options_.sessions_dir) / id, ec); ++n)
+    id = stem + "-" + std::to_string(n) + ".jsonl";
   o.record_path = (std::filesystem::path(options_.sessions_dir) / id).string();
   // the new game first: if it cannot be made, the game under way goes on as it was
   auto next = std::make_unique<game::Game>(model_, scene_, o);

@@ -13,3 +13,4 @@ jenga_add_test(serve_signal_test serve_signal_test.cpp jenga_web jenga_robots_io
 target_compile_definitions(serve_signal_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
 add_dependencies(serve_signal_test jenga)
 jenga_add_test(rooms_test rooms_test.cpp jenga_web jenga_robots_io)
+jenga_add_test(playback_test playback_test.cpp jenga_web jenga_robots_io)

@@ -28,20 +28,10 @@ RuntimeOptions paused_runtime() {
   return ro;
 }
 
-json get_json(const TestServer& s, const std::string& path, int* status = nullptr) {
-  auto r = s.client().Get(path);
-  if (!r) return json();
-  if (status) *status = r->status;
-  return json::parse(r->body, nullptr, false);
-}
-
-std::pair<int, json> post_json(const TestServer& s, const std::string& path, const std::string& body) {
-  auto r = s.client().Post(path, body, "application/json");
-  if (!r) return {0, json()};
-  return {r->status, json::parse(r->body, nullptr, false)};
-}
-
-std::string code_of(const json& body) { return body.contains("error") ? body["error"].value("code", "") : ""; }
+using testing::code_of;
+using testing::first_frame_id;
+using testing::get_json;
+using testing::post_json;
 
 // a block the first game would take (the stacker's take is planned when selected)
 uint32_t takeable_block() {
@@ -224,27 +214,6 @@ TEST(Viewers, EachViewerTurnsOnlyItsOwnPictureAndPicksWithIt) {
   EXPECT_EQ(viewers[0]["own_camera"], false);
   EXPECT_EQ(viewers[1]["own_camera"], true);
   EXPECT_EQ(viewers[2]["own_camera"], false);
-}
-
-// the first part of a picture stream: its X-Frame-Id (0 when none came)
-uint64_t first_frame_id(int port, const std::string& path) {
-  const int fd = testing::connect_local(port);
-  if (fd < 0) return 0;
-  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
-  ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
-  std::string got;
-  char buf[8192];
-  std::smatch m;
-  const std::regex id("X-Frame-Id: ([0-9]+)\r\n");
-  for (int i = 0; i < 200 && !std::regex_search(got, m, id); ++i) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 10000 * testing::kSlowdown) <= 0) break;
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
-    got.append(buf, static_cast<size_t>(n));
-  }
-  ::close(fd);
-  return std::regex_search(got, m, id) ? std::stoull(m[1]) : 0;
 }
 
 TEST(Viewers, AClickNamesTheFrameItWasAimedAtAndIsReadWithThatFramesCamera) {

@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "tests/web/test_server.h"
+#include "web/session_export.h"
 
 namespace jenga::web {
 namespace {
@@ -100,6 +101,75 @@ TEST_P(ServeSignal, StopsCleanly) {
     EXPECT_EQ(WEXITSTATUS(*status), 0);
   }
   EXPECT_LT(std::chrono::steady_clock::now() - t0, kExitWithin);
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+}
+
+// kill -9 in the middle of a turn: nothing is cleaned up, and the session
+// file still plays and exports up to the last frame written, marked as cut;
+// the next server lists it
+TEST(ServeKill, AKillMidTurnLeavesASessionThatExportsUpToItsLastFrame) {
+  const auto dir = std::filesystem::temp_directory_path() / ("jenga_serve_kill_test_" + std::to_string(::getpid()));
+  Served s = start_serve(dir);
+  ASSERT_GT(s.pid, 0);
+  ASSERT_GT(s.port, 0);
+  httplib::Client c("127.0.0.1", s.port);
+  c.set_read_timeout(10, 0);
+  auto state = c.Get("/api/state");
+  ASSERT_TRUE(state);
+  nlohmann::json j = nlohmann::json::parse(state->body);
+  const std::string session = j["session"];
+  int block = -1;
+  for (const auto& b : j["tower"])
+    if (b.value("legal", false)) {
+      block = b["id"];
+      break;
+    }
+  ASSERT_GE(block, 0);
+  const auto sel = c.Post("/api/select", "{\"block\":" + std::to_string(block) + "}", "application/json");
+  ASSERT_TRUE(sel);
+  ASSERT_EQ(sel->status, 202) << sel->body;
+  // well into the turn: the arms move
+  double sim = 0;
+  for (int i = 0; i < 200 && sim < 2.5; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (auto r = c.Get("/api/state")) sim = nlohmann::json::parse(r->body)["sim_time"].get<double>();
+  }
+  ASSERT_GE(sim, 2.5);
+  ASSERT_EQ(::kill(s.pid, SIGKILL), 0);
+  ASSERT_TRUE(wait_exit(s.pid, kExitWithin));
+
+  const game::Session cut = game::read_session((dir / session).string(), /*allow_truncated=*/true);
+  EXPECT_FALSE(cut.complete);
+  ASSERT_FALSE(cut.motion.empty());
+  EXPECT_GE(static_cast<double>(cut.motion.back().to_step) * 0.002, 1.0);
+  ExportOptions o;
+  o.width = 160;
+  o.height = 96;
+  o.fps = 10;
+  const auto out = dir / "cut.mp4";
+  const ExportResult r = export_session(cut, default_arm_model(), default_scene_def(), out.string(), o);
+  EXPECT_TRUE(r.cut);
+  EXPECT_EQ(r.frames, static_cast<int64_t>(std::floor(r.plan.session_s * 10 + 1e-6)));
+  EXPECT_TRUE(std::filesystem::exists(out));
+
+  // the next server on the same folder lists it, cut
+  s = start_serve(dir);
+  ASSERT_GT(s.port, 0);
+  httplib::Client c2("127.0.0.1", s.port);
+  c2.set_read_timeout(10, 0);
+  const auto list = c2.Get("/api/sessions");
+  ASSERT_TRUE(list);
+  bool listed = false;
+  const nlohmann::json sessions = nlohmann::json::parse(list->body)["sessions"];
+  for (const auto& e : sessions)
+    if (e["id"] == session) {
+      listed = true;
+      EXPECT_EQ(e["state"], "cut");
+    }
+  EXPECT_TRUE(listed) << session << " not in " << list->body;
+  ::kill(s.pid, SIGTERM);
+  wait_exit(s.pid, kExitWithin);
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
 }

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <regex>
 #include <string>
 #include <thread>
 
@@ -150,6 +151,43 @@ inline RawAnswer raw_exchange(int port, const std::string& request,
   ::close(fd);
   parse_first_response(a);
   return a;
+}
+
+// JSON of a GET (status into *status), and of a POST
+inline nlohmann::json get_json(const TestServer& s, const std::string& path, int* status = nullptr) {
+  auto r = s.client().Get(path);
+  if (!r) return nlohmann::json();
+  if (status) *status = r->status;
+  return nlohmann::json::parse(r->body, nullptr, false);
+}
+
+inline std::pair<int, nlohmann::json> post_json(const TestServer& s, const std::string& path, const std::string& body) {
+  auto r = s.client().Post(path, body, "application/json");
+  if (!r) return {0, nlohmann::json()};
+  return {r->status, nlohmann::json::parse(r->body, nullptr, false)};
+}
+
+inline std::string code_of(const nlohmann::json& body) { return body.contains("error") ? body["error"].value("code", "") : ""; }
+
+// the first part of a picture stream: its X-Frame-Id (0 when none came)
+inline uint64_t first_frame_id(int port, const std::string& path) {
+  const int fd = connect_local(port);
+  if (fd < 0) return 0;
+  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
+  ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
+  std::string got;
+  char buf[8192];
+  std::smatch m;
+  const std::regex id("X-Frame-Id: ([0-9]+)\r\n");
+  for (int i = 0; i < 200 && !std::regex_search(got, m, id); ++i) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 10000 * kSlowdown) <= 0) break;
+    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) break;
+    got.append(buf, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return std::regex_search(got, m, id) ? std::stoull(m[1]) : 0;
 }
 
 }  // namespace jenga::web::testing
