@@ -16,3 +16,9 @@ jenga_add_test(export_routes_test export_routes_test.cpp jenga_web jenga_robots_
                PkgConfig::HTTPLIB_EXPORT_TEST OpenSSL::SSL OpenSSL::Crypto)
 target_compile_definitions(export_routes_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>")
 add_dependencies(export_routes_test jenga)
+# issue 19: the committed format-2 sessions, drawn from their recorded motion
+# by every later build; a change of physics on purpose (replay and jenga replay)
+jenga_add_test(fixture_motion_test fixture_motion_test.cpp jenga_web jenga_robots_io)
+target_compile_definitions(fixture_motion_test PRIVATE JENGA_BIN="$<TARGET_FILE:jenga>"
+                           JENGA_V2_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures/sessions/v2")
+add_dependencies(fixture_motion_test jenga)

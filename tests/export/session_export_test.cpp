@@ -234,6 +234,22 @@ TEST_F(SessionExport, AFormatOneSessionIsReplayedAndAMotionOnlyExportOfItRefused
   const ExportResult r = export_session(v1, default_arm_model(), default_scene_def(), out.file("a.mp4"), o);
   EXPECT_EQ(r.plan.source, ExportSource::kReplay);
   EXPECT_GE(r.replay.hashes_checked, 6);
+  // a format-1 session that this build's physics no longer reaches: the
+  // refusal names the build that recorded it
+  game::Session diverged = v1;
+  diverged.header.build = "0123456789ab gcc 11.0";
+  for (game::SessionEntry& e : diverged.entries)
+    if (e.type == game::EntryType::kHash && e.step == 300) e.hash ^= 1;
+  try {
+    export_session(diverged, default_arm_model(), default_scene_def(), out.file("c.mp4"), o);
+    FAIL() << "exported a format-1 session whose replay diverges";
+  } catch (const ExportError& e) {
+    EXPECT_EQ(e.kind(), ExportError::Kind::kMismatch);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("recorded by 0123456789ab gcc 11.0"), std::string::npos) << what;
+    EXPECT_NE(what.find("diverges at step 300"), std::string::npos) << what;
+    EXPECT_NE(what.find("holds no recorded motion"), std::string::npos) << what;
+  }
   o.source = ExportSource::kMotion;
   try {
     export_session(v1, default_arm_model(), default_scene_def(), out.file("b.mp4"), o);
