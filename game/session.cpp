@@ -221,7 +221,8 @@ Session parse_session(const std::string& text, const std::string& source, bool a
       c.line = n;
       try {
         c.from_step = j.at("from").get<uint64_t>();
-        c.to_step = j.at("to").get<uint64_t>();
+        // (the first format-2 files wrote the last frame's step as the line's)
+        c.to_step = j.contains("to") ? j.at("to").get<uint64_t>() : e.step;
         c.frames = j.at("frames").get<int>();
         c.data = j.at("data").get<std::string>();
       } catch (const json::exception&) {
