@@ -20,8 +20,9 @@ let server, base, browser, sessions;
 
 before(async () => {
   sessions = mkdtempSync(join(tmpdir(), 'jenga-e2e-export-'));
-  // a finished session to export: one turn (block 28 is tight: ~4 s)
-  execFileSync(BIN, ['play', '--levels', '18', '--seed', '1', '--blocks', '28', '--turns', '1',
+  // a finished session to export and watch: two turns (block 28 is tight,
+  // block 10 comes out and is placed: 16 s)
+  execFileSync(BIN, ['play', '--levels', '18', '--seed', '1', '--blocks', '28,10', '--turns', '2',
     '--record', join(sessions, 'recorded.jsonl')], { stdio: 'ignore' });
   server = spawn(BIN, ['serve', '--port', '0', '--levels', '8', '--seed', '3', '--sessions', sessions],
     { stdio: ['ignore', 'pipe', 'inherit'] });
@@ -91,10 +92,10 @@ test('Watch plays a recorded session in the picture: play, pause, seek, speed, b
   let s = await status();
   assert.equal(s.session, 'recorded.jsonl');
   assert.equal(s.playing, true);
-  assert.ok(s.duration > 1.5, `duration ${s.duration}`);
+  assert.ok(s.duration > 10, `duration ${s.duration}`);
   // the recorded turn is marked on the timeline
   assert.equal(await page.locator('#player .player-mark').count(), s.turns.length);
-  assert.ok(s.turns.length >= 1);
+  assert.equal(s.turns.length, 2);
 
   // playing: the picture changes (the arms move in the recording)
   await page.waitForFunction(() => document.getElementById('view').naturalWidth > 0);

@@ -7,6 +7,8 @@
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
+
+#include <set>
 #include <httplib.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -544,7 +546,8 @@ TEST(ServerFallTest, SelectionAfterAFallIsRefusedAsTowerFallen) {
   auto state = [&] { return json::parse(c.Get("/api/state")->body); };
   // the legal block that leaves its level on one edge block if there is one,
   // else the middle of a full level, else any legal block
-  auto choose = [](const json& st) {
+  std::set<uint32_t> refused;  // blocks the simulation refused this game
+  auto choose = [&refused](const json& st) {
     std::map<int, std::vector<json>> levels;
     for (const auto& b : st["tower"])
       if (!b["level"].is_null()) levels[b["level"].get<int>()].push_back(b);
@@ -552,7 +555,7 @@ TEST(ServerFallTest, SelectionAfterAFallIsRefusedAsTowerFallen) {
     int rank = 3;
     for (const auto& [level, blocks] : levels)
       for (const json& b : blocks) {
-        if (!b["legal"].get<bool>()) continue;
+        if (!b["legal"].get<bool>() || refused.count(b["id"].get<uint32_t>())) continue;
         int r = 2;
         if (blocks.size() == 2) {
           const json& other = blocks[0]["id"] == b["id"] ? blocks[1] : blocks[0];
@@ -565,10 +568,18 @@ TEST(ServerFallTest, SelectionAfterAFallIsRefusedAsTowerFallen) {
     return best;
   };
   json s = state();
-  for (int turn = 0; turn < 16 && !s["over"].get<bool>(); ++turn) {
+  for (int turn = 0; turn < 24 && !s["over"].get<bool>(); ++turn) {  // refusals count too
     const auto block = choose(s);
     ASSERT_TRUE(block.has_value()) << "no legal block on a standing tower";
-    ASSERT_EQ(c.Post("/api/select", json({{"block", *block}}).dump(), "application/json")->status, 202);
+    const auto answer = c.Post("/api/select", json({{"block", *block}}).dump(), "application/json");
+    ASSERT_TRUE(answer);
+    if (answer->status == 422) {
+      // refused as the simulation decided (the stacker could not take it from
+      // the state the select met, which depends on when it came): another
+      refused.insert(*block);
+      continue;
+    }
+    ASSERT_EQ(answer->status, 202) << answer->body;
     // the turn ends when the state counts it, or the selection is refused
     // (the block is then no longer legal); bounded: 2 minutes of wall time
     const auto turns = s["turns"].get<int>();
@@ -584,7 +595,7 @@ TEST(ServerFallTest, SelectionAfterAFallIsRefusedAsTowerFallen) {
       }
     }
   }
-  ASSERT_TRUE(s["over"].get<bool>()) << "the tower still stands after 16 turns";
+  ASSERT_TRUE(s["over"].get<bool>()) << "the tower still stands after 24 selections";
   const std::string hash = s["state_hash"];
   for (const auto& b : s["tower"]) EXPECT_FALSE(b["legal"].get<bool>());
   const auto r =
