@@ -183,7 +183,7 @@ std::optional<CommandRefusal> Game::select(uint32_t block, const std::string& so
 }
 
 std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, const std::string* record_source) {
-  const uint64_t turn_seed = options_.seed * 7919u + static_cast<uint64_t>(turns_started_);
+  const uint64_t turn_seed = next_turn_seed();
   auto turn = std::make_unique<Turn>(
       TurnContext{world_, rules_, pusher_spheres_, stacker_spheres_, options_.turn, &schedule_},
       TurnStart{block, turn_seed, queued});

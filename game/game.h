@@ -116,6 +116,14 @@ class Game {
   // every turn so far, shared with the snapshots
   const std::shared_ptr<const std::vector<TurnResult>>& shared_history() const { return history_; }
 
+  // what a turn started now would start from (game/hints.h forks it): the
+  // seed of its plans, the arms' committed motions, the arms' spheres
+  uint64_t next_turn_seed() const { return options_.seed * 7919u + static_cast<uint64_t>(turns_started_); }
+  const ArmSchedule& schedule() const { return schedule_; }
+  const planners::ArmSpheres& spheres(ArmId arm) const {
+    return arm == ArmId::kPusher ? pusher_spheres_ : stacker_spheres_;
+  }
+
   // the session: the header this game records, closing the file cleanly
   SessionHeader session_header() const;
   void close_session();

@@ -86,6 +86,11 @@ class World {
   // the guard also captures every guard_snapshot_every steps.
   WorldState capture();
   void restore(const WorldState& state);
+  // the state read without touching the world (no write-back, not the
+  // guard's fallback): a restore of it may differ from the live world by an
+  // ulp of a quaternion. For forks (game/hints.h) that must not change the
+  // live game.
+  WorldState peek() const;
   // 64-bit FNV-1a over the exact bytes of every body's pose and velocity
   uint64_t state_hash() const;
   WorldSnapshot snapshot() const;

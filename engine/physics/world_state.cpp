@@ -87,6 +87,39 @@ bool bodies_sane(const World::Impl& w, std::string& body, std::string& reason) {
 
 }  // namespace physics_detail
 
+namespace {
+// the state as it is, read only (the quaternions as ODE holds them)
+WorldState read_state(const World::Impl& w) {
+  WorldState s;
+  s.step = w.step;
+  s.time = w.time;
+  s.rand_seed = w.rand_seed;
+  for (const auto& b : w.blocks) {
+    BodyState bs = read_body(b.body);
+    bs.idle_steps = b.idle_steps;
+    bs.anchor_pos = {b.anchor_pos.x(), b.anchor_pos.y(), b.anchor_pos.z()};
+    bs.anchor_quat = {b.anchor_quat.w(), b.anchor_quat.x(), b.anchor_quat.y(), b.anchor_quat.z()};
+    s.blocks.push_back(bs);
+  }
+  for (size_t a = 0; a < w.arms.size(); ++a) {
+    const auto& arm = w.arms[a];
+    for (dBodyID b : arm.body) s.arm_bodies.push_back(read_body(b));
+    ArmServoState& as = s.arms[a];
+    as.q_ref = arm.q_ref;
+    as.qd_ref = arm.qd_ref;
+    as.q_unwrapped = arm.q;
+    as.integral = arm.integral;
+    as.suction_on = arm.suction_on;
+    as.idle_steps = arm.idle_steps;
+    as.drop_latched = arm.drop_latched;
+    as.held_block = arm.held;
+    as.grip_cup = arm.grip_cup;
+    as.grip_block = arm.grip_block;
+  }
+  return s;
+}
+}  // namespace
+
 WorldState World::capture() {
   Impl& w = *impl_;
   WorldState s;
@@ -119,6 +152,8 @@ WorldState World::capture() {
   w.last_good = s;
   return s;
 }
+
+WorldState World::peek() const { return read_state(*impl_); }
 
 void World::restore(const WorldState& s) {
   Impl& w = *impl_;

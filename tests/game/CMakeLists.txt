@@ -1,6 +1,7 @@
 jenga_add_test(tower_rules_test tower_rules_test.cpp jenga_game)
 jenga_add_test(session_test session_test.cpp jenga_game)
 jenga_add_test(motion_test motion_test.cpp jenga_game jenga_robots_io)
+jenga_add_test(hints_test hints_test.cpp jenga_game jenga_robots_io)
 jenga_add_test(game_snapshot_test game_snapshot_test.cpp jenga_game jenga_robots_io)
 jenga_add_test(turn_test turn_test.cpp jenga_game jenga_robots_io)
 jenga_add_test(replay_test replay_test.cpp jenga_game jenga_robots_io)
