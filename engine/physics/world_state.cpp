@@ -122,32 +122,17 @@ WorldState read_state(const World::Impl& w) {
 
 WorldState World::capture() {
   Impl& w = *impl_;
-  WorldState s;
-  s.step = w.step;
-  s.time = w.time;
-  s.rand_seed = w.rand_seed;
-  for (Block& b : w.blocks) {
-    BodyState bs = capture_body(b.body);
-    bs.idle_steps = b.idle_steps;
-    bs.anchor_pos = {b.anchor_pos.x(), b.anchor_pos.y(), b.anchor_pos.z()};
-    bs.anchor_quat = {b.anchor_quat.w(), b.anchor_quat.x(), b.anchor_quat.y(), b.anchor_quat.z()};
-    s.blocks.push_back(bs);
-  }
-  for (size_t a = 0; a < w.arms.size(); ++a) {
-    Arm& arm = w.arms[a];
-    for (dBodyID b : arm.body) s.arm_bodies.push_back(capture_body(b));
-    ArmServoState& as = s.arms[a];
-    as.q_ref = arm.q_ref;
-    as.qd_ref = arm.qd_ref;
-    as.q_unwrapped = arm.q;
-    as.integral = arm.integral;
-    as.suction_on = arm.suction_on;
-    as.idle_steps = arm.idle_steps;
-    as.drop_latched = arm.drop_latched;
-    as.held_block = arm.held;
-    as.grip_cup = arm.grip_cup;
-    as.grip_block = arm.grip_block;
-  }
+  WorldState s = read_state(w);
+  // the quaternions as read written back (what capture_body does): the
+  // live bodies now hold exactly what a restore of this state will produce
+  auto write_back = [](dBodyID b, const BodyState& bs) {
+    const dQuaternion q = {bs.quat[0], bs.quat[1], bs.quat[2], bs.quat[3]};
+    dBodySetQuaternion(b, q);
+  };
+  for (size_t i = 0; i < w.blocks.size(); ++i) write_back(w.blocks[i].body, s.blocks[i]);
+  size_t k = 0;
+  for (const Arm& arm : w.arms)
+    for (dBodyID b : arm.body) write_back(b, s.arm_bodies[k++]);
   // a capture is taken after a sane step: the guard's fallback
   w.last_good = s;
   return s;
