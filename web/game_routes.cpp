@@ -457,12 +457,8 @@ void register_game_routes(Router& r) {
           const bool seek = body.contains("t"), respeed = body.contains("speed");
           const double t = seek ? body["t"].get<double>() : 0.0;
           const double speed = respeed ? body["speed"].get<double>() : 1.0;
-          if (seek && (!std::isfinite(t) || t < 0 || t > pb->duration() + 1e-9))
-            return set_error(res, 422, "out_of_range",
-                             "t: " + std::to_string(t) + " s is outside the recording (0 to " +
-                                 std::to_string(pb->duration()) + " s)");
-          if (respeed && (!std::isfinite(speed) || speed < kMinPlaybackSpeed || speed > kMaxPlaybackSpeed))
-            return set_error(res, 422, "out_of_range", "speed: " + std::to_string(speed) + " is outside 0.25..8");
+          if (seek) pb->check_seek(t);
+          if (respeed) Playback::check_speed(speed);
           if (seek) pb->seek(t, now);
           if (respeed) pb->set_speed(speed, now);
           if (body.contains("playing")) pb->set_playing(body["playing"].get<bool>(), now);

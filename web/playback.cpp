@@ -64,18 +64,26 @@ double Playback::position(Clock::time_point now) const {
   return position_locked(now);
 }
 
-void Playback::seek(double t, Clock::time_point now) {
+void Playback::check_seek(double t) const {
   if (!std::isfinite(t) || t < 0 || t > duration_ + 1e-9)
     throw PlaybackError(422, "out_of_range",
                         "t: " + seconds(t) + " s is outside the recording (0 to " + seconds(duration_) + " s)");
+}
+
+void Playback::check_speed(double speed) {
+  if (!std::isfinite(speed) || speed < kMinPlaybackSpeed || speed > kMaxPlaybackSpeed)
+    throw PlaybackError(422, "out_of_range", "speed: " + seconds(speed) + " is outside 0.25..8");
+}
+
+void Playback::seek(double t, Clock::time_point now) {
+  check_seek(t);
   std::lock_guard lock(mutex_);
   anchor_t_ = std::min(t, duration_);
   anchor_wall_ = now;
 }
 
 void Playback::set_speed(double speed, Clock::time_point now) {
-  if (!std::isfinite(speed) || speed < kMinPlaybackSpeed || speed > kMaxPlaybackSpeed)
-    throw PlaybackError(422, "out_of_range", "speed: " + seconds(speed) + " is outside 0.25..8");
+  check_speed(speed);
   std::lock_guard lock(mutex_);
   anchor_t_ = position_locked(now);
   anchor_wall_ = now;

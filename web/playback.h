@@ -47,8 +47,11 @@ class Playback {
 
   const std::string& session() const { return id_; }
   double duration() const { return duration_; }  // s of simulated time
-  // the clock; throw PlaybackError 422 for a time outside the recording or a
-  // speed outside 0.25..8
+  // PlaybackError 422 (out_of_range) for a time outside the recording or a
+  // speed outside 0.25..8: what seek and set_speed check first
+  void check_seek(double t) const;
+  static void check_speed(double speed);
+  // the clock
   void seek(double t, Clock::time_point now);
   void set_speed(double speed, Clock::time_point now);
   void set_playing(bool playing, Clock::time_point now);

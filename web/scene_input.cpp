@@ -4,14 +4,22 @@
 
 namespace jenga::web {
 
-SceneInput snapshot_scene_input(const WorldSnapshot& snap, const SceneDef& scene, const ArmModel& model,
-                                const std::vector<uint32_t>& highlighted, const Camera& camera) {
+namespace {
+// what every picture has: the table, the pedestal, the arm model
+SceneInput table_input(const SceneDef& scene, const ArmModel& model) {
   SceneInput in;
   in.table_size = scene.table_size;
   in.table_top_z = scene.table_top_z;
   in.pedestal_size = scene.pedestal_size;
   in.pedestal_center = scene.pedestal_center;
   in.model = &model;
+  return in;
+}
+}  // namespace
+
+SceneInput snapshot_scene_input(const WorldSnapshot& snap, const SceneDef& scene, const ArmModel& model,
+                                const std::vector<uint32_t>& highlighted, const Camera& camera) {
+  SceneInput in = table_input(scene, model);
   for (const BlockState& b : snap.blocks) in.blocks.push_back({b.id.index, b.X_WB, b.size});
   for (int a = 0; a < kNumArms; ++a) {
     ArmInput arm;
@@ -33,12 +41,7 @@ SceneInput snapshot_scene_input(const WorldSnapshot& snap, const SceneDef& scene
 
 SceneInput motion_scene_input(const game::MotionFrame& frame, const SceneDef& scene, const ArmModel& model,
                               const Camera& camera) {
-  SceneInput in;
-  in.table_size = scene.table_size;
-  in.table_top_z = scene.table_top_z;
-  in.pedestal_size = scene.pedestal_size;
-  in.pedestal_center = scene.pedestal_center;
-  in.model = &model;
+  SceneInput in = table_input(scene, model);
   for (const game::MotionBlock& b : frame.blocks) {
     Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
     X_WB.linear() = b.q_WB.toRotationMatrix();
