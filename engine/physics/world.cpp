@@ -29,6 +29,36 @@ struct OdeThreadData {
 
 }  // namespace
 
+// ODE's random numbers (QuickStep's reordering of the constraints draws from
+// them) come from one seed per process, so two worlds stepping on two threads
+// (rooms, the hints' forks) would disturb each other's draws, and a mutex
+// around every QuickStep made them take turns on the CPU. These definitions
+// take the place of ODE's own (libode calls dRand, dRandGetSeed and
+// dRandSetSeed through its procedure linkage table, and the executable's
+// definitions come first): the same generator, the same 32-bit seed (ODE's
+// misc.cpp), one per thread. World::step swaps each world's seed in and out.
+thread_local uint32_t t_ode_rand_seed = 0;
+
+}  // namespace physics_detail
+}  // namespace jenga
+
+extern "C" {
+unsigned long dRand() {
+  using jenga::physics_detail::t_ode_rand_seed;
+  t_ode_rand_seed = t_ode_rand_seed * 1664525u + 1013904223u;
+  return t_ode_rand_seed;
+}
+unsigned long dRandGetSeed() {
+  return jenga::physics_detail::t_ode_rand_seed;
+}
+void dRandSetSeed(unsigned long s) {
+  jenga::physics_detail::t_ode_rand_seed = static_cast<uint32_t>(s);
+}
+}
+
+namespace jenga {
+namespace physics_detail {
+
 void ensure_ode_ready() {
   static std::once_flag once;
   std::call_once(once, [] { dInitODE2(0); });
@@ -211,11 +241,8 @@ void World::step() {
   }
   collide(w);
   {
-    // ODE's solver draws from one random seed per process: each world keeps
-    // its own and swaps it in, and worlds stepping on other threads (rooms,
-    // forks) wait, so that a world's steps never see another's draws
-    static std::mutex seed_mutex;
-    std::lock_guard lock(seed_mutex);
+    // ODE's solver draws from the thread's random seed (above): each world
+    // keeps its own and swaps it in, so that its steps see only its own draws
     const unsigned long outer_seed = dRandGetSeed();
     dRandSetSeed(w.rand_seed);
     dWorldQuickStep(w.world, w.scene.physics.dt);

@@ -2,10 +2,18 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 #include "engine/physics/sim_script.h"
 #include "engine/physics/world.h"
 #include "robots/model_io.h"
+
+// ODE's random numbers (engine/physics/world.cpp gives each thread its seed)
+extern "C" {
+unsigned long dRandGetSeed();
+void dRandSetSeed(unsigned long s);
+int dRandInt(int n);
+}
 
 namespace jenga {
 namespace {
@@ -47,6 +55,36 @@ TEST(WorldState, SameScriptTwiceGivesTheSameHash) {
   const uint64_t b = run(500);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, run(499));
+}
+
+TEST(WorldState, WorldsSteppingOnTwoThreadsAtOnceGiveTheirSerialHashes) {
+  // QuickStep draws random numbers: with one seed for the process, two worlds
+  // stepping at once would take each other's draws
+  const uint64_t serial = run(1500);
+  uint64_t a = 0, b = 0;
+  std::thread ta([&a] { a = run(1500); });
+  std::thread tb([&b] { b = run(1500); });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(a, serial);
+  EXPECT_EQ(b, serial);
+}
+
+TEST(WorldState, OdesRandomSeedBelongsToTheThread) {
+  dRandSetSeed(12345);
+  unsigned long other_before = 0, other_after = 0;
+  std::thread t([&] {
+    other_before = dRandGetSeed();
+    dRandSetSeed(777);
+    (void)dRandInt(1000);  // ODE's own function draws from this thread's seed
+    other_after = dRandGetSeed();
+  });
+  t.join();
+  EXPECT_EQ(other_before, 0u);  // a new thread starts from ODE's initial seed
+  EXPECT_EQ(other_after, (777u * 1664525u + 1013904223u) & 0xffffffffu);
+  EXPECT_EQ(dRandGetSeed(), 12345u);  // untouched by the other thread
+  (void)dRandInt(10);
+  EXPECT_EQ(dRandGetSeed(), (12345u * 1664525u + 1013904223u) & 0xffffffffu);
 }
 
 TEST(WorldState, RestoreThenStepReproducesTheOriginalRun) {
