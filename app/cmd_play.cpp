@@ -1,10 +1,13 @@
 // jenga play / jenga replay: headless games and bit-exact replays.
 #include <chrono>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "app/command.h"
 #include "game/game.h"
+#include "game/hint_worker.h"
+#include "game/hints.h"
 #include "game/replay.h"
 #include "web/codec.h"
 #include "robots/model_io.h"
@@ -17,6 +20,8 @@ struct PlayArgs {
   int levels = 18;
   uint64_t seed = 1;
   bool autoplay = false;
+  std::string autoplay_mode = "honest";
+  int hint_threads = 2;
   bool build = false;
   int turns = 5;
   std::string record;
@@ -30,6 +35,12 @@ std::function<int()> setup_play(CLI::App& cmd) {
   cmd.add_option("--levels", a->levels, "tower levels")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd.add_option("--seed", a->seed, "seed of the tower tolerances, planners and autoplay")->capture_default_str();
   cmd.add_flag("--autoplay", a->autoplay, "the robots choose every block");
+  cmd.add_option("--autoplay-mode", a->autoplay_mode,
+                 "honest: the robots' own careful choice; lookahead: each choice from the hints, every candidate "
+                 "block tried first in forks of the physics (implies --autoplay)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"honest", "lookahead"}));
+  cmd.add_option("--hint-threads", a->hint_threads, "lookahead: forks at once")->capture_default_str()->check(CLI::Range(1, 16));
   cmd.add_option("--turns", a->turns, "turns to play (the game may end sooner)")->capture_default_str()->check(CLI::Range(1, 100000));
   cmd.add_option("--record", a->record, "write the session (JSON Lines) to this file");
   cmd.add_flag("--build", a->build,
@@ -57,6 +68,12 @@ std::function<int()> setup_play(CLI::App& cmd) {
                "autoplay: queue the next block as soon as the block in play is in the cup (the pusher sets off "
                "for it while the stacker carries); by default autoplay chooses once the turn is over");
   return [a] {
+    const bool lookahead = a->autoplay_mode == "lookahead";
+    if (lookahead) {
+      if (a->build) throw BadInput("--autoplay-mode lookahead: not with --build");
+      if (!a->blocks.empty()) throw BadInput("--autoplay-mode lookahead: the robots choose; give no --blocks");
+      a->autoplay = true;
+    }
     int build_blocks = 24;
     if (a->build) {
       if (a->blocks.size() > 1) throw BadInput("--blocks: with --build, give one count (24 or 54)");
@@ -77,6 +94,7 @@ std::function<int()> setup_play(CLI::App& cmd) {
     o.autoplay_after_build = a->build && a->autoplay;
     o.record_path = a->record;
     o.turn = a->turn;
+    o.lookahead = lookahead;
     std::unique_ptr<game::Game> g;
     try {
       g = std::make_unique<game::Game>(model, scene, o);
@@ -117,7 +135,47 @@ std::function<int()> setup_play(CLI::App& cmd) {
         risky += r.outcome == game::Outcome::kRisky;
       }
     };
-    if (a->autoplay) {
+    double hint_wall = 0;
+    int hint_runs = 0;
+    if (lookahead) {
+      // between turns, every candidate is tried in forks of the physics and
+      // the best predicted is chosen; the game waits (headless: no wall clock)
+      game::HintWorkerOptions wo;
+      wo.threads = a->hint_threads;
+      wo.low_priority = false;
+      game::HintWorker worker(model, wo);
+      while (played < a->turns && !g->over()) {
+        std::vector<uint32_t> blocks;
+        for (const auto& c : g->autoplay_candidates()) blocks.push_back(c.block);
+        if (blocks.empty()) blocks = game::legal_blocks(*g);
+        if (blocks.empty()) break;
+        const auto h0 = std::chrono::steady_clock::now();
+        worker.start(game::fork_source(*g), blocks);
+        std::map<uint32_t, game::Hint> hints = worker.wait()->hints;
+        hint_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - h0).count();
+        ++hint_runs;
+        bool started = false;
+        while (!started) {
+          const auto choice = game::lookahead_choice(*g, hints);
+          if (!choice) break;
+          const auto refused = g->select(*choice, "lookahead");
+          started = !refused;
+          if (refused) {
+            std::cout << nlohmann::json({{"block", *choice}, {"refused", refused->code}, {"message", refused->message}}).dump()
+                      << "\n";
+            hints.erase(*choice);
+            if (refused->code != "cannot_take") break;
+          }
+        }
+        if (!started) break;
+        g->run_turn(max_steps);
+        if (g->busy()) {
+          std::cout << nlohmann::json({{"error", "turn did not finish within --max-turn-seconds"}}).dump() << "\n";
+          break;
+        }
+        report();
+      }
+    } else if (a->autoplay) {
       // the robots choose inside the step, and queue the next push while the
       // stacker carries: turns overlap, so the results are printed as they end
       uint64_t since_result = 0;
@@ -157,12 +215,17 @@ std::function<int()> setup_play(CLI::App& cmd) {
                               {"risky", risky},
                               {"fallen", g->over() && g->over_reason().empty()},
                               {"mode", game::to_string(o.mode)},
+                              {"autoplay_mode", a->autoplay ? a->autoplay_mode : ""},
                               {"score", g->score(0)},
                               {"sim_seconds", g->world().time()},
                               {"wall_seconds", wall},
                               {"real_time_factor", g->world().time() / std::max(wall, 1e-9)},
                               {"state_hash", game::hash_to_hex(g->world().state_hash())}};
     if (!a->record.empty()) summary["session"] = a->record;
+    if (lookahead) {
+      summary["hint_runs"] = hint_runs;
+      summary["hint_wall_seconds"] = hint_wall;
+    }
     if (!g->over_reason().empty()) summary["over_reason"] = g->over_reason();
     std::cout << summary.dump() << std::endl;
     if (a->build && !g->build_progress()->ok) return kExitFailure;

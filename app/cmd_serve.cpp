@@ -23,6 +23,8 @@ struct ServeArgs {
   int levels = 18;
   uint64_t seed = 1;
   std::string mode = "one-player";
+  std::string autoplay_mode = "honest";
+  int hint_threads = 2;
   std::string sessions = "sessions";
   std::string ui;
   int width = 960, height = 540;
@@ -84,6 +86,12 @@ std::function<int()> setup_serve(CLI::App& cmd) {
   cmd.add_option("--mode", a->mode, "one-player, two-player or autoplay")
       ->check(CLI::IsMember({"one-player", "two-player", "autoplay"}))
       ->capture_default_str();
+  cmd.add_option("--autoplay-mode", a->autoplay_mode,
+                 "autoplay: honest (the robots' own careful choice) or lookahead (each choice from the hints)")
+      ->check(CLI::IsMember({"honest", "lookahead"}))
+      ->capture_default_str();
+  cmd.add_option("--hint-threads", a->hint_threads, "the hints' forks at once, per room (at the lowest priority)")
+      ->capture_default_str()->check(CLI::Range(1, 16));
   cmd.add_option("--sessions", a->sessions, "folder for the session recordings")->capture_default_str();
   cmd.add_option("--ui", a->ui, "folder of the browser UI (default: the source tree's web/ui)");
   cmd.add_option("--stream-size", [a](const std::vector<std::string>& v) {
@@ -120,6 +128,10 @@ std::function<int()> setup_serve(CLI::App& cmd) {
     ro.levels = a->levels;
     ro.seed = a->seed;
     ro.mode = *game::mode_from_string(a->mode);
+    if (a->autoplay_mode == "lookahead" && ro.mode != game::Mode::kAutoplay)
+      throw BadInput("--autoplay-mode lookahead: only with --mode autoplay");
+    ro.lookahead = a->autoplay_mode == "lookahead";
+    ro.hint_threads = a->hint_threads;
     ro.sessions_dir = a->sessions;
     ro.stream_width = a->width;
     ro.stream_height = a->height;

@@ -107,6 +107,7 @@ SessionHeader Game::session_header() const {
   h.scene = {{"levels", options_.levels}};
   h.extra["turn"] = options_.turn;
   h.motion = motion_.format();
+  if (options_.mode == Mode::kAutoplay && options_.lookahead) h.extra["autoplay"] = "lookahead";
   if (options_.mode == Mode::kBuild)
     h.extra["build"] = {{"blocks", options_.build.blocks}, {"autoplay", options_.autoplay_after_build}};
   return h;
@@ -236,7 +237,7 @@ std::optional<CommandRefusal> Game::move_arm(ArmId arm, const std::vector<JointV
   return std::nullopt;
 }
 
-std::optional<uint32_t> Game::autoplay_choice() {
+std::vector<Game::Candidate> Game::ranked_candidates(std::mt19937_64* rng) const {
   // the robots' strategy, as a careful player's: every legal block not known
   // to be tight, ranked by (1) not leaving a level on one edge block (the
   // levels above would rest on one side), (2) depth: a block at least four
@@ -245,18 +246,13 @@ std::optional<uint32_t> Game::autoplay_choice() {
   // tips the level above), (4) the push direction the pusher already faces
   // (even and odd levels are pushed along different axes: turning the stick
   // round costs a long move), then seeded random
-  struct Ranked {
-    std::array<int, 4> key;
-    uint32_t id;
-  };
   const int top = rules_.highest_complete_level();
   const auto pusher_axis = [&](uint32_t id) { return rules_.slot_of(id)->level % 2; };
   std::vector<uint32_t> legal;
   for (uint32_t id : rules_.legal_blocks())
     if (!tight_.count(id) && !risky_.count(id) && !untakeable_.count(id)) legal.push_back(id);
-  if (legal.empty()) return std::nullopt;
-  std::shuffle(legal.begin(), legal.end(), autoplay_rng_);
-  std::vector<Ranked> ranked;
+  if (rng) std::shuffle(legal.begin(), legal.end(), *rng);
+  std::vector<Candidate> ranked;
   for (uint32_t id : legal) {
     const LevelSlot at = *rules_.slot_of(id);
     std::vector<int> others;  // the slots still filled beside it
@@ -266,12 +262,22 @@ std::optional<uint32_t> Game::autoplay_choice() {
     // the bottom three levels come last: there the cup must come down beside
     // the pedestal and the stacker's straight lines often do not work out
     const int depth = at.level > top - 4 ? 2 : at.level < 3 ? 1 : 0;
-    ranked.push_back({{lone_edge ? 1 : 0, depth, at.slot == 1 ? 0 : 1,
-                       last_pushed_level_ && pusher_axis(id) != *last_pushed_level_ % 2 ? 1 : 0},
-                      id});
+    ranked.push_back({id,
+                      {lone_edge ? 1 : 0, depth, at.slot == 1 ? 0 : 1,
+                       last_pushed_level_ && pusher_axis(id) != *last_pushed_level_ % 2 ? 1 : 0}});
   }
-  std::stable_sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) { return a.key < b.key; });
-  return ranked.front().id;
+  std::stable_sort(ranked.begin(), ranked.end(), [](const Candidate& a, const Candidate& b) { return a.key < b.key; });
+  return ranked;
+}
+
+std::optional<uint32_t> Game::autoplay_choice() {
+  const std::vector<Candidate> ranked = ranked_candidates(&autoplay_rng_);
+  if (ranked.empty()) return std::nullopt;
+  return ranked.front().block;
+}
+
+std::vector<Game::Candidate> Game::autoplay_candidates() const {
+  return ranked_candidates(nullptr);
 }
 
 std::optional<uint32_t> Game::block_in_play() const {
@@ -341,7 +347,8 @@ void Game::end_turn(std::unique_ptr<Turn>& turn) {
 }
 
 bool Game::autoplays() const {
-  return options_.mode == Mode::kAutoplay || (options_.mode == Mode::kBuild && options_.autoplay_after_build);
+  return (options_.mode == Mode::kAutoplay && !options_.lookahead) ||
+         (options_.mode == Mode::kBuild && options_.autoplay_after_build);
 }
 
 std::optional<BuildProgress> Game::build_progress() const {

@@ -35,6 +35,10 @@ struct GameOptions {
   TurnDef turn;
   BuildDef build;              // build mode only
   bool autoplay_after_build = false;  // build mode: the robots play the built tower
+  // autoplay mode: the look-ahead opponent (issue 20) chooses from the hints,
+  // outside the game (web/runtime, jenga play), and its choices are recorded
+  // as selects ("lookahead"); the game's own honest choice is not made
+  bool lookahead = false;
 };
 
 class Game {
@@ -108,6 +112,13 @@ class Game {
   std::optional<Phase> phase() const;
   // autoplay's choice for the next turn (deterministic from the seed)
   std::optional<uint32_t> autoplay_choice();
+  // the blocks the honest autoplay would choose from, best first, by its
+  // ranking alone (no random draw: the game is unchanged); each with its key
+  struct Candidate {
+    uint32_t block = 0;
+    std::array<int, 4> key{};  // lone edge, depth, not the middle, the other push axis
+  };
+  std::vector<Candidate> autoplay_candidates() const;
 
   // the game's state now, typed and immutable (game/game_snapshot.h); the
   // world's snapshot `snap` is the one taken at this step (one per publish)
@@ -144,6 +155,8 @@ class Game {
   void end_turn(std::unique_ptr<Turn>& turn);
   void end_build();
   bool autoplays() const;
+  // the ranking of autoplay_choice, after shuffling with `rng` (nullptr: by id)
+  std::vector<Candidate> ranked_candidates(std::mt19937_64* rng) const;
   void record_select(uint32_t block, const std::string& source);
   // the motion frame of this step, when one is due
   void record_motion();

@@ -1,5 +1,7 @@
 #include "game/hints.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -23,6 +25,34 @@ std::vector<uint32_t> legal_blocks(const Game& game) {
   for (uint32_t id = 0; id < game.world().num_blocks(); ++id)
     if (!game.selection_refusal(id)) out.push_back(id);
   return out;
+}
+
+std::optional<uint32_t> lookahead_choice(const Game& game, const std::map<uint32_t, Hint>& hints) {
+  std::vector<Game::Candidate> candidates = game.autoplay_candidates();
+  if (candidates.empty())
+    for (const uint32_t b : legal_blocks(game)) candidates.push_back({b, {}});
+  if (candidates.empty()) return std::nullopt;
+  auto rank = [](Prediction p) {
+    switch (p) {
+      case Prediction::kClean: return 0;
+      case Prediction::kRisky: return 1;
+      case Prediction::kTight: return 2;
+      case Prediction::kFailed: return 3;
+      case Prediction::kFalls: return 4;
+    }
+    return 3;
+  };
+  using Key = std::array<long, 6>;
+  auto key = [&](const Game::Candidate& c) {
+    const auto it = hints.find(c.block);
+    const int cls = it == hints.end() ? 3 : rank(it->second.prediction);
+    const long moved = it == hints.end() ? 0 : std::lround(it->second.moved / 0.0005);
+    const long bottom = c.key[1] == 1 ? 1 : 0;  // the honest ranking's depth 1: the bottom three levels
+    return Key{cls, c.key[0], bottom, moved, c.key[2], c.key[3]};
+  };
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [&](const Game::Candidate& a, const Game::Candidate& b) { return key(a) < key(b); });
+  return candidates.front().block;
 }
 
 namespace {
@@ -56,49 +86,87 @@ bool watched(Phase p) {
 
 }  // namespace
 
-struct HintFork::Impl {
-  Impl(const ArmModel& model, const Game& game)
-      : world(model, game.world().scene(), game.world().tower(), loose_of(game.world())),
-        rules(game.rules()),
-        schedule(game.schedule()),
-        def(game.options().turn),
-        seed(game.next_turn_seed()),
-        pusher(game.spheres(ArmId::kPusher)),
-        stacker(game.spheres(ArmId::kStacker)) {}
-  World world;
-  WorldState state;  // the live state, restored before each try
-  const TowerRules rules;
-  const ArmSchedule schedule;
-  const TurnDef def;
-  const uint64_t seed;
-  const planners::ArmSpheres& pusher;
-  const planners::ArmSpheres& stacker;
-};
-
-HintFork::HintFork(const ArmModel& model, const Game& game) {
+std::shared_ptr<const ForkSource> fork_source(const Game& game) {
   if (game.busy() || game.moving() || game.building())
     throw std::logic_error("hints: the game must be between turns (a turn, a lab motion or the build is under way)");
-  impl_ = std::make_unique<Impl>(model, game);
+  const World& w = game.world();
   // read, not captured: a capture writes the quaternions back and would
   // change the live game by an ulp (a game with hints must replay as one
   // without)
-  impl_->state = game.world().peek();
-  impl_->world.restore(impl_->state);
-  state_hash_ = game.world().state_hash();
-  step_ = game.world().step_count();
+  auto s = std::make_shared<ForkSource>(ForkSource{.scene = w.scene(),
+                                                   .tower = w.tower(),
+                                                   .loose = loose_of(w),
+                                                   .state = w.peek(),
+                                                   .rules = game.rules(),
+                                                   .schedule = game.schedule(),
+                                                   .def = game.options().turn,
+                                                   .seed = game.next_turn_seed(),
+                                                   .pusher = game.spheres(ArmId::kPusher),
+                                                   .stacker = game.spheres(ArmId::kStacker),
+                                                   .state_hash = w.state_hash(),
+                                                   .step = w.step_count(),
+                                                   .rest_key = w.rest_key()});
+  return s;
 }
+
+struct HintFork::Impl {
+  Impl(const ArmModel& model, std::shared_ptr<const ForkSource> s)
+      : source(std::move(s)), world(model, source->scene, source->tower, source->loose) {
+    world.restore(source->state);
+  }
+  std::shared_ptr<const ForkSource> source;
+  World world;
+};
+
+HintFork::HintFork(const ArmModel& model, const Game& game) : HintFork(model, fork_source(game)) {}
+
+HintFork::HintFork(const ArmModel& model, std::shared_ptr<const ForkSource> source)
+    : impl_(std::make_unique<Impl>(model, std::move(source))) {}
 
 HintFork::~HintFork() = default;
 
+uint64_t HintFork::state_hash() const {
+  return impl_->source->state_hash;
+}
+uint64_t HintFork::step() const {
+  return impl_->source->step;
+}
+
+TurnResult HintFork::play_block(uint32_t block, double max_seconds) {
+  Impl& f = *impl_;
+  const ForkSource& src = *f.source;
+  f.world.restore(src.state);
+  TowerRules rules = src.rules;
+  ArmSchedule schedule = src.schedule;
+  Turn turn(TurnContext{f.world, rules, src.pusher, src.stacker, src.def, &schedule}, TurnStart{block, src.seed, false});
+  const auto max_steps = static_cast<uint64_t>(max_seconds / f.world.dt());
+  for (uint64_t i = 0; i < max_steps && !turn.done(); ++i) {
+    turn.before_step();
+    f.world.step();
+    turn.after_step();
+  }
+  TurnResult r = turn.result();
+  if (!turn.done()) {
+    r.outcome = Outcome::kFailed;
+    r.reason = "the turn did not end within " + std::to_string(static_cast<int>(max_seconds)) + " s";
+  }
+  return r;
+}
+
 std::optional<Hint> HintFork::try_block(uint32_t block, const std::function<bool()>& cancelled) {
   Impl& f = *impl_;
-  f.world.restore(f.state);
-  TowerRules rules = f.rules;
-  ArmSchedule schedule = f.schedule;
+  const ForkSource& src = *f.source;
+  f.world.restore(src.state);
+  TowerRules rules = src.rules;
+  ArmSchedule schedule = src.schedule;
   Hint h;
   h.block = block;
+  if (const auto at = src.rules.slot_of(block)) {
+    h.level = at->level;
+    h.slot = at->slot;
+  }
   const double t0 = f.world.time();
-  Turn turn(TurnContext{f.world, rules, f.pusher, f.stacker, f.def, &schedule}, TurnStart{block, f.seed, false});
+  Turn turn(TurnContext{f.world, rules, src.pusher, src.stacker, src.def, &schedule}, TurnStart{block, src.seed, false});
   auto finish = [&](Prediction p) {
     h.prediction = p;
     const TurnResult& r = turn.result();

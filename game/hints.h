@@ -21,11 +21,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/physics/world_state.h"
 #include "game/game.h"
 
 namespace jenga::game {
@@ -35,6 +37,7 @@ const char* to_string(Prediction p);
 
 struct Hint {
   uint32_t block = 0;
+  int level = -1, slot = -1;    // where the block is in the tower
   Prediction prediction = Prediction::kFailed;
   double peak_force = 0.0;      // N on the stick during the push
   double moved = 0.0;           // m: the largest displacement of another block
@@ -47,28 +50,66 @@ struct Hint {
 // the blocks a player may choose now (the one selection policy's answer)
 std::vector<uint32_t> legal_blocks(const Game& game);
 
+// what a fork is made from: copies of the live game's state between turns,
+// taken on the game's thread (cheap: no world is built), so that forks can be
+// built on other threads while the game goes on
+struct ForkSource {
+  SceneDef scene;
+  TowerDef tower;
+  std::vector<BlockPose> loose;
+  WorldState state;  // the live world's state, read (World::peek)
+  TowerRules rules;
+  ArmSchedule schedule;
+  TurnDef def;
+  uint64_t seed = 0;  // the seed the next real turn gets
+  planners::ArmSpheres pusher, stacker;
+  uint64_t state_hash = 0, step = 0;
+  uint64_t rest_key = 0;  // World::rest_key: the tower as it rests
+};
+// the game must have no turn under way (std::logic_error otherwise)
+std::shared_ptr<const ForkSource> fork_source(const Game& game);
+
 class HintFork {
  public:
   // a copy of `game`'s state to try pushes from; the game must have no turn
   // under way (std::logic_error otherwise)
   HintFork(const ArmModel& model, const Game& game);
+  // the same from a source taken before (any thread)
+  HintFork(const ArmModel& model, std::shared_ptr<const ForkSource> source);
   ~HintFork();
   HintFork(const HintFork&) = delete;
   HintFork& operator=(const HintFork&) = delete;
 
   // the live state the hints are of (the world's state hash when forked)
-  uint64_t state_hash() const { return state_hash_; }
-  uint64_t step() const { return step_; }
+  uint64_t state_hash() const;
+  uint64_t step() const;
 
   // what the push of `block` would do; `cancelled` is asked every 50 steps
   // (nullopt: cancelled). Each try starts from the forked state.
   std::optional<Hint> try_block(uint32_t block, const std::function<bool()>& cancelled = {});
+  // the whole turn on `block` played in the fork, to its end (the carry, the
+  // placing and the settling too): what the real turn from this state does.
+  // For calibration: `jenga hints --check` on towers a real game cannot be
+  // brought back to cheaply. Returns the turn's result.
+  TurnResult play_block(uint32_t block, double max_seconds);
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  uint64_t state_hash_ = 0, step_ = 0;
 };
+
+// the look-ahead opponent's choice (issue 20), from the hints of the game's
+// current state: the honest autoplay's candidates (game.autoplay_candidates),
+// ranked first by what the hint predicts (clean, then risky, then tight, then
+// failed, then falls; a block without a hint counts as failed), then by the
+// honest ranking's first rule (not leaving a level on one edge block), then
+// the bottom three levels last (the cup comes down beside the pedestal there,
+// which the hint does not try), then by how far the push and pull moved
+// another block (in half millimetres), then the middle block and the push
+// axis the pusher faces. The honest ranking's other depth rule (not the four
+// levels under the top, which the push drags) is left to the hints, which see
+// the drag. Nullopt: no legal block is left.
+std::optional<uint32_t> lookahead_choice(const Game& game, const std::map<uint32_t, Hint>& hints);
 
 // the simulated seconds after which a fork's push is abandoned (failed)
 inline constexpr double kMaxHintSeconds = 30.0;

@@ -21,6 +21,12 @@ GameOptions options_from_header(const SessionHeader& h) {
       throw SessionError(SessionError::Kind::kCorrupt, std::string("header: extra.turn: ") + e.what());
     }
   }
+  if (o.mode == Mode::kAutoplay && h.extra.is_object() && h.extra.contains("autoplay")) {
+    const nlohmann::json& a = h.extra["autoplay"];
+    if (!a.is_string() || (a != "lookahead" && a != "honest"))
+      throw SessionError(SessionError::Kind::kCorrupt, "header: extra.autoplay: expected \"honest\" or \"lookahead\"");
+    o.lookahead = a == "lookahead";
+  }
   if (o.mode == Mode::kBuild) {
     const nlohmann::json b = h.extra.is_object() ? h.extra.value("build", nlohmann::json()) : nlohmann::json();
     if (!b.is_object() || !b.contains("blocks") || !b["blocks"].is_number_integer())

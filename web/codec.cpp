@@ -118,4 +118,17 @@ int refusal_status(const std::string& code) {
   return 422;
 }
 
+nlohmann::json hint_json(const game::Hint& h) {
+  return {{"block", h.block},
+          {"level", h.level},
+          {"slot", h.slot},
+          {"prediction", game::to_string(h.prediction)},
+          {"peak_force", h.peak_force},
+          {"moved", h.moved},
+          {"tilt", h.tilt},
+          {"moved_block", h.moved_block},
+          {"sim_seconds", h.sim_seconds},
+          {"reason", h.reason}};
+}
+
 }  // namespace jenga::web

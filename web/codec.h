@@ -10,6 +10,7 @@
 
 #include "engine/physics/world_types.h"
 #include "game/game_snapshot.h"
+#include "game/hints.h"
 
 namespace jenga::web {
 
@@ -23,6 +24,9 @@ nlohmann::json joints_json(const JointVector& q);
 nlohmann::json turn_json(const game::TurnResult& r);
 // the whole state (tower, arms, turn, next, score, build, recent history)
 nlohmann::json state_json(const game::GameSnapshot& game, const WorldSnapshot& world);
+
+// one block's hint (game/hints.h): the prediction and its numbers
+nlohmann::json hint_json(const game::Hint& h);
 
 // the HTTP status of a refused command's code: 404 unknown_block, 409 for
 // what waiting or a new game mends (busy, tower_fallen, build_failed), 422

@@ -277,7 +277,13 @@ void register_game_routes(Router& r) {
                                      {"properties",
                                       {{"levels", {{"type", "integer"}, {"minimum", 1}}},
                                        {"seed", {{"type", "integer"}, {"minimum", 0}}},
-                                       {"mode", {{"type", "string"}, {"enum", mode_names()}}}}}},
+                                       {"mode", {{"type", "string"}, {"enum", mode_names()}}},
+                                       {"autoplay",
+                                        {{"type", "string"},
+                                         {"enum", {"honest", "lookahead"}},
+                                         {"description",
+                                          "autoplay mode: honest (the robots' own careful choice, the default) or "
+                                          "lookahead (each choice from the hints)"}}}}}},
                                     false)},
           {"responses",
            {{"202", json_response("the new game has started")},
@@ -306,10 +312,73 @@ void register_game_routes(Router& r) {
              if (!m) return set_error(res, 422, "bad_mode", "mode: one of " + joined(mode_names()));
              g.mode = *m;
            }
+           if (body.contains("autoplay")) {
+             if (!body["autoplay"].is_string() || (body["autoplay"] != "honest" && body["autoplay"] != "lookahead"))
+               return set_error(res, 422, "bad_autoplay", "autoplay: honest or lookahead");
+             if (g.mode != game::Mode::kAutoplay)
+               return set_error(res, 422, "bad_autoplay", "autoplay: only for a game of mode autoplay");
+             g.lookahead = body["autoplay"] == "lookahead";
+           }
            const auto answer = rt.new_game(g);
            if (!answer) return set_not_taken(res);
            if (answer->refusal) return set_refusal(res, *answer->refusal);
-           set_json(res, 202, {{"accepted", true}, {"levels", g.levels}, {"seed", g.seed}, {"mode", game::to_string(g.mode)}});
+           json out = {{"accepted", true}, {"levels", g.levels}, {"seed", g.seed}, {"mode", game::to_string(g.mode)}};
+           if (g.mode == game::Mode::kAutoplay) out["autoplay"] = g.lookahead ? "lookahead" : "honest";
+           set_json(res, 202, out);
+         });
+
+  r.room_get("/api/hints",
+        {{"summary", "Look-ahead hints: what the push of each legal block would do"},
+         {"description",
+          "While the room's hints are on, every legal block is tried in a fork of the live physics whenever the "
+          "tower is at rest between turns (the same push and pull as the real turn, judged the same way). "
+          "status: off, waiting (why says for what), computing (tried of total so far) or ready. The hints are "
+          "only ever those of the tower the room shows now: rest_key is the state's (as in api/state), "
+          "state_hash and step name the exact state they were forked from. An SSE event 'hints' comes with "
+          "each block tried."},
+         {"responses", {{"200", json_response("the hints")}}}},
+        [](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
+          const auto p = room->published();
+          std::string why;
+          json out = {{"on", p->hints_on},
+                      {"status", p->hints_status(&why)},
+                      {"lookahead", p->lookahead},
+                      {"rest_key", game::hash_to_hex(p->rest_key)}};
+          if (!why.empty()) out["why"] = why;
+          json list = json::array();
+          if (p->hints) {
+            out["tried"] = p->hints->hints.size();
+            out["total"] = p->hints->blocks.size();
+            out["state_hash"] = game::hash_to_hex(p->hints->state_hash);
+            out["step"] = p->hints->step;
+            out["wall_seconds"] = p->hints->wall_seconds;
+            for (const auto& [block, h] : p->hints->hints) list.push_back(hint_json(h));
+          }
+          out["hints"] = list;
+          set_json(res, 200, out);
+        });
+
+  r.room_post("/api/hints",
+         {{"summary", "Turn the room's hints on or off"},
+          {"description",
+           "Off by default (in a two-player game they would be a cheat: each new two-player game turns them "
+           "off). The look-ahead opponent keeps them on (409)."},
+          {"requestBody", json_body({{"type", "object"},
+                                     {"required", {"on"}},
+                                     {"properties", {{"on", {{"type", "boolean"}}}}}})},
+          {"responses",
+           {{"200", json_response("the switch as it now is")},
+            {"400", e400},
+            {"409", error_response("the look-ahead opponent plays: its hints stay on")}}}},
+         [](const std::shared_ptr<GameRuntime>& room, const httplib::Request& req, httplib::Response& res) {
+           json body;
+           if (!parse_body(req, res, body)) return;
+           if (!body.contains("on") || !body["on"].is_boolean())
+             return set_error(res, 400, "bad_request", "on: expected true or false");
+           if (!room->set_hints(body["on"].get<bool>()))
+             return set_error(res, 409, "hints_needed",
+                              "the look-ahead opponent chooses from the hints: they stay on in this game");
+           set_json(res, 200, {{"on", room->hints_on()}});
          });
 
   r.room_post("/api/camera",

@@ -77,6 +77,7 @@ std::variant<std::string, RoomRefusal> Rooms::create(const RoomRequest& request)
   o.levels = request.levels.value_or(o.levels);
   o.seed = request.seed.value_or(o.seed);
   o.mode = request.mode.value_or(o.mode);
+  o.lookahead = o.mode == game::Mode::kAutoplay && request.lookahead.value_or(request.mode ? false : o.lookahead);
   o.session_tag = id;
   o.viewer_epoch = epoch;
   std::shared_ptr<GameRuntime> room;
@@ -161,6 +162,7 @@ json Rooms::describe_locked(const std::string& id, const Entry& e) const {
   const game::GameSnapshot& g = p->game;
   const Presence& presence = e.room->presence();
   out["mode"] = game::to_string(g.mode);
+  if (g.mode == game::Mode::kAutoplay) out["autoplay"] = p->lookahead ? "lookahead" : "honest";
   out["levels"] = g.levels;
   out["seed"] = g.seed;
   out["turn"] = g.turns() + (g.turn ? 1 : 0);

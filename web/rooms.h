@@ -47,6 +47,7 @@ struct RoomRequest {
   std::optional<int> levels;
   std::optional<uint64_t> seed;
   std::optional<game::Mode> mode;
+  std::optional<bool> lookahead;  // autoplay: the look-ahead opponent
 };
 
 struct RoomRefusal {

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include "web/codec.h"
 
@@ -16,6 +17,9 @@ using Clock = std::chrono::steady_clock;
 constexpr int kPublishEvery = 16;
 // the sim thread may run this far ahead of the wall clock before it waits
 constexpr double kPacingSlack = 0.004;  // s
+// the hints start once the world's state hash has held this many steps (the
+// tower at rest: after a turn it changes for some hundred steps as it settles)
+constexpr int kHintRestSteps = 25;
 
 std::string timestamp() {
   const auto now = std::chrono::system_clock::now();
@@ -36,8 +40,31 @@ const nlohmann::json& Published::state_json() const {
     state_["session"] = session_id;
     state_["recording"] = recording_error.empty() ? nlohmann::json{{"on", true}}
                                                   : nlohmann::json{{"on", false}, {"error", recording_error}};
+    state_["state_hash"] = game::hash_to_hex(state_hash);
+    state_["rest_key"] = game::hash_to_hex(rest_key);
+    std::string why;
+    nlohmann::json h = {{"on", hints_on}, {"status", hints_status(&why)}, {"lookahead", lookahead}};
+    if (!why.empty()) h["why"] = why;
+    if (hints) {
+      h["tried"] = hints->hints.size();
+      h["total"] = hints->blocks.size();
+    }
+    state_["hints"] = h;
   });
   return state_;
+}
+
+std::string Published::hints_status(std::string* why) const {
+  auto say = [why](const char* words) {
+    if (why) *why = words;
+  };
+  if (!hints_on) return "off";
+  if (hints) return hints->done ? "ready" : "computing";
+  if (game.over) say("the game is over");
+  else if (game.turn) say("a turn is under way: the hints come when the tower is at rest again");
+  else if (game.building) say("the tower is being built");
+  else say("the tower is coming to rest");
+  return "waiting";
 }
 
 GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const RuntimeOptions& options)
@@ -58,7 +85,7 @@ GameRuntime::GameRuntime(const ArmModel& model, const SceneDef& scene, const Run
   std::error_code dir_error;
   std::filesystem::create_directories(options_.sessions_dir, dir_error);
   // build the first game here so a bad --levels fails before the server starts
-  make_game({options.levels, options.seed, options.mode});
+  make_game({options.levels, options.seed, options.mode, options.lookahead});
   publish();
 }
 
@@ -81,6 +108,7 @@ void GameRuntime::start() {
 
 void GameRuntime::stop() {
   stop_ = true;
+  if (hint_worker_) hint_worker_->cancel();
   if (plans_) plans_->stop();
   command_cv_.notify_all();
   frames_.close();
@@ -293,6 +321,7 @@ void GameRuntime::make_game(const NewGameRequest& r) {
   o.levels = r.levels;
   o.seed = r.seed;
   o.mode = r.mode;
+  o.lookahead = r.lookahead && r.mode == game::Mode::kAutoplay;
   const std::string tag = options_.session_tag.empty() ? "" : options_.session_tag + "-";
   const std::string stem = timestamp() + "-" + tag + game::to_string(r.mode) + "-seed" + std::to_string(r.seed) +
                            "-g" + std::to_string(game_id_ + 1);
@@ -311,6 +340,78 @@ void GameRuntime::make_game(const NewGameRequest& r) {
   ++game_id_;
   turns_seen_ = 0;
   last_phase_.clear();
+  // the hints of the game before are of another game
+  if (hint_worker_) hint_worker_->cancel();
+  hint_run_ = 0;
+  hint_rest_steps_ = 0;
+  lookahead_ = o.lookahead;
+  if (o.lookahead) hints_on_ = true;
+  if (r.mode == game::Mode::kTwoPlayer) hints_on_ = false;  // off by default: they would be a cheat
+}
+
+bool GameRuntime::set_hints(bool on) {
+  if (!on && lookahead_) return false;
+  hints_on_ = on;
+  ++overlay_seq_;  // the picture's colours change
+  return true;
+}
+
+bool GameRuntime::hints_idle() const {
+  return !game_->busy() && !game_->moving() && !game_->building() && !game_->over();
+}
+
+void GameRuntime::update_hints() {
+  const bool wanted = hints_on_.load() || lookahead_.load();
+  if (!wanted || !hints_idle()) {
+    if (hint_run_) hint_worker_->cancel();
+    hint_run_ = 0;
+    hint_rest_steps_ = 0;
+    return;
+  }
+  const uint64_t key = game_->world().rest_key();
+  if (key != hint_seen_key_) {
+    // the tower moved: hints for the state before are for another state
+    hint_seen_key_ = key;
+    hint_rest_steps_ = 0;
+    if (hint_run_ && key != hint_run_key_) {
+      hint_worker_->cancel();
+      hint_run_ = 0;
+    }
+    return;
+  }
+  if (hint_run_) {
+    // the look-ahead opponent chooses once its hints are all in
+    const auto set = hint_worker_->latest();
+    if (!lookahead_ || !set || set->run != hint_run_ || !set->done || game_->busy()) return;
+    std::map<uint32_t, game::Hint> hints = set->hints;
+    while (const auto choice = game::lookahead_choice(*game_, hints)) {
+      const auto refused = game_->select(*choice, "lookahead");
+      if (!refused) return;
+      events_.publish("refused", nlohmann::json({{"block", *choice}, {"code", refused->code},
+                                                 {"message", refused->message}, {"source", "lookahead"}}).dump());
+      hints.erase(*choice);
+      if (refused->code != "cannot_take") break;
+    }
+    // nothing could start from these hints: wait for the state to change
+    // rather than try the same refusals every step
+    return;
+  }
+  if (++hint_rest_steps_ < kHintRestSteps) return;
+  if (!hint_worker_) {
+    game::HintWorkerOptions wo;
+    wo.threads = options_.hint_threads;
+    hint_worker_ = std::make_unique<game::HintWorker>(model_, wo);
+    hint_worker_->set_listener([this](const std::shared_ptr<const game::HintSet>& set) {
+      if (set->run != hint_run_.load()) return;  // a run cancelled meanwhile
+      events_.publish("hints", nlohmann::json({{"state_hash", game::hash_to_hex(set->state_hash)},
+                                               {"rest_key", game::hash_to_hex(set->rest_key)},
+                                               {"tried", set->hints.size()},
+                                               {"total", set->blocks.size()},
+                                               {"done", set->done}}).dump());
+    });
+  }
+  hint_run_key_ = key;
+  hint_run_ = hint_worker_->start(game::fork_source(*game_), game::legal_blocks(*game_));
 }
 
 void GameRuntime::publish() {
@@ -331,6 +432,15 @@ void GameRuntime::publish() {
     }
   }
   for (const BlockState& b : p->snapshot.blocks) p->boxes.push_back({b.id.index, b.X_WB, b.size});
+  p->state_hash = game_->world().state_hash();
+  p->rest_key = game_->world().rest_key();
+  p->hints_on = hints_on_.load() || lookahead_.load();
+  p->lookahead = lookahead_.load();
+  if (hint_worker_ && hint_run_ && hints_idle()) {
+    // only the hints of exactly this state
+    auto set = hint_worker_->latest();
+    if (set && set->run == hint_run_.load() && set->rest_key == p->rest_key) p->hints = std::move(set);
+  }
   std::lock_guard lock(published_mutex_);
   published_ = std::move(p);
 }
@@ -379,6 +489,10 @@ void GameRuntime::sim_loop() {
       std::unique_lock lock(command_mutex_);
       command_cv_.wait_for(lock, std::chrono::milliseconds(50),
                            [&] { return stop_.load() || !commands_.empty(); });
+      lock.unlock();
+      update_hints();
+      // the hints that came meanwhile go out (a paused world publishes on commands only)
+      if (hint_worker_ && hint_run_ && hint_worker_->latest() != published()->hints && hints_idle()) publish();
       continue;
     }
     if (options_.real_time) {
@@ -398,6 +512,7 @@ void GameRuntime::sim_loop() {
       }
     }
     game_->step();
+    update_hints();
 
     // turn results and phase changes as events
     for (; turns_seen_ < game_->history().size(); ++turns_seen_)

@@ -31,6 +31,7 @@
 #include "engine/render/camera.h"
 #include "engine/render/pick.h"
 #include "game/game.h"
+#include "game/hint_worker.h"
 #include "planners/arm_spheres.h"
 #include "web/hub.h"
 #include "web/plan_jobs.h"
@@ -68,6 +69,8 @@ struct RuntimeOptions {
   // that two rooms starting the same game in the same second do not collide
   std::string session_tag;
   size_t max_viewers = 256;  // viewers (tabs with an id) the room keeps at once
+  bool lookahead = false;    // autoplay: the look-ahead opponent (issue 20) chooses from the hints
+  int hint_threads = 2;      // the hints' forks at once (game/hint_worker.h), at the lowest priority
   uint32_t viewer_epoch = 0;  // the last part of its viewer ids (web/viewers.h), 16 bits
 };
 
@@ -82,7 +85,19 @@ struct Published {
   std::string session_id;       // the recording's file name
   std::string recording_error;  // why the game is not recorded (a full disk, an unwritable folder); "" when it is
   double real_time_factor = 0.0;
+  uint64_t state_hash = 0;      // the world's (World::state_hash) at this step
+  uint64_t rest_key = 0;        // the world's World::rest_key at this step
+  // the hints (issue 20): the room's switch, and the hints of this state
+  // (forked from the tower as it rests now: their rest key is this one; the
+  // exact state hash may have moved by an ulp since, see World::rest_key),
+  // nullptr when there are none for it
+  bool hints_on = false;
+  bool lookahead = false;  // the look-ahead opponent plays (its hints stay on)
+  std::shared_ptr<const game::HintSet> hints;
 
+  // the hints' state (issue 20): "off", "waiting" (a turn is under way, the
+  // tower is settling, the game is over: `why` says), "computing" or "ready"
+  std::string hints_status(std::string* why = nullptr) const;
   // the state as REST JSON (web/codec.h), made on the first reader's thread
   // and kept: the sim thread never builds it
   const nlohmann::json& state_json() const;
@@ -160,6 +175,7 @@ struct NewGameRequest {
   int levels = 18;
   uint64_t seed = 1;
   game::Mode mode = game::Mode::kOnePlayer;
+  bool lookahead = false;  // autoplay: the look-ahead opponent
 };
 
 // what lab mode draws over the picture (issue 9)
@@ -210,6 +226,12 @@ class GameRuntime {
 
   LabOverlays overlays() const;
   void set_overlays(const LabOverlays& overlays);
+  // the room's hints switch (issue 20): while on, a worker tries every legal
+  // block in forks of the physics whenever the tower is at rest between
+  // turns; the picture colours the blocks by risk. Off by default, on for
+  // the look-ahead opponent (which cannot turn it off: false is returned)
+  bool set_hints(bool on);
+  bool hints_on() const { return hints_on_.load(); }
   PlanJobs& plans() { return *plans_; }
   uint64_t latest_plan() const { return latest_plan_.load(); }
   void set_latest_plan(uint64_t id) { latest_plan_ = id; }
@@ -302,6 +324,10 @@ class GameRuntime {
 
   void sim_loop();
   void render_loop();
+  // sim thread: starts, cancels or follows the hints' worker; the look-ahead
+  // opponent's choice once its hints are ready
+  void update_hints();
+  bool hints_idle() const;  // between turns, the tower in the players' hands
   void make_game(const NewGameRequest& request);
   void publish();
   // the sim thread's decision on one command
@@ -368,6 +394,15 @@ class GameRuntime {
   LabOverlays overlays_;
   std::atomic<uint64_t> overlay_seq_{0};  // changes with the overlays (the picture must be redrawn)
   std::atomic<uint64_t> latest_plan_{0};
+  std::atomic<bool> hints_on_{false};
+  std::atomic<bool> lookahead_{false};  // the game under way is the look-ahead opponent's
+  std::unique_ptr<game::HintWorker> hint_worker_;  // made on first use
+  // sim thread: the rest key seen last and for how many steps it has held,
+  // and the worker's run for this game and state (0: none)
+  uint64_t hint_seen_key_ = 0;
+  int hint_rest_steps_ = 0;
+  std::atomic<uint64_t> hint_run_{0};
+  uint64_t hint_run_key_ = 0;
   std::unique_ptr<PlanJobs> plans_;
   std::atomic<bool> stop_{false};
   std::atomic<double> rtf_{0.0};

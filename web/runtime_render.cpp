@@ -286,6 +286,20 @@ void GameRuntime::add_lab_overlays(const Published& p, SceneInput& in) const {
 SceneInput GameRuntime::scene_input(const Published& p, const Camera& camera) const {
   SceneInput in = snapshot_scene_input(p.snapshot, scene_, model_, p.game.highlighted(), camera);
   add_lab_overlays(p, in);
+  if (p.hints_on && p.hints) {
+    // the hints' risk colours: green clean, amber tight or risky, red falls
+    for (const auto& [block, h] : p.hints->hints) {
+      Color c = palette::kHintFailed;
+      switch (h.prediction) {
+        case game::Prediction::kClean: c = palette::kHintClean; break;
+        case game::Prediction::kTight:
+        case game::Prediction::kRisky: c = palette::kHintRisky; break;
+        case game::Prediction::kFalls: c = palette::kHintFalls; break;
+        case game::Prediction::kFailed: break;
+      }
+      in.block_colors.emplace_back(block, c);
+    }
+  }
   return in;
 }
 

@@ -370,6 +370,7 @@ void Server::room_routes() {
                       {"properties",
                        {{"name", {{"type", "string"}, {"maxLength", 60}}},
                         {"mode", {{"type", "string"}}},
+                        {"autoplay", {{"type", "string"}, {"enum", {"honest", "lookahead"}}}},
                         {"levels", {{"type", "integer"}, {"minimum", 1}}},
                         {"seed", {{"type", "integer"}, {"minimum", 0}}}}}},
                      false)},
@@ -405,6 +406,13 @@ void Server::room_routes() {
              const auto m = game::mode_from_string(body["mode"]);
              if (!m) return set_error(res, 422, "bad_mode", "mode: unknown mode '" + body["mode"].get<std::string>() + "'");
              q.mode = *m;
+           }
+           if (body.contains("autoplay")) {
+             if (!body["autoplay"].is_string() || (body["autoplay"] != "honest" && body["autoplay"] != "lookahead"))
+               return set_error(res, 422, "bad_autoplay", "autoplay: honest or lookahead");
+             if (q.mode.value_or(game::Mode::kOnePlayer) != game::Mode::kAutoplay)
+               return set_error(res, 422, "bad_autoplay", "autoplay: only for a room of mode autoplay");
+             q.lookahead = body["autoplay"] == "lookahead";
            }
            const auto made = rooms_->create(q);
            if (const auto* refusal = std::get_if<RoomRefusal>(&made)) {

@@ -93,6 +93,12 @@ class World {
   WorldState peek() const;
   // 64-bit FNV-1a over the exact bytes of every body's pose and velocity
   uint64_t state_hash() const;
+  // the same over every body's pose rounded to 1 um and its quaternion to
+  // 1e-6, velocities left out: what stays when the world rests, where the
+  // state hash still moves by an ulp whenever the guard's capture writes the
+  // quaternions back (every guard_snapshot_every steps). The hints (issue 20)
+  // name the tower they are of with it.
+  uint64_t rest_key() const;
   WorldSnapshot snapshot() const;
   const std::vector<GuardEvent>& guard_events() const;
 

@@ -229,4 +229,25 @@ uint64_t World::state_hash() const {
   return h;
 }
 
+uint64_t World::rest_key() const {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](int64_t v) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= static_cast<unsigned char>((static_cast<uint64_t>(v) >> (8 * i)) & 0xffu);
+      h *= 1099511628211ull;
+    }
+  };
+  auto body = [&](dBodyID b) {
+    const dReal* p = dBodyGetPosition(b);
+    const dReal* q = dBodyGetQuaternion(b);
+    const double sign = q[0] < 0 ? -1.0 : 1.0;  // q and -q are one rotation
+    for (int k = 0; k < 3; ++k) mix(std::llround(p[k] * 1e6));
+    for (int k = 0; k < 4; ++k) mix(std::llround(sign * q[k] * 1e6));
+  };
+  for (const Block& b : impl_->blocks) body(b.body);
+  for (const Arm& arm : impl_->arms)
+    for (dBodyID b : arm.body) body(b);
+  return h;
+}
+
 }  // namespace jenga

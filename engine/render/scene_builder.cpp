@@ -1,6 +1,7 @@
 #include "engine/render/scene_builder.h"
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -163,6 +164,7 @@ RenderScene build_scene(const SceneInput& in) {
   }
 
   const std::set<uint32_t> highlighted(in.highlighted.begin(), in.highlighted.end());
+  const std::map<uint32_t, Color> colored(in.block_colors.begin(), in.block_colors.end());
   std::set<uint32_t> seen;
   for (size_t i = 0; i < in.blocks.size(); ++i) {
     const BlockInput& b = in.blocks[i];
@@ -170,7 +172,8 @@ RenderScene build_scene(const SceneInput& in) {
     require(finite_pose(b.X_WB), field + ".X_WB: must be finite");
     require(b.size.allFinite() && (b.size.array() > 0).all(), field + ".size: must be positive");
     require(seen.insert(b.id).second, field + ".id: duplicate id " + std::to_string(b.id));
-    Material m = plain(palette::kWood, 0.18f, 20.0f);
+    const auto tint = colored.find(b.id);
+    Material m = plain(tint == colored.end() ? palette::kWood : tint->second, 0.18f, 20.0f);
     m.wood = true;
     m.grain_seed = b.id;
     Drawable d = box(b.X_WB, b.size, m);

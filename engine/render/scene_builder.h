@@ -57,6 +57,9 @@ struct SceneInput {
   std::vector<BlockInput> blocks;
   std::vector<ArmInput> arms;
   std::vector<uint32_t> highlighted;  // block ids drawn highlighted
+  // blocks drawn in another colour than the wood's (the hints' risk colours),
+  // keeping the grain
+  std::vector<std::pair<uint32_t, Color>> block_colors;
 
   std::vector<Polyline> paths;  // e.g. a planned tool path
   std::vector<GhostArm> ghosts;
@@ -85,6 +88,11 @@ inline const Color kStick{0.93f, 0.93f, 0.90f};
 inline const Color kSuctionCup{0.12f, 0.12f, 0.13f};
 inline const Color kTool{0.62f, 0.64f, 0.67f};
 inline const Color kHighlight{1.0f, 0.78f, 0.25f};
+// the hints' risk colours (issue 20): wood tinted, so that the grain still reads
+inline const Color kHintClean{0.45f, 0.78f, 0.36f};
+inline const Color kHintRisky{0.98f, 0.66f, 0.18f};
+inline const Color kHintFalls{0.90f, 0.28f, 0.22f};
+inline const Color kHintFailed{0.58f, 0.60f, 0.66f};
 }  // namespace palette
 
 // the material of an ArmModel visual's material name ("link", "joint_cap", ...)
