@@ -400,6 +400,7 @@ void GameRuntime::update_hints() {
   if (!hint_worker_) {
     game::HintWorkerOptions wo;
     wo.threads = options_.hint_threads;
+    wo.low_priority = options_.hint_low_priority;
     hint_worker_ = std::make_unique<game::HintWorker>(model_, wo);
     hint_worker_->set_listener([this](const std::shared_ptr<const game::HintSet>& set) {
       if (set->run != hint_run_.load()) return;  // a run cancelled meanwhile

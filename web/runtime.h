@@ -70,7 +70,8 @@ struct RuntimeOptions {
   std::string session_tag;
   size_t max_viewers = 256;  // viewers (tabs with an id) the room keeps at once
   bool lookahead = false;    // autoplay: the look-ahead opponent (issue 20) chooses from the hints
-  int hint_threads = 2;      // the hints' forks at once (game/hint_worker.h), at the lowest priority
+  int hint_threads = 2;      // the hints' forks at once (game/hint_worker.h)
+  bool hint_low_priority = true;  // at the lowest priority (tests beside other tests turn it off)
   uint32_t viewer_epoch = 0;  // the last part of its viewer ids (web/viewers.h), 16 bits
 };
 

@@ -16,12 +16,8 @@ GameOptions eight_levels(uint64_t seed) {
   return o;
 }
 
-// the real turn's outcome in the predictions' words
-Prediction real_outcome(const GameOptions& o, uint32_t block) {
-  Game g(default_arm_model(), default_scene_def(), o);
-  if (g.select(block)) return Prediction::kFailed;
-  g.run_turn(static_cast<uint64_t>(120.0 / g.world().dt()));
-  switch (g.history().back().outcome) {
+Prediction as_prediction(Outcome o) {
+  switch (o) {
     case Outcome::kStanding: return Prediction::kClean;
     case Outcome::kTight: return Prediction::kTight;
     case Outcome::kRisky: return Prediction::kRisky;
@@ -29,6 +25,14 @@ Prediction real_outcome(const GameOptions& o, uint32_t block) {
     case Outcome::kFailed: return Prediction::kFailed;
   }
   return Prediction::kFailed;
+}
+
+// the real turn on `block` of a fresh game of `o`
+std::optional<TurnResult> real_turn(const GameOptions& o, uint32_t block) {
+  Game g(default_arm_model(), default_scene_def(), o);
+  if (g.select(block)) return std::nullopt;
+  g.run_turn(static_cast<uint64_t>(120.0 / g.world().dt()));
+  return g.history().back();
 }
 
 TEST(Hints, AForkNeverTouchesTheLiveGame) {
@@ -63,7 +67,16 @@ TEST(Hints, ForkedPushesSayWhatTheRealTurnDoes) {
   for (const uint32_t b : legal_blocks(g)) {
     const auto h = fork.try_block(b);
     ASSERT_TRUE(h);
-    const Prediction real = real_outcome(o, b);
+    const auto turn = real_turn(o, b);
+    const Prediction real = turn ? as_prediction(turn->outcome) : Prediction::kFailed;
+    if (turn && tried % 4 == 0) {
+      // the whole turn played in the fork is the real turn, bit for bit
+      // (jenga hints --check-in-fork stands on it)
+      const TurnResult played = fork.play_block(b, 120.0);
+      EXPECT_EQ(played.outcome, turn->outcome) << "block " << b;
+      EXPECT_EQ(played.end_time, turn->end_time) << "block " << b;
+      EXPECT_EQ(played.reason, turn->reason) << "block " << b;
+    }
     ++tried;
     matched += h->prediction == real;
     clean += h->prediction == Prediction::kClean;

@@ -14,3 +14,4 @@ target_compile_definitions(serve_signal_test PRIVATE JENGA_BIN="$<TARGET_FILE:je
 add_dependencies(serve_signal_test jenga)
 jenga_add_test(rooms_test rooms_test.cpp jenga_web jenga_robots_io)
 jenga_add_test(playback_test playback_test.cpp jenga_web jenga_robots_io)
+jenga_add_test(hints_routes_test hints_routes_test.cpp jenga_web jenga_robots_io)

@@ -3,6 +3,7 @@
 // its camera are view.js's, the rooms card lobby.js's.
 import { api, url, room, onRoomGone, isRoomGone } from '/room.js';
 import { installView } from '/view.js';
+import { drawHints } from '/hints.js';
 
 const $ = (id) => document.getElementById(id);
 let state = null;
@@ -39,7 +40,10 @@ $('new-game').addEventListener('submit', async (ev) => {
   ev.preventDefault();
   const f = new FormData(ev.target);
   try {
-    await api('POST', url('api/game'), { mode: f.get('mode'), levels: Number(f.get('levels')), seed: Number(f.get('seed')) });
+    const lookahead = f.get('mode') === 'autoplay-lookahead';
+    const body = { mode: lookahead ? 'autoplay' : f.get('mode'), levels: Number(f.get('levels')), seed: Number(f.get('seed')) };
+    if (lookahead) body.autoplay = 'lookahead';
+    await api('POST', url('api/game'), body);
     toast('New game', 'info');
   } catch (e) { toast(e.message); }
 });
@@ -54,7 +58,7 @@ $('autoplay').addEventListener('click', async () => {
 const modeNames = { 'one-player': 'One player', 'two-player': 'Two players', autoplay: 'Autoplay', build: 'Build' };
 function render(s) {
   state = s;
-  $('mode').textContent = modeNames[s.mode] || s.mode;
+  $('mode').textContent = (modeNames[s.mode] || s.mode) + (s.hints?.lookahead ? ', look-ahead' : '');
   $('whose').textContent = s.over ? 'game over' : s.players === 2 ? `Player ${s.current_player + 1}` : (s.turn ? `turn ${s.turns + 1}` : 'your move');
   if (!s.over && s.turn) {
     $('whose').textContent += ` · block ${s.turn.block}` +
@@ -93,6 +97,7 @@ function render(s) {
       : `Building: ${s.build.placed} of ${s.build.total} placed · ${s.build.phase}`;
   } else { b.hidden = true; }
   drawLog(s);
+  drawHints(s, toast);
 }
 function setPhase(id, phase) {
   const el = $(id);

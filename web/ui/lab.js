@@ -8,6 +8,7 @@
 // own camera, a click picks a target point with it.
 import { api, url, withViewer } from '/room.js';
 import { picture } from '/view.js';
+import { labWantsHints } from '/hints.js';
 
 const $ = (id) => document.getElementById(id);
 const DEG = 180 / Math.PI;
@@ -285,6 +286,7 @@ function setMode(mode) {
   $('mode-lab').setAttribute('aria-pressed', String(lab.active));
   $('lab-panel').hidden = !lab.active;
   picture.onPick = lab.active ? pickAt : null;
+  labWantsHints(lab.active);  // the lab always shows them
   history.replaceState(null, '', lab.active ? '#lab' : '#');
 }
 

@@ -5,6 +5,7 @@
 // view; "Follow" shows what another viewer (a presenter) sees.
 import { api, url, viewer, newViewer, withViewer, onViewer, noteViewer, seenCamera, picturePixel, orbitFrom,
   isRoomGone } from '/room.js';
+import { hintFor, hintLine } from '/hints.js';
 
 // the server renders at most 1920x1080 and 1280x720 pixels of area (it would
 // shrink a bigger ask itself, but per side first, which bends the aspect)
@@ -220,8 +221,10 @@ export function installView({ toast, banner, defaultCamera }) {
         const p = await withViewer((id) => api('GET', url(`api/pick?${q}&viewer=${encodeURIComponent(id)}`)));
         if (p.block === null) { tip.hidden = true; return; }
         const where = p.level === null || p.level === undefined ? 'in play' : `level ${p.level}, slot ${p.slot}`;
+        const hint = p.legal ? hintFor(p.block) : undefined;
         tip.innerHTML = `<b>Block ${p.block}</b> · ${where}<br>` +
-          (p.legal ? '<span class="ok">may be taken: click</span>' : `<span class="no">${escapeHtml(p.why_not || 'may not be taken')}</span>`);
+          (p.legal ? '<span class="ok">may be taken: click</span>' : `<span class="no">${escapeHtml(p.why_not || 'may not be taken')}</span>`) +
+          (hint ? `<br>${hintLine(hint)}` : '');
         const r = stage.getBoundingClientRect();
         tip.style.left = `${ev.clientX - r.left}px`;
         tip.style.top = `${ev.clientY - r.top}px`;
