@@ -25,6 +25,7 @@ struct ServeArgs {
   std::string mode = "one-player";
   std::string autoplay_mode = "honest";
   int hint_threads = 2;
+  std::string hint_priority = "idle";
   std::string sessions = "sessions";
   std::string ui;
   int width = 960, height = 540;
@@ -90,8 +91,13 @@ std::function<int()> setup_serve(CLI::App& cmd) {
                  "autoplay: honest (the robots' own careful choice) or lookahead (each choice from the hints)")
       ->check(CLI::IsMember({"honest", "lookahead"}))
       ->capture_default_str();
-  cmd.add_option("--hint-threads", a->hint_threads, "the hints' forks at once, per room (at the lowest priority)")
+  cmd.add_option("--hint-threads", a->hint_threads, "the hints' forks at once, per room")
       ->capture_default_str()->check(CLI::Range(1, 16));
+  cmd.add_option("--hint-priority", a->hint_priority,
+                 "idle: the hints' forks take only CPU time nothing else wants (the live games first); normal: "
+                 "as the server's other threads (a machine that does nothing else)")
+      ->check(CLI::IsMember({"idle", "normal"}))
+      ->capture_default_str();
   cmd.add_option("--sessions", a->sessions, "folder for the session recordings")->capture_default_str();
   cmd.add_option("--ui", a->ui, "folder of the browser UI (default: the source tree's web/ui)");
   cmd.add_option("--stream-size", [a](const std::vector<std::string>& v) {
@@ -132,6 +138,7 @@ std::function<int()> setup_serve(CLI::App& cmd) {
       throw BadInput("--autoplay-mode lookahead: only with --mode autoplay");
     ro.lookahead = a->autoplay_mode == "lookahead";
     ro.hint_threads = a->hint_threads;
+    ro.hint_low_priority = a->hint_priority == "idle";
     ro.sessions_dir = a->sessions;
     ro.stream_width = a->width;
     ro.stream_height = a->height;
