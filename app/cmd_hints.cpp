@@ -60,9 +60,16 @@ std::unique_ptr<game::Game> brought_to(const HintsArgs& a) {
     if (g->over()) throw BadInput("--after-blocks: the game is over after block " + std::to_string(b));
   }
   for (int k = 0; k < a.after_autoplay; ++k) {
-    const auto b = g->autoplay_choice();
-    if (!b) throw BadInput("--after-autoplay: no legal block is left after " + std::to_string(k) + " turns");
-    if (const auto refused = g->select(*b, "autoplay")) throw BadInput("--after-autoplay: " + refused->message);
+    // as the game's own autoplay: a block the stacker could not take is not
+    // chosen again until the tower changes; another is, until one starts
+    std::optional<uint32_t> b;
+    for (;;) {
+      b = g->autoplay_choice();
+      if (!b) throw BadInput("--after-autoplay: no legal block is left after " + std::to_string(k) + " turns");
+      const auto refused = g->select(*b, "autoplay");
+      if (!refused) break;
+      if (refused->code != "cannot_take") throw BadInput("--after-autoplay: " + refused->message);
+    }
     g->run_turn(max_steps);
     if (g->over())
       throw BadInput("--after-autoplay: the game is over after " + std::to_string(k + 1) + " turns (block " +

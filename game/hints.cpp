@@ -171,7 +171,7 @@ std::optional<Hint> HintFork::try_block(uint32_t block, const std::function<bool
     h.prediction = p;
     const TurnResult& r = turn.result();
     h.peak_force = r.peak_push_force;
-    h.reason = r.reason;
+    if (!r.reason.empty()) h.reason = r.reason;  // a refusal's words stay
     for (const PhaseWatch& w : r.watch)
       if (watched(w.phase) && w.worst.moved >= h.moved) {
         h.moved = w.worst.moved;

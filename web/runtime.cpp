@@ -108,12 +108,12 @@ void GameRuntime::start() {
 
 void GameRuntime::stop() {
   stop_ = true;
-  if (hint_worker_) hint_worker_->cancel();
   if (plans_) plans_->stop();
   command_cv_.notify_all();
   frames_.close();
   events_.close();
   if (sim_thread_.joinable()) sim_thread_.join();
+  if (hint_worker_) hint_worker_->cancel();  // the sim thread made it: read once it has ended
   if (render_thread_.joinable()) render_thread_.join();
   refuse_queued("the server is shutting down");
 }
@@ -383,6 +383,8 @@ void GameRuntime::update_hints() {
     // the look-ahead opponent chooses once its hints are all in
     const auto set = hint_worker_->latest();
     if (!lookahead_ || !set || set->run != hint_run_ || !set->done || game_->busy()) return;
+    if (lookahead_chose_ == hint_run_) return;  // tried these hints already (every choice was refused)
+    lookahead_chose_ = hint_run_;
     std::map<uint32_t, game::Hint> hints = set->hints;
     while (const auto choice = game::lookahead_choice(*game_, hints)) {
       const auto refused = game_->select(*choice, "lookahead");
@@ -392,8 +394,8 @@ void GameRuntime::update_hints() {
       hints.erase(*choice);
       if (refused->code != "cannot_take") break;
     }
-    // nothing could start from these hints: wait for the state to change
-    // rather than try the same refusals every step
+    // nothing could start from these hints: the next run (the state
+    // changes) tries again, rather than the same refusals every step
     return;
   }
   if (++hint_rest_steps_ < kHintRestSteps) return;

@@ -404,6 +404,7 @@ class GameRuntime {
   int hint_rest_steps_ = 0;
   std::atomic<uint64_t> hint_run_{0};
   uint64_t hint_run_key_ = 0;
+  uint64_t lookahead_chose_ = 0;  // the run whose hints the look-ahead opponent chose from
   std::unique_ptr<PlanJobs> plans_;
   std::atomic<bool> stop_{false};
   std::atomic<double> rtf_{0.0};
