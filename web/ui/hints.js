@@ -25,8 +25,10 @@ const words = {
   falls: 'the tower would fall',
   failed: 'the robots could not do it',
 };
+const escapeHtml = (t) => String(t).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c]));
 export function hintLine(h) {
-  const numbers = `peak ${h.peak_force.toFixed(2)} N · moves block ${h.moved_block} by ${(h.moved * 1000).toFixed(1)} mm`;
+  const numbers = h.prediction === 'failed' ? escapeHtml(h.reason || '')
+    : `peak ${h.peak_force.toFixed(2)} N · moves block ${h.moved_block} by ${(h.moved * 1000).toFixed(1)} mm`;
   return `<span class="hint-${h.prediction}">hint: ${words[h.prediction] || h.prediction}</span><br>` +
     `<span class="muted">${numbers}</span>`;
 }
