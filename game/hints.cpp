@@ -47,8 +47,7 @@ std::optional<uint32_t> lookahead_choice(const Game& game, const std::map<uint32
     const auto it = hints.find(c.block);
     const int cls = it == hints.end() ? 3 : rank(it->second.prediction);
     const long moved = it == hints.end() ? 0 : std::lround(it->second.moved / 0.0005);
-    const long bottom = c.key[1] == 1 ? 1 : 0;  // the honest ranking's depth 1: the bottom three levels
-    return Key{cls, c.key[0], bottom, moved, c.key[2], c.key[3]};
+    return Key{cls, c.key[0], c.key[1], moved, c.key[2], c.key[3]};
   };
   std::stable_sort(candidates.begin(), candidates.end(),
                    [&](const Game::Candidate& a, const Game::Candidate& b) { return key(a) < key(b); });

@@ -102,13 +102,14 @@ class HintFork {
 // current state: the honest autoplay's candidates (game.autoplay_candidates),
 // ranked first by what the hint predicts (clean, then risky, then tight, then
 // failed, then falls; a block without a hint counts as failed), then by the
-// honest ranking's first rule (not leaving a level on one edge block), then
-// the bottom three levels last (the cup comes down beside the pedestal there,
-// which the hint does not try), then by how far the push and pull moved
-// another block (in half millimetres), then the middle block and the push
-// axis the pusher faces. The honest ranking's other depth rule (not the four
-// levels under the top, which the push drags) is left to the hints, which see
-// the drag. Nullopt: no legal block is left.
+// honest ranking's first two rules (not leaving a level on one edge block;
+// the depth: not the four levels under the top, nor the bottom three), then
+// by how far the push and pull moved another block (in half millimetres),
+// then the middle block and the push axis the pusher faces. The depth rule
+// stays although the hints see the drag it avoids: without it (measured, three
+// seeds) the opponent took blocks right under the top, and the blocks it then
+// placed on that lighter top slid and fell, while placing or returning, in
+// every game: what the hint does not try. Nullopt: no legal block is left.
 std::optional<uint32_t> lookahead_choice(const Game& game, const std::map<uint32_t, Hint>& hints);
 
 // the simulated seconds after which a fork's push is abandoned (failed)
