@@ -29,18 +29,6 @@ struct HintsArgs {
   int threads = 2;
 };
 
-// the real turn's outcome in the predictions' words
-const char* as_prediction(game::Outcome o) {
-  switch (o) {
-    case game::Outcome::kStanding: return "clean";
-    case game::Outcome::kTight: return "tight";
-    case game::Outcome::kRisky: return "risky";
-    case game::Outcome::kFallen: return "falls";
-    case game::Outcome::kFailed: return "failed";
-  }
-  return "failed";
-}
-
 // a one-player game with `after` played, turn by turn; BadInput for a block
 // the game refuses
 std::unique_ptr<game::Game> brought_to(const HintsArgs& a) {
@@ -128,7 +116,7 @@ std::function<int()> setup_hints(CLI::App& cmd) {
         std::string actual = "failed";
         if (a->check_fork) {
           const game::TurnResult r = player->play_block(b, a->max_turn_seconds);
-          actual = as_prediction(r.outcome);
+          actual = game::to_string(game::prediction_of(r.outcome));
           j["actual_reason"] = r.reason;
         } else {
           // the real turn, from the same state in a game of its own
@@ -140,7 +128,7 @@ std::function<int()> setup_hints(CLI::App& cmd) {
             actual = refused->code == "cannot_take" ? "failed" : refused->code;
           } else {
             real->run_turn(static_cast<uint64_t>(a->max_turn_seconds / real->world().dt()));
-            if (!real->history().empty()) actual = as_prediction(real->history().back().outcome);
+            if (!real->history().empty()) actual = game::to_string(game::prediction_of(real->history().back().outcome));
             j["actual_reason"] = real->history().empty() ? "" : real->history().back().reason;
           }
         }

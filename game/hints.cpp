@@ -20,6 +20,17 @@ const char* to_string(Prediction p) {
   return "failed";
 }
 
+Prediction prediction_of(Outcome o) {
+  switch (o) {
+    case Outcome::kStanding: return Prediction::kClean;
+    case Outcome::kTight: return Prediction::kTight;
+    case Outcome::kRisky: return Prediction::kRisky;
+    case Outcome::kFallen: return Prediction::kFalls;
+    case Outcome::kFailed: return Prediction::kFailed;
+  }
+  return Prediction::kFailed;
+}
+
 std::vector<uint32_t> legal_blocks(const Game& game) {
   std::vector<uint32_t> out;
   for (uint32_t id = 0; id < game.world().num_blocks(); ++id)
@@ -197,14 +208,7 @@ std::optional<Hint> HintFork::try_block(uint32_t block, const std::function<bool
     h.reason = "the push was not judged within " + std::to_string(static_cast<int>(kMaxHintSeconds)) + " s";
     return finish(Prediction::kFailed);
   }
-  switch (turn.result().outcome) {
-    case Outcome::kTight: return finish(Prediction::kTight);
-    case Outcome::kRisky: return finish(Prediction::kRisky);
-    case Outcome::kFallen: return finish(Prediction::kFalls);
-    case Outcome::kStanding: return finish(Prediction::kClean);
-    case Outcome::kFailed: break;
-  }
-  return finish(Prediction::kFailed);
+  return finish(prediction_of(turn.result().outcome));
 }
 
 }  // namespace jenga::game

@@ -34,6 +34,8 @@ namespace jenga::game {
 
 enum class Prediction { kClean, kTight, kRisky, kFalls, kFailed };
 const char* to_string(Prediction p);
+// a turn's outcome in the predictions' words (standing is clean)
+Prediction prediction_of(Outcome o);
 
 struct Hint {
   uint32_t block = 0;

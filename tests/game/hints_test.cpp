@@ -16,17 +16,6 @@ GameOptions eight_levels(uint64_t seed) {
   return o;
 }
 
-Prediction as_prediction(Outcome o) {
-  switch (o) {
-    case Outcome::kStanding: return Prediction::kClean;
-    case Outcome::kTight: return Prediction::kTight;
-    case Outcome::kRisky: return Prediction::kRisky;
-    case Outcome::kFallen: return Prediction::kFalls;
-    case Outcome::kFailed: return Prediction::kFailed;
-  }
-  return Prediction::kFailed;
-}
-
 // the real turn on `block` of a fresh game of `o`
 std::optional<TurnResult> real_turn(const GameOptions& o, uint32_t block) {
   Game g(default_arm_model(), default_scene_def(), o);
@@ -68,7 +57,7 @@ TEST(Hints, ForkedPushesSayWhatTheRealTurnDoes) {
     const auto h = fork.try_block(b);
     ASSERT_TRUE(h);
     const auto turn = real_turn(o, b);
-    const Prediction real = turn ? as_prediction(turn->outcome) : Prediction::kFailed;
+    const Prediction real = turn ? prediction_of(turn->outcome) : Prediction::kFailed;
     if (turn && tried % 4 == 0) {
       // the whole turn played in the fork is the real turn, bit for bit
       // (jenga hints --check-in-fork stands on it)
