@@ -7,15 +7,12 @@
 //   JENGA_HINTS_SCREENSHOT=file.png also keeps a picture of the page)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS, startServer, pixelsOf } from './serve.mjs';
 
-const BIN = process.env.JENGA_BIN || 'build/jenga';
-const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 const HINTS_TIMEOUT_MS = 240000;  // a bound on the wait (other tests share the CPU)
 
 let server, base, browser, sessions;
@@ -23,17 +20,8 @@ let server, base, browser, sessions;
 before(async () => {
   sessions = mkdtempSync(join(tmpdir(), 'jenga-e2e-hints-'));
   // the forks at normal priority: other tests run beside this one
-  server = spawn(BIN, ['serve', '--port', '0', '--levels', '7', '--seed', '4417', '--sessions', sessions,
-    '--hint-priority', 'normal'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  base = await new Promise((resolve, reject) => {
-    let out = '';
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/serving on (http:\/\/[0-9.]+:\d+)/);
-      if (m) resolve(m[1]);
-    });
-    server.on('exit', (code) => reject(new Error(`jenga serve exited with ${code}`)));
-  });
+  ({ server, base } = await startServer(['--levels', '7', '--seed', '4417', '--sessions', sessions,
+    '--hint-priority', 'normal']));
   browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS });
 });
 
@@ -61,19 +49,6 @@ const huedPixels = (page) => page.evaluate(() => {
   }
   return { green, amber };
 });
-
-async function pixelsOf(id, pic) {
-  const points = [];
-  for (let y = 2; y < pic.height; y += 6)
-    for (let x = Math.floor(pic.width / 3); x < (2 * pic.width) / 3; x += 6) points.push([x, y]);
-  const hits = [];
-  for (let i = 0; i < points.length; i += 6) {
-    const batch = points.slice(i, i + 6);
-    const picks = await Promise.all(batch.map(([x, y]) => getJson(`/api/pick?x=${x}&y=${y}&viewer=${pic.viewer}`)));
-    picks.forEach((p, k) => { if (p.block === id) hits.push(batch[k]); });
-  }
-  return hits;
-}
 
 test('the hints switch colours the picture, the tip tells the prediction, a turn takes them away', async () => {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
@@ -119,7 +94,7 @@ test('the hints switch colours the picture, the tip tells the prediction, a turn
     return { viewer: v.dataset.viewer, width: v.naturalWidth, height: v.naturalHeight };
   });
   const target = hints.hints.find((h) => h.level >= 2) || hints.hints[0];
-  const px = await pixelsOf(target.block, pic);
+  const px = await pixelsOf(base, target.block, pic);
   assert.ok(px.length > 0, `block ${target.block} is not in the picture`);
   const [x, y] = px[Math.floor(px.length / 2)];
   const box = await page.locator('#view').boundingBox();
