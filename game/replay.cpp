@@ -17,6 +17,8 @@ GameOptions options_from_header(const SessionHeader& h) {
   if (h.extra.is_object() && h.extra.contains("turn")) {
     try {
       o.turn = h.extra["turn"].get<TurnDef>();
+      // recorded before the field: the first tries got a tenth of the budget
+      if (!h.extra["turn"].contains("plan_first_iterations")) o.turn.plan_first_iterations = o.turn.plan_iterations / 10;
     } catch (const nlohmann::json::exception& e) {
       throw SessionError(SessionError::Kind::kCorrupt, std::string("header: extra.turn: ") + e.what());
     }

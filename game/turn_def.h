@@ -71,6 +71,14 @@ struct TurnDef {
   double settle_min = 0.3;   // s
   int fall_check_every = 25; // steps between fall checks during the turn
   int plan_iterations = 20000;  // RRT-Connect budget per free move
+  // the budget of each IK candidate's first try (SkillPlanner::search_free):
+  // the candidates the planner can reach at all it reaches in under 100
+  // iterations (measured: 318 free moves of two games and two hint runs, at
+  // most 78); one walled off by the tower spends all of this. The whole
+  // budget goes to those that ran out only when none got through. Sessions
+  // recorded before this field gave a tenth of plan_iterations
+  // (game/replay.cpp reads them so)
+  int plan_first_iterations = 250;
   // autoplay queues its next push as soon as the block of the turn before is
   // in the cup, off the tower (the pusher sets off while the stacker carries).
   // Off by default: over 10 seeds x 24 turns 7 games fell with it, 4

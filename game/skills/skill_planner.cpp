@@ -230,14 +230,14 @@ std::optional<SkillError> SkillPlanner::search_free(ArmId arm, const FreeMoveReq
   std::string last_message = "no IK solution reaches it";
   std::string code = "no_ik";
   bool met_other = false;
-  // Within a tier every candidate first gets a tenth of the budget: a goal
-  // walled off from the start (by the tower, say) spends the whole budget,
-  // most of a second, before the next candidate is tried, and a move the
-  // planner can make at all it makes in a few hundred iterations. The whole
-  // budget goes to the tier's candidates that ran out, in the same order,
-  // only when none of the tier got through; then the next tier.
+  // Within a tier every candidate first gets a small budget
+  // (TurnDef::plan_first_iterations): a goal walled off from the start (by
+  // the tower, say) spends all of it before the next candidate is tried, and
+  // a move the planner can make at all it makes in a few dozen iterations.
+  // The whole budget goes to the tier's candidates that ran out, in the same
+  // order, only when none of the tier got through; then the next tier.
   const int full_budget = req.options.max_iterations;
-  const int first_budget = std::min(full_budget, std::max(1, full_budget / 10));
+  const int first_budget = std::min(full_budget, std::max(1, def_.plan_first_iterations));
   for (size_t tier_begin = 0; tier_begin < candidates.size();) {
     size_t tier_end = tier_begin;
     while (tier_end < candidates.size() && candidates[tier_end].tier == candidates[tier_begin].tier) ++tier_end;

@@ -60,6 +60,19 @@ TEST(Replay, ASessionPlayedWithOtherTurnNumbersReplaysAsPlayed) {
   EXPECT_FALSE(d.ok);
 }
 
+TEST(Replay, ASessionFromBeforeTheFirstTryBudgetReadsTheBudgetItWasPlayedWith) {
+  const Session s = read_session(record("budget"));
+  ASSERT_TRUE(s.header.extra["turn"].contains("plan_first_iterations"));
+  EXPECT_EQ(options_from_header(s.header).turn.plan_first_iterations, TurnDef{}.plan_first_iterations);
+  // recorded before the field: each IK candidate's first try had a tenth of the budget
+  SessionHeader old = s.header;
+  old.extra["turn"].erase("plan_first_iterations");
+  old.extra["turn"]["plan_iterations"] = 5000;
+  const GameOptions o = options_from_header(old);
+  EXPECT_EQ(o.turn.plan_iterations, 5000);
+  EXPECT_EQ(o.turn.plan_first_iterations, 500);
+}
+
 TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
   const std::string path = record("tampered");
   Session s = read_session(path);
