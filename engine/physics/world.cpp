@@ -175,8 +175,13 @@ World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower
   dWorldSetAutoDisableFlag(w.world, 0);
   dWorldSetContactMaxCorrectingVel(w.world, p.max_correcting_vel);
   dWorldSetContactSurfaceLayer(w.world, p.surface_layer);
-  w.space = dHashSpaceCreate(nullptr);
-  dHashSpaceSetLevels(w.space, -8, 1);
+  // the simple space (every pair's boxes compared): the pairs are sorted by
+  // creation order before contacts are made (contacts.cpp), so any space
+  // gives the same contacts and the same steps, and for the 80-odd geoms of
+  // the scene this one is the fastest (measured: 11 % less CPU for a hint
+  // run than the hash space, sweep-and-prune in between; the same hints to
+  // the last bit)
+  w.space = dSimpleSpaceCreate(nullptr);
   w.contact_group = dJointGroupCreate(0);
 
   // table: top face at table_top_z; pedestal on it under the tower
