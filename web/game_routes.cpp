@@ -560,11 +560,11 @@ void register_game_routes(Router& r) {
 
   r.room_get("/api/viewers",
              {{"summary", "The room's viewers: who has a camera of their own, who follows whom"},
-              {"responses", {{"200", json_response("{viewers: [...], renders, draws}")}}}},
+              {"responses", {{"200", json_response("{viewers: [...], renders, draws, repeats}")}}}},
              [](const std::shared_ptr<GameRuntime>& room, const httplib::Request&, httplib::Response& res) {
                json list = json::array();
                for (const ViewerInfo& v : room->viewers().list()) list.push_back(viewer_json(*room, v));
-               set_json(res, 200, {{"viewers", list}, {"renders", room->renders()}, {"draws", room->draws()}});
+               set_json(res, 200, {{"viewers", list}, {"renders", room->renders()}, {"draws", room->draws()}, {"repeats", room->repeats()}});
              });
 }
 

@@ -131,8 +131,9 @@ struct StreamSlot {
   StreamSize size;
   FrameHub hub;
   // render thread only: what its latest frame showed
-  uint64_t drawn_state = 0, drawn_overlay = 0;
+  uint64_t drawn_picture = 0, drawn_overlay = 0;  // GameRuntime's picture generation
   OrbitView drawn_view;
+  Camera drawn_camera;
   const Playback* drawn_playback = nullptr;  // the recording it showed (nullptr: live)
   double drawn_t = -1;                       // s into it
   bool drawn = false;
@@ -280,6 +281,8 @@ class GameRuntime {
   // (more draws than renders: viewers that share a view share its render)
   uint64_t renders() const { return renders_.load(); }
   uint64_t draws() const { return draws_.load(); }
+  // frames sent again because nothing in the picture changed (a tower at rest)
+  uint64_t repeats() const { return repeats_.load(); }
   Presence& presence() { return presence_; }
 
   // one picture on the render thread (for /frame.jpg and /frame.png); waits
@@ -375,7 +378,22 @@ class GameRuntime {
   mutable std::mutex streams_mutex_;
   std::vector<std::shared_ptr<StreamSlot>> streams_;
   std::deque<FrameRecord> sent_frames_;
-  std::atomic<uint64_t> renders_{0}, draws_{0};
+  std::atomic<uint64_t> renders_{0}, draws_{0}, repeats_{0};
+  // render thread: what the live picture shows, apart from the camera and the
+  // overlays. A new generation when the published state differs from the
+  // last one in what is drawn (the bodies beyond the rest key's micrometre,
+  // the highlights, the hints' colours, a new game); a frame of an unchanged
+  // picture is sent again rather than drawn again
+  struct PictureOf {
+    uint64_t rest_key = 0, game_id = 0;
+    std::vector<uint32_t> highlighted;
+    bool hints_on = false;
+    const void* hints = nullptr;
+    bool operator==(const PictureOf&) const = default;
+  };
+  PictureOf picture_of_;
+  uint64_t picture_gen_ = 0;
+  uint64_t picture_generation(const Published& p);
   // render thread: draws the streams that are due; how long that took
   std::chrono::duration<double> draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_t& frame_seq);
   // frames of viewers with their own camera come this many periods apart (1, 2, ...):

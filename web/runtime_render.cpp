@@ -110,6 +110,15 @@ std::optional<FrameRecord> GameRuntime::frame(uint64_t id) const {
   return *it;
 }
 
+uint64_t GameRuntime::picture_generation(const Published& p) {
+  PictureOf now{p.rest_key, p.game_id, p.game.highlighted(), p.hints_on, p.hints.get()};
+  if (!(now == picture_of_)) {
+    picture_of_ = std::move(now);
+    ++picture_gen_;
+  }
+  return picture_gen_;
+}
+
 std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, JpegEncoder& encoder,
                                                         uint64_t& frame_seq) {
   const auto start = Clock::now();
@@ -121,6 +130,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
   }
   const auto p = published();
   const uint64_t overlay = overlay_seq_.load();
+  const uint64_t picture = picture_generation(*p);
   const OrbitView room_view = view();
   // the streams that need a new frame, grouped by what they show: one render
   // for every group of equal views and sizes
@@ -134,6 +144,10 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     double t = 0;                        // s into the recording
   };
   std::vector<Group> groups;
+  // the streams whose picture has not changed since their last frame: that
+  // frame again, under a new id (the stream keeps its rate, a click on it
+  // picks with its camera), without drawing or encoding
+  std::vector<StreamSlot*> repeats;
   bool any_own = false;
   for (const auto& slot : slots) {
     const std::optional<OrbitView> own = slot->viewer.empty() ? std::nullopt : viewers_.view_of(slot->viewer);
@@ -144,8 +158,12 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     const bool distinct = own.has_value() || playback != nullptr;
     any_own = any_own || distinct;
     const bool stale = !slot->drawn || slot->drawn_playback != playback.get() || !same_view(v, slot->drawn_view) ||
-                       (playback ? slot->drawn_t != t : slot->drawn_state != p->seq || slot->drawn_overlay != overlay);
-    if (!stale || (distinct && start < slot->due)) continue;
+                       (playback ? slot->drawn_t != t : slot->drawn_picture != picture || slot->drawn_overlay != overlay);
+    if (!stale) {
+      repeats.push_back(slot.get());
+      continue;
+    }
+    if (distinct && start < slot->due) continue;
     auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) {
       return x.size.width == slot->size.width && x.size.height == slot->size.height && same_view(x.view, v) &&
              x.playback == playback && x.t == t;
@@ -173,22 +191,46 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
         sent_frames_.push_back({frame->seq, cam, p, g.playback != nullptr});
         while (sent_frames_.size() > kKeptFrames) sent_frames_.pop_front();
       }
+      // counted before a viewer can have the frame
+      renders_.fetch_add(1);
+      draws_.fetch_add(g.slots.size());
       for (StreamSlot* s : g.slots) {
         s->hub.publish(frame);
         s->drawn = true;
-        s->drawn_state = p->seq;
+        s->drawn_picture = picture;
         s->drawn_overlay = overlay;
         s->drawn_view = g.view;
+        s->drawn_camera = cam;
         s->drawn_playback = g.playback.get();
         s->drawn_t = g.t;
         if (g.own)
           s->due = start + std::chrono::duration_cast<Clock::duration>(period * (own_view_stride_ - 0.5));
       }
-      renders_.fetch_add(1);
-      draws_.fetch_add(g.slots.size());
     } catch (const std::exception& e) {
       events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
     }
+  }
+  // the unchanged pictures: one new frame for every frame shared by streams
+  std::vector<std::pair<const Frame*, std::shared_ptr<Frame>>> again;
+  for (StreamSlot* s : repeats) {
+    const std::shared_ptr<const Frame> last = s->hub.latest();
+    if (!last) continue;
+    auto it = std::find_if(again.begin(), again.end(), [&](const auto& x) { return x.first == last.get(); });
+    if (it == again.end()) {
+      auto frame = std::make_shared<Frame>(*last);
+      frame->seq = ++frame_seq;
+      {
+        std::lock_guard lock(streams_mutex_);
+        sent_frames_.push_back({frame->seq, s->drawn_camera, p,
+                                s->drawn_playback != nullptr});
+        while (sent_frames_.size() > kKeptFrames) sent_frames_.pop_front();
+      }
+      again.emplace_back(last.get(), std::move(frame));
+      it = again.end() - 1;
+      repeats_.fetch_add(1);
+    }
+    draws_.fetch_add(1);
+    s->hub.publish(it->second);
   }
   const std::chrono::duration<double> took = Clock::now() - start;
   // own views give way first: drawing that overran the period spaces them out

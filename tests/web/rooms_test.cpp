@@ -264,6 +264,39 @@ TEST(Streams, TheSizeAskedIsRoundedAndKeepsItsShape) {
   EXPECT_NEAR(wide.width / wide.fx, phone.width / phone.fx, 1e-9);
 }
 
+TEST(Streams, AnUnchangedPictureIsSentAgainNotDrawnAgain) {
+  TestServer s("rooms_repeat", paused_runtime(), {});
+  GameRuntime& rt = *s.runtime;
+  testing::StreamReader stream(s.port(), "/stream.mjpg?width=320&height=240");
+  // the paused world stands still: one drawing, its frame sent again under new ids
+  std::vector<testing::StreamFrame> still;
+  for (int i = 0; i < 6; ++i)
+    if (auto f = stream.next()) still.push_back(*f);
+  ASSERT_EQ(still.size(), 6u);
+  for (size_t i = 1; i < still.size(); ++i) {
+    EXPECT_GT(still[i].id, still[i - 1].id);
+    EXPECT_EQ(still[i].jpeg, still[0].jpeg);
+  }
+  EXPECT_GE(rt.repeats(), 5u);
+  EXPECT_EQ(rt.renders(), 1u);
+  // a sent-again frame picks with the camera it was drawn with
+  const auto record = rt.frame(still.back().id);
+  ASSERT_TRUE(record);
+  EXPECT_EQ(record->camera.width, 320);
+  EXPECT_EQ(record->camera.height, 240);
+  // the picture changes (the selected block is drawn highlighted): drawn anew,
+  // on the same stream
+  ASSERT_EQ(post_json(s, "/api/select", R"({"block":)" + std::to_string(takeable_block()) + "}").first, 202);
+  std::optional<testing::StreamFrame> changed;
+  for (int i = 0; i < 30 && !changed; ++i) {
+    auto f = stream.next();
+    if (!f) break;
+    if (f->jpeg != still[0].jpeg) changed = f;
+  }
+  ASSERT_TRUE(changed);
+  EXPECT_EQ(rt.renders(), 2u);
+}
+
 TEST(Streams, PicturesAndEventsAreBudgetedApartPerRoom) {
   ServerOptions so;
   so.max_room_pictures = 1;

@@ -18,9 +18,11 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace jenga::web::testing {
 
@@ -170,24 +172,58 @@ inline std::pair<int, nlohmann::json> post_json(const TestServer& s, const std::
 inline std::string code_of(const nlohmann::json& body) { return body.contains("error") ? body["error"].value("code", "") : ""; }
 
 // the first part of a picture stream: its X-Frame-Id (0 when none came)
-inline uint64_t first_frame_id(int port, const std::string& path) {
-  const int fd = connect_local(port);
-  if (fd < 0) return 0;
-  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
-  ::send(fd, req.data(), req.size(), MSG_NOSIGNAL);
-  std::string got;
-  char buf[8192];
-  std::smatch m;
-  const std::regex id("X-Frame-Id: ([0-9]+)\r\n");
-  for (int i = 0; i < 200 && !std::regex_search(got, m, id); ++i) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 10000 * kSlowdown) <= 0) break;
-    const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) break;
-    got.append(buf, static_cast<size_t>(n));
+// a picture stream's frame: its id and its JPEG
+struct StreamFrame {
+  uint64_t id = 0;
+  std::string jpeg;
+};
+
+// a picture stream on a connection of its own, read frame by frame
+class StreamReader {
+ public:
+  StreamReader(int port, const std::string& path) : fd_(connect_local(port)) {
+    if (fd_ < 0) return;
+    const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
+    ::send(fd_, req.data(), req.size(), MSG_NOSIGNAL);
   }
-  ::close(fd);
-  return std::regex_search(got, m, id) ? std::stoull(m[1]) : 0;
+  ~StreamReader() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  StreamReader(const StreamReader&) = delete;
+  StreamReader& operator=(const StreamReader&) = delete;
+  // the next frame; nullopt when the stream ends or stalls 10 s
+  std::optional<StreamFrame> next() {
+    static const std::regex part("Content-Length: ([0-9]+)\r\nX-Frame-Id: ([0-9]+)\r\n\r\n");
+    char buf[8192];
+    while (fd_ >= 0) {
+      std::smatch m;
+      if (std::regex_search(got_, m, part)) {
+        const size_t begin = static_cast<size_t>(m.position(0) + m.length(0));
+        const size_t length = std::stoull(m[1]);
+        if (got_.size() >= begin + length) {
+          StreamFrame f{std::stoull(m[2]), got_.substr(begin, length)};
+          got_.erase(0, begin + length);
+          return f;
+        }
+      }
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, 10000 * kSlowdown) <= 0) break;
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) break;
+      got_.append(buf, static_cast<size_t>(n));
+    }
+    return std::nullopt;
+  }
+
+ private:
+  int fd_ = -1;
+  std::string got_;
+};
+
+inline uint64_t first_frame_id(int port, const std::string& path) {
+  StreamReader stream(port, path);
+  const auto frame = stream.next();
+  return frame ? frame->id : 0;
 }
 
 }  // namespace jenga::web::testing
