@@ -200,6 +200,11 @@ std::optional<Hint> HintFork::try_block(uint32_t block, const std::function<bool
     if (cancelled && i % 50 == 0 && cancelled()) return std::nullopt;
     if (turn.done()) break;
     if (past_the_pull(turn.phase())) return finish(Prediction::kClean);
+    // tight or risky once the pusher backs out: the pusher's way out is not tried
+    if (const auto v = turn.decided()) {
+      h.reason = v->reason;
+      return finish(prediction_of(v->outcome));
+    }
     turn.before_step();
     f.world.step();
     turn.after_step();

@@ -8,7 +8,8 @@
 // (Game::next_turn_seed). The fork runs the turn as the real turn does, the
 // same skills and the same speeds, through the push and the stacker's pull,
 // until the block is judged:
-//   tight   the block resisted early (the pusher backed off)
+//   tight   the block resisted early (the pusher backs off: its way out
+//           is not tried)
 //   risky   another block slid or tilted past the watch's limits, in the
 //           push or in the pull
 //   falls   the tower fell

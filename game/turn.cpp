@@ -191,6 +191,18 @@ void Turn::fail(const std::string& failure, const std::string& reason) {
   finish(Outcome::kFailed, reason);
 }
 
+std::optional<Turn::Verdict> Turn::decided() const {
+  if (phase() != Phase::kPusherRetract) return std::nullopt;
+  if (push_.risky())
+    return Verdict{Outcome::kRisky,
+                   disturbed(*push_.risk(), "pushed") + ": the pusher backed off before the tower fell; choose another"};
+  if (push_.tight())
+    return Verdict{Outcome::kTight, "block " + std::to_string(result_.block) + " is tight: it resisted with " +
+                                        std::to_string(std::lround(result_.peak_push_force * 100) / 100.0).substr(0, 4) +
+                                        " N early in the push; choose another"};
+  return std::nullopt;
+}
+
 void Turn::finish(Outcome outcome, const std::string& reason) {
   result_.outcome = outcome;
   result_.reason = reason;
@@ -417,16 +429,8 @@ void Turn::after_step() {
       // tight block the player chooses again (the next approach starts from
       // here), otherwise the stacker takes over
       if (motion_done(ArmId::kPusher)) {
-        if (push_.risky()) {
-          finish(Outcome::kRisky, disturbed(*push_.risk(), "pushed") +
-                                      ": the pusher backed off before the tower fell; choose another");
-        } else if (push_.tight()) {
-          finish(Outcome::kTight, "block " + std::to_string(result_.block) + " is tight: it resisted with " +
-                                      std::to_string(std::lround(result_.peak_push_force * 100) / 100.0).substr(0, 4) +
-                                      " N early in the push; choose another");
-        } else {
-          enter(Phase::kStackerApproach);
-        }
+        if (const auto v = decided()) finish(v->outcome, v->reason);
+        else enter(Phase::kStackerApproach);
       }
       break;
     case Phase::kPusherClear:

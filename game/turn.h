@@ -178,6 +178,14 @@ class Turn {
   const std::optional<std::string>& refusal() const { return refusal_; }
   Phase phase() const { return runner_.phase(); }
   const TurnResult& result() const { return result_; }
+  // the outcome already known while the turn still runs: a block found
+  // tight or risky in the push, the pusher backing out (the turn ends so once
+  // it is out, unless the tower falls meanwhile); nullopt otherwise
+  struct Verdict {
+    Outcome outcome;
+    std::string reason;
+  };
+  std::optional<Verdict> decided() const;
   ArmActivity activity(ArmId arm) const;
 
  private:

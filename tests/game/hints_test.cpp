@@ -66,6 +66,11 @@ TEST(Hints, ForkedPushesSayWhatTheRealTurnDoes) {
       EXPECT_EQ(played.end_time, turn->end_time) << "block " << b;
       EXPECT_EQ(played.reason, turn->reason) << "block " << b;
     }
+    // a tight or risky push is told in the real turn's words (the fork stops
+    // as the pusher backs out, before the turn ends)
+    if (turn && (real == Prediction::kTight || real == Prediction::kRisky) && h->prediction == real) {
+      EXPECT_EQ(h->reason, turn->reason) << "block " << b;
+    }
     ++tried;
     matched += h->prediction == real;
     clean += h->prediction == Prediction::kClean;
