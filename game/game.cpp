@@ -190,7 +190,9 @@ std::optional<CommandRefusal> Game::start_turn(uint32_t block, bool queued, cons
       TurnStart{block, turn_seed, queued});
   if (turn->refusal()) {
     untakeable_.insert(block);
-    return CommandRefusal{"cannot_take", *turn->refusal()};
+    CommandRefusal refused{"cannot_take", *turn->refusal()};
+    end_if_nothing_left();
+    return refused;
   }
   if (record_source) record_select(block, *record_source);
   ++turns_started_;
@@ -344,6 +346,7 @@ void Game::end_turn(std::unique_ptr<Turn>& turn) {
     turn_->acquire_stacker();
     turn_->set_push_held(false);
   }
+  end_if_nothing_left();
 }
 
 bool Game::autoplays() const {
@@ -388,6 +391,8 @@ void Game::step() {
       const auto refused = select(*choice, "autoplay");
       if (!refused || refused->code != "cannot_take") break;
     }
+    // (a failed turn's block just set aside may have been the last)
+    if (!turn_) end_if_nothing_left();
   }
   // autoplay queues its next push once the block in play is in the cup
   if (autoplays() && options_.turn.autoplay_queue && turn_ && can_queue() && turn_->takes_queued_push()) {
@@ -418,6 +423,26 @@ void Game::step() {
   if (world_.step_count() % static_cast<uint64_t>(options_.hash_every) == 0)
     record([&](SessionWriter& w) { w.hash(world_.step_count(), world_.state_hash()); });
   record_motion();
+}
+
+void Game::end_if_nothing_left() {
+  if (over_ || turn_ || next_ || queued_ || building() || (build_ && !build_->progress().ok)) return;
+  const std::vector<uint32_t> legal = rules_.legal_blocks();
+  for (const uint32_t id : legal)
+    if (!tight_.count(id) && !risky_.count(id) && !untakeable_.count(id)) return;
+  int tight = 0, risky = 0, untakeable = 0;
+  for (const uint32_t id : legal) {
+    if (tight_.count(id)) ++tight;
+    else if (risky_.count(id)) ++risky;
+    else if (untakeable_.count(id)) ++untakeable;
+  }
+  over_ = true;
+  queued_.reset();
+  over_reason_ = legal.empty() ? "the robots cannot go on: no legal block is left"
+                               : "the robots cannot go on: of the " + std::to_string(legal.size()) +
+                                     " legal blocks, " + std::to_string(tight) + " were tight, " +
+                                     std::to_string(risky) + " moved the tower (risky) and the stacker cannot take " +
+                                     std::to_string(untakeable);
 }
 
 void Game::run_turn(uint64_t max_steps) {

@@ -193,6 +193,11 @@ class Game {
   static constexpr int kMaxFailedInRow = 3;
   int failed_in_row_ = 0;
   std::string over_reason_;  // why a game ended with the tower standing (empty: it fell)
+  // no turn under way or queued, and every legal block is refused (tight or
+  // risky since it was tried, or the stacker cannot take it since the tower
+  // last changed): no click and no autoplay choice can start a turn, so the
+  // game ends, saying why, rather than refusing every block for ever
+  void end_if_nothing_left();
   std::optional<int> loser_;
   std::unique_ptr<SessionWriter> session_;
   std::string recording_error_;
