@@ -4,15 +4,13 @@
 //   node --test tests/e2e/export.test.mjs   (JENGA_BIN=path/to/jenga)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn, execFileSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { BIN, CHROMIUM_ARGS, startServer } from './serve.mjs';
 
-const BIN = process.env.JENGA_BIN || 'build/jenga';
-const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 // the export of a ~4 s session at 640x360 (a liveness bound, not a target)
 const EXPORT_TIMEOUT_MS = 180000;
 
@@ -24,17 +22,7 @@ before(async () => {
   // block 10 comes out and is placed: 16 s)
   execFileSync(BIN, ['play', '--levels', '18', '--seed', '1', '--blocks', '28,10', '--turns', '2',
     '--record', join(sessions, 'recorded.jsonl')], { stdio: 'ignore' });
-  server = spawn(BIN, ['serve', '--port', '0', '--levels', '8', '--seed', '3', '--sessions', sessions],
-    { stdio: ['ignore', 'pipe', 'inherit'] });
-  base = await new Promise((resolve, reject) => {
-    let out = '';
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/serving on (http:\/\/[0-9.]+:\d+)/);
-      if (m) resolve(m[1]);
-    });
-    server.on('exit', (code) => reject(new Error(`jenga serve exited with ${code}`)));
-  });
+  ({ server, base } = await startServer(['--levels', '8', '--seed', '3', '--sessions', sessions]));
   browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS });
 });
 

@@ -3,15 +3,12 @@
 //   node --test tests/e2e/game.test.mjs   (JENGA_BIN=path/to/jenga)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS, pixelsOf, startServer } from './serve.mjs';
 
-const BIN = process.env.JENGA_BIN || 'build/jenga';
-const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 // a turn is ~25 s simulated, paced to the wall clock
 const TURN_TIMEOUT_MS = 150000;
 
@@ -19,17 +16,7 @@ let server, base, browser, sessions;
 
 before(async () => {
   sessions = mkdtempSync(join(tmpdir(), 'jenga-e2e-'));
-  server = spawn(BIN, ['serve', '--port', '0', '--levels', '8', '--seed', '3', '--sessions', sessions],
-    { stdio: ['ignore', 'pipe', 'inherit'] });
-  base = await new Promise((resolve, reject) => {
-    let out = '';
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/serving on (http:\/\/[0-9.]+:\d+)/);
-      if (m) resolve(m[1]);
-    });
-    server.on('exit', (code) => reject(new Error(`jenga serve exited with ${code}`)));
-  });
+  ({ server, base } = await startServer(['--levels', '8', '--seed', '3', '--sessions', sessions]));
   browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS });
 });
 
@@ -57,22 +44,6 @@ async function openGame() {
   return page;
 }
 
-// pixels of the page's picture where `id` is seen, found through /api/pick
-// with the page's viewer on a grid over the middle third of the view (where
-// the default camera puts the tower), a few requests in flight at a time
-async function pixelsOf(id, pic) {
-  const points = [];
-  for (let y = 2; y < pic.height; y += 6)
-    for (let x = Math.floor(pic.width / 3); x < (2 * pic.width) / 3; x += 6) points.push([x, y]);
-  const hits = [];
-  const IN_FLIGHT = 6;
-  for (let i = 0; i < points.length; i += IN_FLIGHT) {
-    const batch = points.slice(i, i + IN_FLIGHT);
-    const picks = await Promise.all(batch.map(([x, y]) => getJson(`/api/pick?x=${x}&y=${y}&viewer=${pic.viewer}`)));
-    picks.forEach((p, k) => { if (p.block === id) hits.push(batch[k]); });
-  }
-  return hits;
-}
 
 // a click on a pixel of the picture, which covers its element (centred)
 async function clickStreamPixel(page, [x, y], pic) {
@@ -97,7 +68,7 @@ test('clicking an illegal block shows the refusal in words', async () => {
   const state = await getJson('/api/state');
   const pic = await pictureOf(page);
   const top = state.tower.find((b) => b.level === state.top_level && !b.legal);
-  const px = await pixelsOf(top.id, pic);
+  const px = await pixelsOf(base, top.id, pic);
   assert.ok(px.length > 0, `block ${top.id} of the top level is not visible`);
   await clickStreamPixel(page, px[Math.floor(px.length / 2)], pic);
   await page.waitForSelector('.toast', { timeout: 5000 });
@@ -111,7 +82,7 @@ test('clicking a legal block plays a turn: phases go by, the score changes', asy
   const state = await getJson('/api/state');
   assert.equal(state.score[0], 0);
   const pic = await pictureOf(page);
-  const px = await pixelsOf(10, pic);  // level 3, the middle block
+  const px = await pixelsOf(base, 10, pic);  // level 3, the middle block
   assert.ok(px.length > 0, 'block 10 is not visible');
   const mid = px.reduce((a, p) => [a[0] + p[0] / px.length, a[1] + p[1] / px.length], [0, 0]);
   const hover = await getJson(`/api/pick?x=${mid[0]}&y=${mid[1]}&viewer=${pic.viewer}`);
@@ -146,7 +117,7 @@ test('a block clicked during a turn is queued next', async () => {
   const state = await getJson('/api/state');
   const pic = await pictureOf(page);
   const centre = async (id) => {
-    const px = await pixelsOf(id, pic);
+    const px = await pixelsOf(base, id, pic);
     assert.ok(px.length > 0, `block ${id} is not visible`);
     return px.reduce((a, p) => [a[0] + p[0] / px.length, a[1] + p[1] / px.length], [0, 0]);
   };

@@ -6,15 +6,12 @@
 //   JENGA_LAB_SCREENSHOT=file.png also keeps a picture of the lab)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS, startServer } from './serve.mjs';
 
-const BIN = process.env.JENGA_BIN || 'build/jenga';
-const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 // the issue's tolerances for the executed plan: the physical tool at the pose
 const POSITION_TOLERANCE = 0.001;  // m
 const ANGLE_TOLERANCE = 0.01;      // rad
@@ -24,17 +21,7 @@ let server, base, browser, sessions, page;
 
 before(async () => {
   sessions = mkdtempSync(join(tmpdir(), 'jenga-e2e-lab-'));
-  server = spawn(BIN, ['serve', '--port', '0', '--levels', '8', '--seed', '3', '--sessions', sessions],
-    { stdio: ['ignore', 'pipe', 'inherit'] });
-  base = await new Promise((resolve, reject) => {
-    let out = '';
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/serving on (http:\/\/[0-9.]+:\d+)/);
-      if (m) resolve(m[1]);
-    });
-    server.on('exit', (code) => reject(new Error(`jenga serve exited with ${code}`)));
-  });
+  ({ server, base } = await startServer(['--levels', '8', '--seed', '3', '--sessions', sessions]));
   browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS });
   page = await browser.newPage({ viewport: { width: 1400, height: 900 } });
   await page.goto(base + '/');
