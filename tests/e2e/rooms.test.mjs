@@ -6,16 +6,13 @@
 //   JENGA_ROOMS_SHOTS=dir also keeps screenshots of the pages)
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium } from 'playwright-core';
+import { CHROMIUM_ARGS, startServer } from './serve.mjs';
 
-const BIN = process.env.JENGA_BIN || 'build/jenga';
 const SHOTS = process.env.JENGA_ROOMS_SHOTS || null;
-const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
-  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 const DESK = { width: 1280, height: 760 };
 const PHONE = { width: 390, height: 844 };
 // a picture's signature: its mean grey level on a coarse grid (0..255 each);
@@ -30,18 +27,10 @@ const WAIT_MS = 20000;        // a bound on waits for pictures and answers, not 
 let server, base, browser, sessions;
 
 // jenga serve on `port` (0: any free one); resolves to its base URL
-function serve(port) {
-  server = spawn(BIN, ['serve', '--port', String(port), '--levels', '8', '--seed', '3', '--sessions', sessions],
-    { stdio: ['ignore', 'pipe', 'inherit'] });
-  return new Promise((resolve, reject) => {
-    let out = '';
-    server.stdout.on('data', (d) => {
-      out += d;
-      const m = out.match(/serving on (http:\/\/[0-9.]+:\d+)/);
-      if (m) resolve(m[1]);
-    });
-    server.on('exit', (code) => reject(new Error(`jenga serve exited with ${code}`)));
-  });
+async function serve(port) {
+  const started = await startServer(['--levels', '8', '--seed', '3', '--sessions', sessions], port);
+  server = started.server;
+  return started.base;
 }
 
 before(async () => {

@@ -6,9 +6,10 @@ export const BIN = process.env.JENGA_BIN || 'build/jenga';
 export const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
   '--disable-background-networking', '--disable-component-update', '--disable-sync'];
 
-// starts `jenga serve --port 0 ...args`; resolves to { server, base } once it serves
-export function startServer(args) {
-  const server = spawn(BIN, ['serve', '--port', '0', ...args], { stdio: ['ignore', 'pipe', 'inherit'] });
+// starts `jenga serve --port PORT ...args` (0: any free port); resolves to
+// { server, base } once it serves
+export function startServer(args, port = 0) {
+  const server = spawn(BIN, ['serve', '--port', String(port), ...args], { stdio: ['ignore', 'pipe', 'inherit'] });
   return new Promise((resolve, reject) => {
     let out = '';
     server.stdout.on('data', (d) => {
