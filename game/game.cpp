@@ -428,13 +428,12 @@ void Game::step() {
 void Game::end_if_nothing_left() {
   if (over_ || turn_ || next_ || queued_ || building() || (build_ && !build_->progress().ok)) return;
   const std::vector<uint32_t> legal = rules_.legal_blocks();
-  for (const uint32_t id : legal)
-    if (!tight_.count(id) && !risky_.count(id) && !untakeable_.count(id)) return;
   int tight = 0, risky = 0, untakeable = 0;
   for (const uint32_t id : legal) {
     if (tight_.count(id)) ++tight;
     else if (risky_.count(id)) ++risky;
     else if (untakeable_.count(id)) ++untakeable;
+    else return;  // a block a turn can start from
   }
   over_ = true;
   queued_.reset();

@@ -394,6 +394,8 @@ class GameRuntime {
   PictureOf picture_of_;
   uint64_t picture_gen_ = 0;
   uint64_t picture_generation(const Published& p);
+  // a frame that went out, kept for picking (the last kKeptFrames)
+  void record_sent(FrameRecord record);
   // render thread: draws the streams that are due; how long that took
   std::chrono::duration<double> draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_t& frame_seq);
   // frames of viewers with their own camera come this many periods apart (1, 2, ...):

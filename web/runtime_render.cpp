@@ -110,6 +110,12 @@ std::optional<FrameRecord> GameRuntime::frame(uint64_t id) const {
   return *it;
 }
 
+void GameRuntime::record_sent(FrameRecord record) {
+  std::lock_guard lock(streams_mutex_);
+  sent_frames_.push_back(std::move(record));
+  while (sent_frames_.size() > kKeptFrames) sent_frames_.pop_front();
+}
+
 uint64_t GameRuntime::picture_generation(const Published& p) {
   PictureOf now{p.rest_key, p.game_id, p.game.highlighted(), p.hints_on, p.hints.get()};
   if (!(now == picture_of_)) {
@@ -186,11 +192,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
       frame->width = fv.width;
       frame->height = fv.height;
       frame->seq = ++frame_seq;
-      {
-        std::lock_guard lock(streams_mutex_);
-        sent_frames_.push_back({frame->seq, cam, p, g.playback != nullptr});
-        while (sent_frames_.size() > kKeptFrames) sent_frames_.pop_front();
-      }
+      record_sent({frame->seq, cam, p, g.playback != nullptr});
       // counted before a viewer can have the frame
       renders_.fetch_add(1);
       draws_.fetch_add(g.slots.size());
@@ -219,12 +221,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     if (it == again.end()) {
       auto frame = std::make_shared<Frame>(*last);
       frame->seq = ++frame_seq;
-      {
-        std::lock_guard lock(streams_mutex_);
-        sent_frames_.push_back({frame->seq, s->drawn_camera, p,
-                                s->drawn_playback != nullptr});
-        while (sent_frames_.size() > kKeptFrames) sent_frames_.pop_front();
-      }
+      record_sent({frame->seq, s->drawn_camera, p, s->drawn_playback != nullptr});
       again.emplace_back(last.get(), std::move(frame));
       it = again.end() - 1;
       repeats_.fetch_add(1);
