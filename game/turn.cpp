@@ -293,7 +293,16 @@ void Turn::enter(Phase p) {
       if (!stacker_wanted_) check(planner_.plan_home(ArmId::kStacker));
       break;
     case Phase::kPuttingBack:
-      check(take_.put_back());
+      if (const auto error = take_.put_back(); error && error->code != kWaitForOtherArm) {
+        // it cannot go back: let go where it is, rise and go home. The tower
+        // still stands, and the block is as the pull left it: risky
+        recover_outcome_ = Outcome::kRisky;
+        recover_reason_ = pull_disturbed_ + ": the stacker could not put it back (" + error->message +
+                          ") and let go where it was before the tower fell; choose another";
+        enter(Phase::kRecovering);
+      } else {
+        check(error);
+      }
       break;
     case Phase::kRecovering:
       recover();
@@ -478,8 +487,8 @@ void Turn::after_step() {
         // a careful player stops pulling when the block above comes along
         if (const auto d = take_.pull_disturbed()) {
           planner_.hold_all();
-          recover_reason_ = disturbed(*d, "pulled") + ": the stacker put it back and let go before the tower fell; "
-                                                      "choose another";
+          pull_disturbed_ = disturbed(*d, "pulled");
+          recover_reason_ = pull_disturbed_ + ": the stacker put it back and let go before the tower fell; choose another";
           enter(Phase::kPuttingBack);
           break;
         }

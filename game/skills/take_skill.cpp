@@ -10,6 +10,8 @@ namespace jenga::game {
 namespace {
 
 const Eigen::Vector3d kUp_W(0, 0, 1);
+// m: a block that moved this far while the block in play was pulled came along with it
+constexpr double kDraggedAlong = 0.001;
 
 }  // namespace
 
@@ -129,7 +131,9 @@ std::optional<Disturbance> TakeSkill::pull_disturbed() const {
 
 std::optional<SkillError> TakeSkill::put_back() {
   pulled_ = false;
-  return planner_.plan_line(ArmId::kStacker, pull_start_X_WT_, def_.pull_speed, "put the block back", skip_);
+  std::set<uint32_t> skip = skip_;
+  skip.merge(pull_watch_.moved_more_than(world_, kDraggedAlong));
+  return planner_.plan_line(ArmId::kStacker, pull_start_X_WT_, def_.pull_speed, "put the block back", skip);
 }
 
 std::optional<SkillError> TakeSkill::lift() {

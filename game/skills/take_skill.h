@@ -63,7 +63,9 @@ class TakeSkill {
   // along), nullopt while the tower holds still
   std::optional<Disturbance> pull_disturbed() const;
   // the pull undone: back along it to where it began, the block still held
-  // (once there, the block is in the tower again, as pushed out)
+  // (once there, the block is in the tower again, as pushed out). The blocks
+  // the pull dragged along (moved over kDraggedAlong) may be touched: the
+  // block going back takes them back with it
   std::optional<SkillError> put_back();
   std::optional<SkillError> lift();
   bool pulled() const { return pulled_; }

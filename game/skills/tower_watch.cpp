@@ -24,4 +24,11 @@ Disturbance TowerWatch::worst(const World& world, const WatchLimits& l) const {
   return out;
 }
 
+std::set<uint32_t> TowerWatch::moved_more_than(const World& world, double moved) const {
+  std::set<uint32_t> out;
+  for (const auto& [id, X_WB0] : reference_)
+    if ((world.block(BlockId{id}).X_WB.translation() - X_WB0.translation()).norm() > moved) out.insert(id);
+  return out;
+}
+
 }  // namespace jenga::game

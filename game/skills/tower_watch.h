@@ -39,6 +39,8 @@ class TowerWatch {
   bool armed() const { return !reference_.empty(); }
   // the worst block now, each of moved and tilt judged as a fraction of its limit
   Disturbance worst(const World& world, const WatchLimits& limits = {}) const;
+  // the blocks whose centre has travelled more than `moved` (m) since then
+  std::set<uint32_t> moved_more_than(const World& world, double moved) const;
   // whether `d` goes past the limits
   static bool too_much(const Disturbance& d, const WatchLimits& limits = {}) {
     return d.moved > limits.moved || d.tilt > limits.tilt;

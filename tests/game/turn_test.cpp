@@ -151,6 +151,44 @@ TEST(Turn, ANeighbourDraggedAlongByThePushMakesThePusherBackOffRisky) {
   EXPECT_TRUE(game.snapshot().blocks[block].risky);
 }
 
+TEST(Turn, ALevelDraggedAlongByThePullIsPutBackAndTheTurnEndsRisky) {
+  // level 6's edge block, loaded: the push gives, but its pull drags the
+  // top level along (the tight threshold is set above its force)
+  GameOptions o = eight_levels();
+  o.turn.tight_force = 1.2;
+  o.turn.tight_force_per_level = 0.0;
+  Game game(default_arm_model(), default_scene_def(), o);
+  const uint32_t block = 6 * 3 + 0;
+  ASSERT_FALSE(game.select(block).has_value());
+  const auto limit = static_cast<uint64_t>(kTurnLimit / game.world().dt());
+  std::optional<Eigen::Vector3d> pull_start;
+  for (uint64_t i = 0; i < limit && game.busy(); ++i) {
+    if (game.phase() == Phase::kPulling && !pull_start)
+      pull_start = game.world().block(BlockId{block}).X_WB.translation();
+    game.step();
+  }
+  ASSERT_FALSE(game.busy());
+  ASSERT_TRUE(pull_start.has_value()) << "the turn never pulled";
+  const TurnResult& r = game.history().back();
+  ASSERT_EQ(r.outcome, Outcome::kRisky) << r.reason;
+  EXPECT_NE(r.reason.find("while block 18 was pulled: the stacker put it back"), std::string::npos) << r.reason;
+  EXPECT_TRUE(r.failure.empty()) << r.failure;
+  // it went back along the pull (and took the level that came along with
+  // it): the block lies where the pull began, still in its level
+  const Eigen::Vector3d now = game.world().block(BlockId{block}).X_WB.translation();
+  EXPECT_LT((now - *pull_start).norm(), 0.004);
+  EXPECT_EQ(game.rules().slot_of(block)->level, 6);
+  EXPECT_FALSE(game.world().held_block(ArmId::kStacker).has_value());
+  EXPECT_FALSE(game.over());
+  EXPECT_EQ(game.select(block)->code, "risky");
+  // and the next block gets a real turn
+  ASSERT_FALSE(game.select(3 * 3 + 1).has_value());
+  game.run_turn(limit);
+  ASSERT_FALSE(game.busy());
+  EXPECT_NE(game.history().back().outcome, Outcome::kFailed) << game.history().back().reason;
+  EXPECT_NE(game.history().back().outcome, Outcome::kFallen) << game.history().back().reason;
+}
+
 TEST(Turn, ABlockTheStackerCouldNotTakeIsRefusedBeforeAnythingMoves) {
   GameOptions o = eight_levels();
   o.turn.pull_clearance = 0.6;  // a pull far beyond the stacker's reach

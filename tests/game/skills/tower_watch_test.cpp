@@ -61,6 +61,15 @@ TEST(TowerWatch, TheBlockTheStickPushesIsFoundMovedAndTheOnesIgnoredAreNot) {
   const Disturbance o = others.worst(w.world);
   EXPECT_NE(o.block, block);
   EXPECT_LT(o.moved, d.moved);
+  // the blocks that came along (the put-back may touch them): the pushed
+  // one for the watch that keeps it, and only those that moved that far
+  const std::set<uint32_t> moved = all.moved_more_than(w.world, 0.5 * d.moved);
+  EXPECT_TRUE(moved.count(block));
+  EXPECT_FALSE(others.moved_more_than(w.world, 0.5 * d.moved).count(block));
+  EXPECT_TRUE(others.moved_more_than(w.world, o.moved).empty());
+  if (o.moved > 0.0) {
+    EXPECT_TRUE(others.moved_more_than(w.world, 0.99 * o.moved).count(o.block));
+  }
 }
 
 TEST(TowerWatch, LimitsJudgeMovedAndTiltEachAgainstItsOwn) {
