@@ -64,6 +64,10 @@ std::function<int()> setup_play(CLI::App& cmd) {
   cmd.add_option("--watch-pull", a->turn.watch_pull,
                  "watch the pull too (true/false): when the level above comes along, the stacker puts the block back")
       ->capture_default_str();
+  cmd.add_option("--refuse-tipping", a->turn.refuse_tipping,
+                 "refuse a block that would tip over the edge of the level under it once pushed out for the cup "
+                 "(true/false)")
+      ->capture_default_str();
   cmd.add_flag("--queue", [a](int64_t) { a->turn.autoplay_queue = true; },
                "autoplay: queue the next block as soon as the block in play is in the cup (the pusher sets off "
                "for it while the stacker carries); by default autoplay chooses once the turn is over");

@@ -19,6 +19,8 @@ GameOptions options_from_header(const SessionHeader& h) {
       o.turn = h.extra["turn"].get<TurnDef>();
       // recorded before the field: the first tries got a tenth of the budget
       if (!h.extra["turn"].contains("plan_first_iterations")) o.turn.plan_first_iterations = o.turn.plan_iterations / 10;
+      // and blocks that would tip were pushed
+      if (!h.extra["turn"].contains("refuse_tipping")) o.turn.refuse_tipping = false;
     } catch (const nlohmann::json::exception& e) {
       throw SessionError(SessionError::Kind::kCorrupt, std::string("header: extra.turn: ") + e.what());
     }

@@ -100,6 +100,18 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
   // stacker take the block (grip, pull, lift) and place it? Otherwise the
   // block would be left sticking out (for a queued push: into the slot
   // after the one the block before is carried to)
+  // pushed out for the cup, would its centre pass the edge of what holds it
+  // up? It would tip before the cup is on it
+  if (const auto reach = def_.refuse_tipping ? support_reach(world_, rules_, block, opening_.line.dir_W) : std::nullopt;
+      reach && opening_.line.depth + def_.push_slide > *reach) {
+    refusal_ = "block " + std::to_string(block) + " would tip once pushed out: level " +
+               std::to_string(opening_.from.level - 1) + " holds it up only " +
+               std::to_string(std::lround(std::max(*reach, 0.0) * 1000)) +
+               " mm along the push from its centre, and the push for the cup moves it " +
+               std::to_string(std::lround((opening_.line.depth + def_.push_slide) * 1000)) + " mm: choose another";
+    runner_.end(Phase::kDone);
+    return;
+  }
   if (!can_take_pushed(planner_, world_, rules_.without(block), def_, block, opening_.block, opening_.line.dir_W,
                        opening_.line.depth, opening_.skip)) {
     // nothing has moved, the books are as they were, and no arm is commanded

@@ -84,6 +84,11 @@ struct TurnDef {
   // Off by default: over 10 seeds x 24 turns 7 games fell with it, 4
   // without (scripts/autoplay-seeds.sh); a player's queued block always queues
   bool autoplay_queue = false;
+  // a block whose centre, pushed out for the cup, would pass the edge of the
+  // level under it (it would tip before the cup is on it) is refused before
+  // anything moves. Sessions recorded before this field pushed it
+  // (game/replay.cpp reads them so)
+  bool refuse_tipping = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

@@ -53,6 +53,26 @@ std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const
   return planner.can_plan_free(ArmId::kStacker, move, world.scene().arms[arm_index(ArmId::kPusher)].q_home);
 }
 
+std::optional<double> support_reach(const World& world, const TowerRules& rules, uint32_t block,
+                                    const Eigen::Vector3d& push_dir_W) {
+  const auto at = rules.slot_of(block);
+  if (!at || at->level == 0) return std::nullopt;
+  const Eigen::Vector3d c = world.block(BlockId{block}).X_WB.translation();
+  std::optional<double> reach;
+  for (int slot = 0; slot < kBlocksPerLevel; ++slot) {
+    const auto below = rules.block_at({at->level - 1, slot});
+    if (!below) continue;
+    const BlockState b = world.block(BlockId{*below});
+    const Eigen::Matrix3d& R = b.X_WB.linear();
+    const double half = 0.5 * (std::abs(R.col(0).dot(push_dir_W)) * b.size.x() +
+                                std::abs(R.col(1).dot(push_dir_W)) * b.size.y() +
+                                std::abs(R.col(2).dot(push_dir_W)) * b.size.z());
+    const double edge = (b.X_WB.translation() - c).dot(push_dir_W) + half;
+    reach = reach ? std::max(*reach, edge) : edge;
+  }
+  return reach;
+}
+
 TakeSkill::TakeSkill(World& world, SkillPlanner& planner, const TowerRules& rules, const TurnDef& def, uint32_t block,
                      const Eigen::Vector3d& push_dir_W, std::set<uint32_t> skip)
     : world_(world),

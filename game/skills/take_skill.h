@@ -34,6 +34,15 @@ std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const
                                               const BlockState& b, const Eigen::Vector3d& push_dir_W, double depth,
                                               const std::set<uint32_t>& line_skip);
 
+// how far along `push_dir_W` the level under `block` holds it up: the
+// furthest edge of that level's blocks (where they lie), from the block's
+// centre. A block pushed out further than this tips over that edge before
+// the cup can take it (e.g. over a level left with only its middle block).
+// nullopt on the bottom level (the pedestal holds it) and with no block
+// under it
+std::optional<double> support_reach(const World& world, const TowerRules& rules, uint32_t block,
+                                    const Eigen::Vector3d& push_dir_W);
+
 // what the cup found on the block
 enum class GripVerdict {
   kHeld,       // the block is in the cup

@@ -73,6 +73,15 @@ TEST(Replay, ASessionFromBeforeTheFirstTryBudgetReadsTheBudgetItWasPlayedWith) {
   EXPECT_EQ(o.turn.plan_first_iterations, 500);
 }
 
+TEST(Replay, ASessionFromBeforeTheTippingRefusalPushesThoseBlocksAsItWasPlayed) {
+  const Session s = read_session(record("tipping"));
+  ASSERT_TRUE(s.header.extra["turn"].contains("refuse_tipping"));
+  EXPECT_TRUE(options_from_header(s.header).turn.refuse_tipping);
+  SessionHeader old = s.header;
+  old.extra["turn"].erase("refuse_tipping");
+  EXPECT_FALSE(options_from_header(old).turn.refuse_tipping);
+}
+
 TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
   const std::string path = record("tampered");
   Session s = read_session(path);

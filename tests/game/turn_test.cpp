@@ -9,6 +9,7 @@
 
 #include "game/game.h"
 #include "game/replay.h"
+#include "game/skills/take_skill.h"
 #include "planners/arm_spheres.h"
 #include "robots/ik.h"
 #include "robots/model_io.h"
@@ -187,6 +188,46 @@ TEST(Turn, ALevelDraggedAlongByThePullIsPutBackAndTheTurnEndsRisky) {
   ASSERT_FALSE(game.busy());
   EXPECT_NE(game.history().back().outcome, Outcome::kFailed) << game.history().back().reason;
   EXPECT_NE(game.history().back().outcome, Outcome::kFallen) << game.history().back().reason;
+}
+
+TEST(Turn, ABlockOverALoneMiddleWouldTipOncePushedOutAndIsRefusedBeforeAnythingMoves) {
+  // level 2 loses both edge blocks: level 3 rests on its middle only, 12.5 mm
+  // each side of the axis, and a block pushed out 36 mm for the cup would
+  // tip over that edge (seen in autoplay: the cup then found nothing to grip)
+  GameOptions o = eight_levels();
+  o.seed = 4;  // (a tower whose level 2 gives both edge blocks)
+  Game game(default_arm_model(), default_scene_def(), o);
+  const auto limit = static_cast<uint64_t>(kTurnLimit / game.world().dt());
+  for (uint32_t edge : {2u * 3 + 0, 2u * 3 + 2}) {
+    ASSERT_FALSE(game.select(edge).has_value());
+    game.run_turn(limit);
+    ASSERT_FALSE(game.busy());
+    ASSERT_EQ(game.history().back().outcome, Outcome::kStanding) << game.history().back().reason;
+  }
+  ASSERT_FALSE(game.rules().block_at({2, 0}) || game.rules().block_at({2, 2}));
+  const uint64_t hash = game.world().state_hash();
+  const size_t turns = game.history().size();
+  for (int slot = 0; slot < kBlocksPerLevel; ++slot) {
+    const uint32_t block = *game.rules().block_at({3, slot});
+    const PushLine line = tower_push_line(game.world(), game.options().turn, game.world().block(BlockId{block}));
+    const auto reach = support_reach(game.world(), game.rules(), block, line.dir_W);
+    ASSERT_TRUE(reach.has_value());
+    EXPECT_LT(*reach, 0.015) << "block " << block;
+    const auto refused = game.select(block);
+    ASSERT_TRUE(refused.has_value()) << "block " << block;
+    EXPECT_EQ(refused->code, "cannot_take");
+    EXPECT_NE(refused->message.find("would tip once pushed out: level 2 holds it up only"), std::string::npos)
+        << refused->message;
+  }
+  // nothing moved, nothing was played
+  EXPECT_EQ(game.world().state_hash(), hash);
+  EXPECT_EQ(game.history().size(), turns);
+  // a block over a full level is held up past the push: level 4 goes on
+  const uint32_t ok = *game.rules().block_at({4, 1});
+  const PushLine line = tower_push_line(game.world(), game.options().turn, game.world().block(BlockId{ok}));
+  EXPECT_GT(*support_reach(game.world(), game.rules(), ok, line.dir_W),
+            line.depth + game.options().turn.push_slide);
+  EXPECT_FALSE(game.select(ok).has_value());
 }
 
 TEST(Turn, ABlockTheStackerCouldNotTakeIsRefusedBeforeAnythingMoves) {
