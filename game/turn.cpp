@@ -96,10 +96,6 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
   result_.block = block;
   result_.start_time = world_.time();
   result_.from = opening_.from;
-  // plan the whole turn before touching the tower: once pushed out, can the
-  // stacker take the block (grip, pull, lift) and place it? Otherwise the
-  // block would be left sticking out (for a queued push: into the slot
-  // after the one the block before is carried to)
   // pushed out for the cup, would its centre pass the edge of what holds it
   // up? It would tip before the cup is on it
   if (const auto reach = def_.refuse_tipping ? support_reach(world_, rules_, block, opening_.line.dir_W) : std::nullopt;
@@ -112,6 +108,10 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
     runner_.end(Phase::kDone);
     return;
   }
+  // plan the whole turn before touching the tower: once pushed out, can the
+  // stacker take the block (grip, pull, lift) and place it? Otherwise the
+  // block would be left sticking out (for a queued push: into the slot
+  // after the one the block before is carried to)
   if (!can_take_pushed(planner_, world_, rules_.without(block), def_, block, opening_.block, opening_.line.dir_W,
                        opening_.line.depth, opening_.skip)) {
     // nothing has moved, the books are as they were, and no arm is commanded
