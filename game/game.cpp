@@ -158,14 +158,18 @@ std::optional<CommandRefusal> Game::selection_refusal(uint32_t block) const {
   if (build_ && !build_->progress().ok)
     return CommandRefusal{"build_failed", "the build failed, there is no tower to play: " + build_->progress().reason};
   if (why != game::Refusal::kNone) return CommandRefusal{"illegal", describe(why, block)};
-  if (tight_.count(block))
-    return CommandRefusal{"tight", "block " + std::to_string(block) + " is tight: it resisted the push; choose another"};
-  if (risky_.count(block))
-    return CommandRefusal{"risky", "block " + std::to_string(block) +
-                                       " is risky: pushing it moved the tower, and the pusher backed off; choose another"};
-  if (untakeable_.count(block))
-    return CommandRefusal{"cannot_take", "block " + std::to_string(block) +
-                                             ": the stacker could not take it once pushed out (until the tower changes)"};
+  switch (set_aside(block)) {
+    case SetAside::kTight:
+      return CommandRefusal{"tight", "block " + std::to_string(block) + " is tight: it resisted the push; choose another"};
+    case SetAside::kRisky:
+      return CommandRefusal{"risky", "block " + std::to_string(block) +
+                                         " is risky: pushing it moved the tower, and the pusher backed off; choose another"};
+    case SetAside::kUntakeable:
+      return CommandRefusal{"cannot_take", "block " + std::to_string(block) +
+                                               ": the stacker could not take it once pushed out (until the tower changes)"};
+    case SetAside::kNone:
+      break;
+  }
   return std::nullopt;
 }
 
@@ -252,7 +256,7 @@ std::vector<Game::Candidate> Game::ranked_candidates(std::mt19937_64* rng) const
   const auto pusher_axis = [&](uint32_t id) { return rules_.slot_of(id)->level % 2; };
   std::vector<uint32_t> legal;
   for (uint32_t id : rules_.legal_blocks())
-    if (!tight_.count(id) && !risky_.count(id) && !untakeable_.count(id)) legal.push_back(id);
+    if (set_aside(id) == SetAside::kNone) legal.push_back(id);
   if (rng) std::shuffle(legal.begin(), legal.end(), *rng);
   std::vector<Candidate> ranked;
   for (uint32_t id : legal) {
@@ -425,15 +429,24 @@ void Game::step() {
   record_motion();
 }
 
+Game::SetAside Game::set_aside(uint32_t block) const {
+  if (tight_.count(block)) return SetAside::kTight;
+  if (risky_.count(block)) return SetAside::kRisky;
+  if (untakeable_.count(block)) return SetAside::kUntakeable;
+  return SetAside::kNone;
+}
+
 void Game::end_if_nothing_left() {
   if (over_ || turn_ || next_ || queued_ || building() || (build_ && !build_->progress().ok)) return;
   const std::vector<uint32_t> legal = rules_.legal_blocks();
   int tight = 0, risky = 0, untakeable = 0;
   for (const uint32_t id : legal) {
-    if (tight_.count(id)) ++tight;
-    else if (risky_.count(id)) ++risky;
-    else if (untakeable_.count(id)) ++untakeable;
-    else return;  // a block a turn can start from
+    switch (set_aside(id)) {
+      case SetAside::kTight: ++tight; break;
+      case SetAside::kRisky: ++risky; break;
+      case SetAside::kUntakeable: ++untakeable; break;
+      case SetAside::kNone: return;  // a block a turn can start from
+    }
   }
   over_ = true;
   queued_.reset();

@@ -198,6 +198,10 @@ class Game {
   // last changed): no click and no autoplay choice can start a turn, so the
   // game ends, saying why, rather than refusing every block for ever
   void end_if_nothing_left();
+  // why a legal block is set aside until the tower changes (the one test of
+  // selection_refusal, the autoplay ranking and end_if_nothing_left)
+  enum class SetAside { kNone, kTight, kRisky, kUntakeable };
+  SetAside set_aside(uint32_t block) const;
   std::optional<int> loser_;
   std::unique_ptr<SessionWriter> session_;
   std::string recording_error_;

@@ -5,6 +5,15 @@
 
 namespace jenga::game {
 
+namespace {
+
+// m the centre of `id` has travelled from `X_WB0`
+double travelled(const World& world, uint32_t id, const Eigen::Isometry3d& X_WB0) {
+  return (world.block(BlockId{id}).X_WB.translation() - X_WB0.translation()).norm();
+}
+
+}  // namespace
+
 void TowerWatch::arm(const World& world, const std::set<uint32_t>& ignore) {
   reference_.clear();
   for (const BlockState& b : world.blocks())
@@ -15,7 +24,7 @@ Disturbance TowerWatch::worst(const World& world, const WatchLimits& l) const {
   Disturbance out;
   for (const auto& [id, X_WB0] : reference_) {
     const Eigen::Isometry3d X_WB = world.block(BlockId{id}).X_WB;
-    const double moved = (X_WB.translation() - X_WB0.translation()).norm();
+    const double moved = travelled(world, id, X_WB0);
     const double c = std::clamp(X_WB.linear().col(2).dot(X_WB0.linear().col(2)), -1.0, 1.0);
     const double tilt = std::acos(c);
     if (std::max(moved / l.moved, tilt / l.tilt) > std::max(out.moved / l.moved, out.tilt / l.tilt))
@@ -27,7 +36,7 @@ Disturbance TowerWatch::worst(const World& world, const WatchLimits& l) const {
 std::set<uint32_t> TowerWatch::moved_more_than(const World& world, double moved) const {
   std::set<uint32_t> out;
   for (const auto& [id, X_WB0] : reference_)
-    if ((world.block(BlockId{id}).X_WB.translation() - X_WB0.translation()).norm() > moved) out.insert(id);
+    if (travelled(world, id, X_WB0) > moved) out.insert(id);
   return out;
 }
 
