@@ -64,9 +64,18 @@ std::function<int()> setup_sim(CLI::App& cmd) {
     }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    for (const BlockState& b : world->blocks())
-      max_disp =
-          std::max(max_disp, (b.X_WB.translation() - start[b.id.index].X_WB.translation()).norm());
+    // per level: the largest slide (horizontal) and sink (vertical) of its
+    // blocks since time 0, so that a solver's creep shows where it builds up
+    std::vector<double> slide(static_cast<size_t>(std::max(args->levels, 0)), 0.0);
+    std::vector<double> sink(slide.size(), 0.0);
+    for (const BlockState& b : world->blocks()) {
+      const Eigen::Vector3d d = b.X_WB.translation() - start[b.id.index].X_WB.translation();
+      max_disp = std::max(max_disp, d.norm());
+      const size_t level = b.id.index / kBlocksPerLevel;
+      if (level >= slide.size()) continue;
+      slide[level] = std::max(slide[level], std::hypot(d.x(), d.y()));
+      sink[level] = std::max(sink[level], std::abs(d.z()));
+    }
     nlohmann::json out;
     out["levels"] = args->levels;
     out["seed"] = args->seed;
@@ -76,6 +85,8 @@ std::function<int()> setup_sim(CLI::App& cmd) {
     out["wall_seconds"] = wall;
     out["real_time_factor"] = wall > 0.0 ? world->time() / wall : 0.0;
     out["max_block_displacement_m"] = max_disp;
+    out["max_slide_by_level_m"] = slide;
+    out["max_sink_by_level_m"] = sink;
     out["awake_blocks"] = world->awake_blocks();
     out["blocks"] = world->num_blocks();
     out["guard_events"] = world->guard_events().size();
