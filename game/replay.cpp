@@ -21,6 +21,8 @@ GameOptions options_from_header(const SessionHeader& h) {
       if (!h.extra["turn"].contains("plan_first_iterations")) o.turn.plan_first_iterations = o.turn.plan_iterations / 10;
       // and blocks that would tip were pushed
       if (!h.extra["turn"].contains("refuse_tipping")) o.turn.refuse_tipping = false;
+      // and a tight or risky push ended before the tower settled
+      if (!h.extra["turn"].contains("settle_after_backoff")) o.turn.settle_after_backoff = false;
     } catch (const nlohmann::json::exception& e) {
       throw SessionError(SessionError::Kind::kCorrupt, std::string("header: extra.turn: ") + e.what());
     }

@@ -149,7 +149,8 @@ Turn::Turn(const TurnContext& context, const TurnStart& start)
 
 bool Turn::takes_queued_push() const {
   const Phase p = phase();
-  const bool carrying = p >= Phase::kCarrying && p <= Phase::kSettling && p != Phase::kRecovering;
+  const bool carrying =
+      p >= Phase::kCarrying && p <= Phase::kSettling && p != Phase::kRecovering && !backed_off_;
   return carrying && owns(ArmId::kPusher) && motion_done(ArmId::kPusher);
 }
 
@@ -204,6 +205,7 @@ void Turn::fail(const std::string& failure, const std::string& reason) {
 }
 
 std::optional<Turn::Verdict> Turn::decided() const {
+  if (backed_off_) return backed_off_;
   if (phase() != Phase::kPusherRetract) return std::nullopt;
   if (push_.risky())
     return Verdict{Outcome::kRisky,
@@ -302,7 +304,7 @@ void Turn::enter(Phase p) {
     case Phase::kSettling:
       // the stacker goes home while the tower settles, unless a queued push
       // is under way (it goes to that block straight from here)
-      if (!stacker_wanted_) check(planner_.plan_home(ArmId::kStacker));
+      if (!stacker_wanted_ && !backed_off_) check(planner_.plan_home(ArmId::kStacker));
       break;
     case Phase::kPuttingBack:
       if (const auto error = take_.put_back(); error && error->code != kWaitForOtherArm) {
@@ -450,8 +452,15 @@ void Turn::after_step() {
       // tight block the player chooses again (the next approach starts from
       // here), otherwise the stacker takes over
       if (motion_done(ArmId::kPusher)) {
-        if (const auto v = decided()) finish(v->outcome, v->reason);
-        else enter(Phase::kStackerApproach);
+        const auto v = decided();
+        if (!v) {
+          enter(Phase::kStackerApproach);
+        } else if (def_.settle_after_backoff) {
+          backed_off_ = v;
+          enter(Phase::kSettling);
+        } else {
+          finish(v->outcome, v->reason);
+        }
       }
       break;
     case Phase::kPusherClear:
@@ -541,13 +550,18 @@ void Turn::after_step() {
       finish(Outcome::kFailed, recover_reason_);
       break;
     case Phase::kSettling:
-      if (motion_done(ArmId::kStacker) && t > def_.settle_min &&
+      if (motion_done(backed_off_ ? ArmId::kPusher : ArmId::kStacker) && t > def_.settle_min &&
           (world_.awake_blocks() == 0 || t > def_.settle_max)) {
         std::map<uint32_t, Eigen::Isometry3d> poses;
         for (const BlockState& b : world_.blocks()) poses[b.id.index] = b.X_WB;
         const FallReport fall = rules_.check_fall(poses);
         if (fall.fallen) {
-          finish(Outcome::kFallen, "the tower fell: " + fall.reason);
+          finish(Outcome::kFallen, (backed_off_ ? "the tower fell after the pusher backed off: " : "the tower fell: ") +
+                                       fall.reason);
+          break;
+        }
+        if (backed_off_) {
+          finish(backed_off_->outcome, backed_off_->reason);
           break;
         }
         // the placement verified: does the block lie where it was put down?

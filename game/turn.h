@@ -240,6 +240,7 @@ class Turn {
   Recovery recovery_ = Recovery::kRising;
   std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered
   Outcome recover_outcome_ = Outcome::kFailed;    // (risky: the block was put back)
+  std::optional<Verdict> backed_off_;  // tight or risky: the tower settles before the turn ends with it
   std::string pull_disturbed_;                    // what moved while the block was pulled
   bool stacker_wanted_ = false;  // the next turn waits for the stacker: no way home
   bool push_held_ = false;       // the turn before is not over: the push waits

@@ -89,6 +89,12 @@ struct TurnDef {
   // anything moves. Sessions recorded before this field pushed it
   // (game/replay.cpp reads them so)
   bool refuse_tipping = true;
+  // a push found tight or risky ends once the tower has settled after the
+  // pusher backed out (asleep, or settle_max), and the referee looks: a
+  // disturbed tower that falls meanwhile falls in this turn, and the next
+  // turn never starts on a moving tower. Sessions recorded before this field
+  // ended the turn as soon as the pusher was out (game/replay.cpp)
+  bool settle_after_backoff = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

@@ -82,6 +82,15 @@ TEST(Replay, ASessionFromBeforeTheTippingRefusalPushesThoseBlocksAsItWasPlayed) 
   EXPECT_FALSE(options_from_header(old).turn.refuse_tipping);
 }
 
+TEST(Replay, ASessionFromBeforeTheSettleAfterABackOffEndsThoseTurnsAsItWasPlayed) {
+  const Session s = read_session(record("backoff"));
+  ASSERT_TRUE(s.header.extra["turn"].contains("settle_after_backoff"));
+  EXPECT_TRUE(options_from_header(s.header).turn.settle_after_backoff);
+  SessionHeader old = s.header;
+  old.extra["turn"].erase("settle_after_backoff");
+  EXPECT_FALSE(options_from_header(old).turn.settle_after_backoff);
+}
+
 TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
   const std::string path = record("tampered");
   Session s = read_session(path);

@@ -138,7 +138,14 @@ TEST(Turn, ANeighbourDraggedAlongByThePushMakesThePusherBackOffRisky) {
   // the turn ran (no stacker phase)
   const Eigen::Vector3d now = game.world().block(BlockId{block}).X_WB.translation();
   EXPECT_LT((now - start).norm(), o.turn.push_depth - 0.005);
-  for (const auto& [phase, t] : r.phases) EXPECT_EQ(phase_arm(phase), ArmId::kPusher) << to_string(phase);
+  // then the tower settled before the turn ended (TurnDef::settle_after_backoff):
+  // the next turn starts on a tower at rest
+  ASSERT_FALSE(r.phases.empty());
+  EXPECT_EQ(r.phases.back().first, Phase::kSettling);
+  EXPECT_GE(r.end_time - r.phases.back().second, o.turn.settle_min);
+  EXPECT_TRUE(game.world().awake_blocks() == 0 || r.end_time - r.phases.back().second >= o.turn.settle_max);
+  for (size_t i = 0; i + 1 < r.phases.size(); ++i)
+    EXPECT_EQ(phase_arm(r.phases[i].first), ArmId::kPusher) << to_string(r.phases[i].first);
   // the stick is out of the tower
   const Eigen::Vector3d tip = game.world().tool_pose(ArmId::kPusher).translation();
   EXPECT_GT(std::abs(tip.x()) + std::abs(tip.y()), 0.5 * game.world().tower().length);
