@@ -58,7 +58,12 @@ struct TurnDef {
   // singularity
   double pull_clearance = 0.030;
   double lift_extra = 0.015;      // m the lift after the pull rises above the hover height
-  double place_drop = 0.002;      // m above the slot the block is released
+  // m above the slot the block is released. 0: the cup lowers it (the last
+  // 5 mm at 20 mm/s) onto the level below and lets go there. Released 2 mm
+  // above (before 2026-12), it hit the top at ~0.2 m/s, woke the sleeping
+  // tower under it at once, and the tower sank and sprang back by mm (autoplay
+  // fell at the top while releasing, returning or settling)
+  double place_drop = 0.0;
   double cartesian_speed = 0.08;  // m/s for descents, lifts and retreats
   double pull_speed = 0.030;      // m/s: the block slides out between loaded levels
   double grip_timeout = 0.5;      // s to wait for the grip

@@ -19,8 +19,8 @@ namespace jenga::game {
 namespace {
 
 // a placed block rests within this of its slot's nominal pose: the cup lets
-// go 2 mm above the slot and the block settles on blocks with tolerances of a
-// few tenths of a mm
+// go on the slot and the block settles on blocks with tolerances of a few
+// tenths of a mm
 constexpr double kPlaceTol = 0.004;
 // a full turn is about 20 s simulated; a turn still running after this is stuck
 constexpr double kTurnLimit = 60.0;
