@@ -12,8 +12,9 @@ mkdir -p "$dir"
 "$bin" play --levels 8 --seed 3 --blocks 10,13,7 --record "$dir/normal.jsonl"
 # a game that ends in a fall: level 2 left on one edge block (8, then the
 # middle 7), then level 3 the same way (11, 10)
-# (the watch off: a careful robot backs off before this fall)
-"$bin" play --levels 8 --seed 3 --blocks 8,7,11,10 --watch-moved 1 --record "$dir/fall.jsonl" || true
+# (the watch and the tipping refusal off: a careful robot backs off before
+# this fall, or refuses the block)
+"$bin" play --levels 8 --seed 3 --blocks 8,7,11,10 --watch-moved 1 --refuse-tipping false --record "$dir/fall.jsonl" || true
 # a build: 24 blocks scattered, found by the camera, built into 8 levels
 "$bin" play --build --blocks 24 --seed 4 --record "$dir/build.jsonl"
 ls -l "$dir"

@@ -212,6 +212,33 @@ void update_sleep(World::Impl& w) {
       }
   }
 
+  // a sleeping block does not feel its support go: it would stay where it
+  // was, in the air, until something woke it, and then the whole column
+  // above would drop at once. So a sleeping block wakes when a block that
+  // touched it in the last step is still awake but touches it no more (the
+  // support that slid or sank away; sleeping pairs are not collided, so a
+  // toucher that fell asleep is no loss)
+  std::vector<std::vector<uint32_t>> touchers(n);
+  for (const Touch& t : w.touches)
+    if (t.other == TouchKind::kBlock && !dBodyIsEnabled(w.blocks[t.block.index].body) &&
+        dBodyIsEnabled(w.blocks[t.other_block.index].body))
+      touchers[t.block.index].push_back(t.other_block.index);
+  for (size_t i = 0; i < n; ++i) {
+    Block& b = w.blocks[i];
+    std::vector<uint32_t>& now = touchers[i];
+    std::sort(now.begin(), now.end());
+    now.erase(std::unique(now.begin(), now.end()), now.end());
+    if (!dBodyIsEnabled(b.body)) {
+      for (uint32_t j : b.awake_touchers)
+        if (dBodyIsEnabled(w.blocks[j].body) && !std::binary_search(now.begin(), now.end(), j)) {
+          dBodyEnable(b.body);
+          b.idle_steps = 0;
+          break;
+        }
+    }
+    b.awake_touchers = dBodyIsEnabled(b.body) ? std::vector<uint32_t>{} : std::move(now);
+  }
+
   // the ring around an arm's contact is awake, so that the load of the
   // levels above it reaches the block being pushed (a tight block feels it)
   for (size_t i = 0; i < n; ++i)

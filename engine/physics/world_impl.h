@@ -34,6 +34,9 @@ struct Block {
   // pose at the start of the current sleep window
   Eigen::Vector3d anchor_pos = Eigen::Vector3d::Zero();
   Eigen::Quaterniond anchor_quat = Eigen::Quaterniond::Identity();
+  // asleep: the awake blocks it touched in the last step (ascending). One
+  // of them still awake but no longer touching it may have been its support
+  std::vector<uint32_t> awake_touchers;
 };
 
 struct Arm {

@@ -99,6 +99,7 @@ WorldState read_state(const World::Impl& w) {
     bs.idle_steps = b.idle_steps;
     bs.anchor_pos = {b.anchor_pos.x(), b.anchor_pos.y(), b.anchor_pos.z()};
     bs.anchor_quat = {b.anchor_quat.w(), b.anchor_quat.x(), b.anchor_quat.y(), b.anchor_quat.z()};
+    bs.awake_touchers = b.awake_touchers;
     s.blocks.push_back(bs);
   }
   for (size_t a = 0; a < w.arms.size(); ++a) {
@@ -199,6 +200,7 @@ void World::restore(const WorldState& s) {
     const auto& aq = s.blocks[i].anchor_quat;
     w.blocks[i].anchor_pos = {ap[0], ap[1], ap[2]};
     w.blocks[i].anchor_quat = Eigen::Quaterniond(aq[0], aq[1], aq[2], aq[3]);
+    w.blocks[i].awake_touchers = s.blocks[i].awake_touchers;
   }
   w.step = s.step;
   w.time = s.time;

@@ -21,6 +21,7 @@ struct BodyState {
   int idle_steps = 0;                  // the sleep counter of blocks
   std::array<double, 3> anchor_pos{};  // blocks: where the sleep window started
   std::array<double, 4> anchor_quat{};
+  std::vector<uint32_t> awake_touchers;  // blocks asleep: the awake blocks touching it
 };
 
 struct ArmServoState {

@@ -57,10 +57,11 @@ struct PushResult {
   double sim = 0.0;         // s
 };
 
-PushResult push_middle_block(uint64_t seed) {
-  const SceneDef scene = default_scene_def();
+PushResult push_middle_block(uint64_t seed, const SceneDef& scene = default_scene_def(), int levels = 0,
+                             std::vector<BlockState>* after = nullptr) {
   TowerDef tower = scene.tower;
   tower.seed = seed;
+  if (levels > 0) tower.levels = levels;
   World world(default_arm_model(), scene, tower);
   const auto start = world.blocks();
   const BlockId target{kPushLevel * 3 + 1};
@@ -103,6 +104,10 @@ PushResult push_middle_block(uint64_t seed) {
   }
   r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.sim = world.time();
+  if (after) {
+    driver.hold(0.5);  // what moves once the push is over
+    *after = world.blocks();
+  }
   for (const BlockState& s : world.blocks()) {
     const double d = (s.X_WB.translation() - start[s.id.index].X_WB.translation()).norm();
     if (s.id == target) {
@@ -139,6 +144,47 @@ TEST(Contacts, StickPushesALooseMiddleBlockOutAndTheTowerStands) {
   // weight above against that of one block's weight
   constexpr double kClearlyLarger = 2.0;
   EXPECT_GT(tight.mean_force, kClearlyLarger * loose.mean_force);
+}
+
+TEST(Contacts, ASleepingBlockWhoseSupportIsPushedFromUnderItComesDownOntoWhatIsLeft) {
+  // level 9's middle block stands taller than its edge blocks, so the top
+  // level (10) rests on it alone. The push slides it 40 mm along its axis
+  // from under the top block on the pusher's side, which must come down onto
+  // the edge blocks. With no wake ring the top blocks sleep through the push
+  // (the slow block under them takes them for ground): only the lost contact
+  // can wake it, else it would hang in the air until something woke it
+  SceneDef scene = default_scene_def();
+  scene.physics.wake_ring = 0;
+  const uint64_t seed = find_seed(scene, false);
+  ASSERT_NE(seed, 0u);
+  constexpr int kLevels = kPushLevel + 2;
+  TowerDef tower = scene.tower;
+  tower.seed = seed;
+  tower.levels = kLevels;
+  const auto layout = toleranced_tower_layout(tower, scene);
+  const double step = layout[kPushLevel * 3 + 1].size.z() -
+                      std::max(layout[kPushLevel * 3 + 0].size.z(), layout[kPushLevel * 3 + 2].size.z());
+  ASSERT_GT(step, kHeightMargin);
+  World settled(default_arm_model(), scene, tower);
+  const auto start = settled.blocks();
+  std::vector<BlockState> after;
+  const PushResult r = push_middle_block(seed, scene, kLevels, &after);
+  ASSERT_TRUE(r.reached);
+  ASSERT_NEAR(r.pushed, kPushDistance, kPushedTolerance);
+  // the top block the middle left: the one on the pusher's side (-y)
+  uint32_t left = 0;
+  double y_min = 1e9;
+  for (int slot = 0; slot < 3; ++slot) {
+    const uint32_t id = (kLevels - 1) * 3 + static_cast<uint32_t>(slot);
+    if (start[id].X_WB.translation().y() < y_min) {
+      y_min = start[id].X_WB.translation().y();
+      left = id;
+    }
+  }
+  const double drop = start[left].X_WB.translation().z() - after[left].X_WB.translation().z();
+  std::cout << "middle " << step * 1e3 << " mm taller than its edges: the top block " << left
+            << " came down " << drop * 1e3 << " mm\n";
+  EXPECT_GT(drop, 0.5 * step);
 }
 
 TEST(Contacts, AnArmTouchWakesTheSleepingTower) {
