@@ -143,7 +143,7 @@ test('the lab with spheres, axes and a ghost (screenshot)', async () => {
   const lab = await until('the overlays', async () => {
     const l = await getJson('/api/lab');
     return l.spheres.stacker && l.screw_axes.pusher ? l : null;
-  }, 5000);
+  });
   assert.ok(lab.spheres.stacker);
   await sleep(500);
   const shot = await page.screenshot({ path: process.env.JENGA_LAB_SCREENSHOT || join(sessions, 'lab.png') });
