@@ -1,8 +1,18 @@
 #include "game/replay.h"
 
+#include <utility>
+
 #include "game/session_codec.h"
 
 namespace jenga::game {
+
+namespace {
+// TurnDef switches added after sessions were recorded, on by default
+constexpr std::pair<const char*, bool TurnDef::*> kSwitchedOnLater[] = {
+    {"refuse_tipping", &TurnDef::refuse_tipping},              // blocks that would tip were pushed
+    {"settle_after_backoff", &TurnDef::settle_after_backoff},  // a backed-off push ended unsettled
+};
+}  // namespace
 
 GameOptions options_from_header(const SessionHeader& h) {
   GameOptions o;
@@ -19,10 +29,10 @@ GameOptions options_from_header(const SessionHeader& h) {
       o.turn = h.extra["turn"].get<TurnDef>();
       // recorded before the field: the first tries got a tenth of the budget
       if (!h.extra["turn"].contains("plan_first_iterations")) o.turn.plan_first_iterations = o.turn.plan_iterations / 10;
-      // and blocks that would tip were pushed
-      if (!h.extra["turn"].contains("refuse_tipping")) o.turn.refuse_tipping = false;
-      // and a tight or risky push ended before the tower settled
-      if (!h.extra["turn"].contains("settle_after_backoff")) o.turn.settle_after_backoff = false;
+      // the behaviours switched on after sessions were first recorded: a
+      // header without the field was played with it off
+      for (const auto& [field, on] : kSwitchedOnLater)
+        if (!h.extra["turn"].contains(field)) o.turn.*on = false;
     } catch (const nlohmann::json::exception& e) {
       throw SessionError(SessionError::Kind::kCorrupt, std::string("header: extra.turn: ") + e.what());
     }

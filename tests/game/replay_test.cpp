@@ -73,22 +73,23 @@ TEST(Replay, ASessionFromBeforeTheFirstTryBudgetReadsTheBudgetItWasPlayedWith) {
   EXPECT_EQ(o.turn.plan_first_iterations, 500);
 }
 
-TEST(Replay, ASessionFromBeforeTheTippingRefusalPushesThoseBlocksAsItWasPlayed) {
-  const Session s = read_session(record("tipping"));
-  ASSERT_TRUE(s.header.extra["turn"].contains("refuse_tipping"));
-  EXPECT_TRUE(options_from_header(s.header).turn.refuse_tipping);
+// a switch recorded on in a new session's header, and read as off from a
+// header written before the field existed
+void expect_off_when_recorded_before(const std::string& name, const char* field, bool TurnDef::*on) {
+  const Session s = read_session(record(name));
+  ASSERT_TRUE(s.header.extra["turn"].contains(field));
+  EXPECT_TRUE(options_from_header(s.header).turn.*on);
   SessionHeader old = s.header;
-  old.extra["turn"].erase("refuse_tipping");
-  EXPECT_FALSE(options_from_header(old).turn.refuse_tipping);
+  old.extra["turn"].erase(field);
+  EXPECT_FALSE(options_from_header(old).turn.*on);
+}
+
+TEST(Replay, ASessionFromBeforeTheTippingRefusalPushesThoseBlocksAsItWasPlayed) {
+  expect_off_when_recorded_before("tipping", "refuse_tipping", &TurnDef::refuse_tipping);
 }
 
 TEST(Replay, ASessionFromBeforeTheSettleAfterABackOffEndsThoseTurnsAsItWasPlayed) {
-  const Session s = read_session(record("backoff"));
-  ASSERT_TRUE(s.header.extra["turn"].contains("settle_after_backoff"));
-  EXPECT_TRUE(options_from_header(s.header).turn.settle_after_backoff);
-  SessionHeader old = s.header;
-  old.extra["turn"].erase("settle_after_backoff");
-  EXPECT_FALSE(options_from_header(old).turn.settle_after_backoff);
+  expect_off_when_recorded_before("backoff", "settle_after_backoff", &TurnDef::settle_after_backoff);
 }
 
 TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
