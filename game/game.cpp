@@ -109,7 +109,9 @@ SessionHeader Game::session_header() const {
   h.motion = motion_.format();
   if (options_.mode == Mode::kAutoplay && options_.lookahead) h.extra["autoplay"] = "lookahead";
   if (options_.mode == Mode::kBuild)
-    h.extra["build"] = {{"blocks", options_.build.blocks}, {"autoplay", options_.autoplay_after_build}};
+    h.extra["build"] = {{"blocks", options_.build.blocks},
+                        {"autoplay", options_.autoplay_after_build},
+                        {"pick_for_carry", options_.build.pick_for_carry}};
   return h;
 }
 

@@ -11,6 +11,7 @@ namespace {
 constexpr std::pair<const char*, bool TurnDef::*> kSwitchedOnLater[] = {
     {"refuse_tipping", &TurnDef::refuse_tipping},              // blocks that would tip were pushed
     {"settle_after_backoff", &TurnDef::settle_after_backoff},  // a backed-off push ended unsettled
+    {"limit_room", &TurnDef::limit_room},                      // plans ran up to the joint limits
 };
 }  // namespace
 
@@ -51,6 +52,7 @@ GameOptions options_from_header(const SessionHeader& h) {
     if (o.build.blocks != 24 && o.build.blocks != 54)
       throw SessionError(SessionError::Kind::kCorrupt, "header: extra.build.blocks: must be 24 or 54");
     o.autoplay_after_build = b.value("autoplay", false);
+    o.build.pick_for_carry = b.value("pick_for_carry", false);  // (off before it was recorded)
   }
   return o;
 }

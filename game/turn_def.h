@@ -100,6 +100,13 @@ struct TurnDef {
   // turn never starts on a moving tower. Sessions recorded before this field
   // ended the turn as soon as the pusher was out (game/replay.cpp)
   bool settle_after_backoff = true;
+  // plans keep off the joint limits: a goal a joint reaches right at a limit
+  // is taken 2 pi round where that is within the limits (a line from there,
+  // such as the rise after a release, would run into the limit), and an arm
+  // the servos left just past a limit plans from the limit rather than
+  // failing "start in collision". Sessions recorded before this field
+  // planned without (game/replay.cpp)
+  bool limit_room = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

@@ -227,7 +227,10 @@ void Build::enter(BuildPhase p) {
       const LevelSlot next = slot_of_index(progress_.placed);
       const Eigen::Isometry3d X_slot = slots_.slot_pose(next);
       std::string last = "the camera sees no block left on the table";
-      for (const Seen* s : order) {
+      // a block picked with a roll that cannot place it stops the build at the
+      // carry: first the blocks that can be picked with a roll that places
+      // them, then (pick_for_carry off: at once) any roll
+      const auto pick = [&](const Seen* s, bool placeable_only) {
         const Eigen::Vector3d top(s->pose.x, s->pose.y, vision_.table_top_z + vision_.block_size.z());
         const Eigen::Vector3d x_W(std::cos(s->pose.yaw), std::sin(s->pose.yaw), 0.0);
         Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
@@ -249,6 +252,10 @@ void Build::enter(BuildPhase p) {
           }
           (placeable ? goals : fallback).push_back(hover);
         }
+        if (placeable_only) {
+          fallback.clear();
+          if (goals.empty()) return false;
+        }
         std::vector<int> tiers(goals.size(), 0);
         goals.insert(goals.end(), fallback.begin(), fallback.end());
         tiers.resize(goals.size(), 1);
@@ -259,13 +266,22 @@ void Build::enter(BuildPhase p) {
         move.follow_up = {-kUp_W * def_.hover, kUp_W * def_.hover};
         move.line_skip = {s->view_id};
         move.tiers = std::move(tiers);
+        // after the lift the carry starts with the block in the cup
+        if (def_.pick_for_carry) move.grip = FollowUpGrip{1, s->view_id, X_WB, vision_.block_size};
         const auto error = planner_.plan_free(ArmId::kStacker, move, &last_goal_);
         if (!error) {
           grip_X_WT_ = translated(last_goal_, -kUp_W * def_.hover);
           enter(BuildPhase::kApproach);  // (under way: nothing more to plan)
-          return;
+          return true;
         }
         last = error->message;
+        return false;
+      };
+      if (def_.pick_for_carry)
+        for (const Seen* s : order)
+          if (pick(s, true)) return;
+      for (const Seen* s : order) {
+        if (pick(s, false)) return;
         skip_current(last);
       }
       current_.reset();

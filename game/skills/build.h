@@ -39,6 +39,12 @@ struct BuildDef {
   double settle_max = 1.0;        // s after a placement for the tower to come to rest
   // detections this close to the tower axis are the tower itself, not blocks to pick
   double tower_zone = 0.09;       // m
+  // the pick is chosen with the carry in view: first a block that can be
+  // picked with a cup roll from which it can be placed, and the arm, with the
+  // block in the cup after the lift, clear of itself (off: the nearest block
+  // with any roll, the lift checked without the block; sessions recorded
+  // before the field replay with it off)
+  bool pick_for_carry = true;
 };
 
 enum class BuildPhase {

@@ -120,7 +120,36 @@ SkillError SkillPlanner::failure_or_wait(ArmId arm, SkillError error) const {
 
 bool SkillPlanner::start_blocked(ArmId arm) const {
   const LineChecker lc(*this, arm, {}, {});
-  return !lc.checker.is_valid(world_.joint_state(arm).q);
+  return !lc.checker.is_valid(start_q(arm));
+}
+
+JointVector off_limits(const ArmModel& model, JointVector q) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  for (int i = 0; i < kNumJoints; ++i) {
+    const JointLimits& l = model.limits[static_cast<size_t>(i)];
+    if (q[i] > l.upper - kLimitRoom && q[i] - two_pi > l.lower + kLimitRoom) q[i] -= two_pi;
+    else if (q[i] < l.lower + kLimitRoom && q[i] + two_pi < l.upper - kLimitRoom) q[i] += two_pi;
+  }
+  return q;
+}
+
+JointVector back_to_limits(const ArmModel& model, JointVector q) {
+  for (int i = 0; i < kNumJoints; ++i) {
+    const JointLimits& l = model.limits[static_cast<size_t>(i)];
+    if (q[i] > l.upper && q[i] < l.upper + kLimitOvershoot) q[i] = l.upper;
+    if (q[i] < l.lower && q[i] > l.lower - kLimitOvershoot) q[i] = l.lower;
+  }
+  return q;
+}
+
+JointVector SkillPlanner::goal_q(const JointVector& ik_q, const JointVector& q0) const {
+  const JointVector q = unwrap_near(world_.model(), ik_q, q0);
+  return def_.limit_room ? off_limits(world_.model(), q) : q;
+}
+
+JointVector SkillPlanner::start_q(ArmId arm) const {
+  const JointVector q = world_.joint_state(arm).q;
+  return def_.limit_room ? back_to_limits(world_.model(), q) : q;
 }
 
 const planners::ArmSpheres& SkillPlanner::spheres_of(ArmId arm) const {
@@ -158,7 +187,7 @@ planners::PlanRequest SkillPlanner::free_move_request(ArmId arm, const std::vect
   req.arm.X_WB = world_.base_pose(arm);
   req.arm.tool = world_.scene().arms[arm_index(arm)].tool;
   req.arm.attached = attached;
-  const JointVector q0 = world_.joint_state(arm).q;
+  const JointVector q0 = start_q(arm);
   req.start.assign(q0.data(), q0.data() + kNumJoints);
   req.obstacles = obstacles(skip);
   req.other_arms.push_back(other_arm_obstacle(other(arm)));
@@ -199,7 +228,7 @@ std::optional<SkillError> SkillPlanner::search_free(ArmId arm, const FreeMoveReq
   const std::vector<int>& tiers = move.tiers;
   if (!tiers.empty() && tiers.size() != goals.size()) throw std::invalid_argument("plan_free: one tier per goal");
   const ArmModel& model = world_.model();
-  const JointVector q0 = world_.joint_state(arm).q;
+  const JointVector q0 = start_q(arm);
 
   // every non-singular solution of every goal, ranked
   struct Candidate {
@@ -216,7 +245,7 @@ std::optional<SkillError> SkillPlanner::search_free(ArmId arm, const FreeMoveReq
     if (sols.status != IkStatus::kOk) continue;
     for (const IkSolution& s : sols.solutions) {
       if (s.singular) continue;
-      const JointVector q = unwrap_near(model, s.q, q0);
+      const JointVector q = goal_q(s.q, q0);
       double time = 0.0;
       for (int i = 0; i < kNumJoints; ++i)
         time = std::max(time, std::abs(q[i] - q0[i]) / model.limits[static_cast<size_t>(i)].velocity);
@@ -312,9 +341,9 @@ bool SkillPlanner::reachable(ArmId arm, const Eigen::Isometry3d& goal, const std
   const Eigen::Isometry3d X_FT = model.tool(world_.scene().arms[arm_index(arm)].tool).X_FT;
   const AnalyticIkResult sols = ik.solve(world_.base_pose(arm).inverse() * goal, X_FT);
   if (sols.status != IkStatus::kOk) return false;
-  const JointVector q0 = world_.joint_state(arm).q;
+  const JointVector q0 = start_q(arm);
   for (const IkSolution& s : sols.solutions)
-    if (!s.singular && lines_feasible(arm, unwrap_near(model, s.q, q0), goal, follow_up, line_skip, other_arm, grip))
+    if (!s.singular && lines_feasible(arm, goal_q(s.q, q0), goal, follow_up, line_skip, other_arm, grip))
       return true;
   return false;
 }
@@ -343,7 +372,7 @@ std::optional<SkillError> SkillPlanner::plan_line(ArmId arm, const Eigen::Isomet
   opt.speed = speed;
   opt.accel = 4.0 * speed;
   const planners::CartesianResult r = planners::plan_cartesian(
-      model, world_.base_pose(arm), tool.X_FT, world_.joint_state(arm).q, X_WT, &lc.checker, &lc.motion, opt);
+      model, world_.base_pose(arm), tool.X_FT, start_q(arm), X_WT, &lc.checker, &lc.motion, opt);
   if (!r.ok())
     return failure_or_wait(arm, SkillError{std::string("line_") + planners::to_string(r.status),
                                            std::string(to_string(arm)) + " cannot " + what +

@@ -61,6 +61,16 @@ struct ArmSchedule {
 // are checked as usual (the block slides along its level, physics has it);
 // the configuration they end in, where the carry starts, is checked with the
 // block attached (and itself no obstacle)
+// room at the joint limits (TurnDef::limit_room). A goal with a joint within
+// kLimitRoom of a limit is taken 2 pi round where that has the room: a line
+// from there, such as the rise after a release, would run into the limit
+constexpr double kLimitRoom = 0.05;  // rad
+JointVector off_limits(const ArmModel& model, JointVector q);
+// a joint at most kLimitOvershoot past a limit (a goal at the limit, the
+// servo's overshoot) is planned from the limit: the first sample is that close
+constexpr double kLimitOvershoot = 0.005;  // rad
+JointVector back_to_limits(const ArmModel& model, JointVector q);
+
 struct FollowUpGrip {
   size_t from_line = 0;
   uint32_t block = 0;
@@ -151,6 +161,12 @@ class SkillPlanner {
   // the arm stands in collision with a block or the other arm now (e.g. a
   // stick left in the tower): every plan from here would fail to start
   bool start_blocked(ArmId arm) const;
+  // where plans of `arm` start: its joints now, with TurnDef::limit_room
+  // back_to_limits
+  JointVector start_q(ArmId arm) const;
+  // an IK solution of a goal unwrapped nearest `q0`, with TurnDef::limit_room
+  // off_limits
+  JointVector goal_q(const JointVector& ik_q, const JointVector& q0) const;
 
   const planners::ArmSpheres& spheres_of(ArmId arm) const;
   World& world() { return world_; }

@@ -16,6 +16,7 @@ jenga_add_test(take_skill_test skills/take_skill_test.cpp jenga_game jenga_robot
 jenga_add_test(place_test skills/place_test.cpp jenga_game)
 jenga_add_test(tower_watch_test skills/tower_watch_test.cpp jenga_game jenga_robots_io)
 jenga_add_test(arm_clearance_test skills/arm_clearance_test.cpp jenga_game jenga_robots_io)
+jenga_add_test(skill_planner_test skills/skill_planner_test.cpp jenga_game jenga_robots_io)
 jenga_add_test(camera_perception_test skills/camera_perception_test.cpp jenga_game jenga_robots_io)
 jenga_add_test(fixtures_test fixtures_test.cpp jenga_game jenga_robots_io)
 target_compile_definitions(fixtures_test PRIVATE JENGA_FIXTURES_DIR="${PROJECT_SOURCE_DIR}/tests/fixtures/sessions")

@@ -92,6 +92,22 @@ TEST(Replay, ASessionFromBeforeTheSettleAfterABackOffEndsThoseTurnsAsItWasPlayed
   expect_off_when_recorded_before("backoff", "settle_after_backoff", &TurnDef::settle_after_backoff);
 }
 
+TEST(Replay, ASessionFromBeforeTheRoomAtTheJointLimitsPlansAsItWasPlayed) {
+  expect_off_when_recorded_before("limits", "limit_room", &TurnDef::limit_room);
+}
+
+TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
+  GameOptions o;
+  o.mode = Mode::kBuild;
+  o.seed = 5;
+  const Game g(default_arm_model(), default_scene_def(), o);
+  SessionHeader h = g.session_header();
+  ASSERT_TRUE(h.extra["build"].contains("pick_for_carry"));
+  EXPECT_TRUE(options_from_header(h).build.pick_for_carry);
+  h.extra["build"].erase("pick_for_carry");
+  EXPECT_FALSE(options_from_header(h).build.pick_for_carry);
+}
+
 TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
   const std::string path = record("tampered");
   Session s = read_session(path);

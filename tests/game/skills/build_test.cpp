@@ -110,6 +110,34 @@ TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
   EXPECT_FALSE(g.rules().legal_blocks().empty());
 }
 
+// Seed 36995's 54 blocks: the nearest block at the 33rd pick could be
+// reached only with cup rolls from which it could not be placed, and the
+// build took it with one and stopped at the carry ("no IK solution from which
+// the following straight moves stay clear of singularities"). Picked for the
+// carry, the next block that can be placed is taken instead.
+TEST(Build, APickIsMadeWithACupRollThatCanPlaceTheBlock) {
+  GameOptions o = build_options(36995);
+  o.build.blocks = 54;
+  const auto limit = static_cast<uint64_t>(2.0 * kBuildLimit / 0.002);
+  {
+    o.build.pick_for_carry = false;
+    Game g(default_arm_model(), default_scene_def(), o);
+    for (uint64_t i = 0; i < limit && g.building(); ++i) g.step();
+    const BuildProgress p = *g.build_progress();
+    ASSERT_FALSE(p.ok) << "the case no longer picks a block it cannot place: this test checks nothing";
+    EXPECT_EQ(p.placed, 32);
+    EXPECT_NE(p.reason.find("carry the block over the tower"), std::string::npos) << p.reason;
+  }
+  o.build.pick_for_carry = true;
+  Game g(default_arm_model(), default_scene_def(), o);
+  for (uint64_t i = 0; i < limit && g.building(); ++i) g.step();
+  ASSERT_FALSE(g.building()) << "the build did not finish";
+  const BuildProgress p = *g.build_progress();
+  EXPECT_TRUE(p.ok) << p.failure << ": " << p.reason;
+  EXPECT_EQ(p.placed, 54);
+  EXPECT_EQ(g.rules().highest_complete_level(), 17);
+}
+
 // a perception that answers what it is told, without rendering
 class ToldPerception : public Perception {
  public:
