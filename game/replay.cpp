@@ -12,6 +12,7 @@ constexpr std::pair<const char*, bool TurnDef::*> kSwitchedOnLater[] = {
     {"refuse_tipping", &TurnDef::refuse_tipping},              // blocks that would tip were pushed
     {"settle_after_backoff", &TurnDef::settle_after_backoff},  // a backed-off push ended unsettled
     {"limit_room", &TurnDef::limit_room},                      // plans ran up to the joint limits
+    {"carry_start_checked", &TurnDef::carry_start_checked},    // a carry's start had a line's margin
 };
 }  // namespace
 

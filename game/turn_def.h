@@ -107,6 +107,12 @@ struct TurnDef {
   // failing "start in collision". Sessions recorded before this field
   // planned without (game/replay.cpp)
   bool limit_room = true;
+  // where a carry will start (the end of the lift, the block in the cup) is
+  // checked before the take as the carry checks its start: the free move's
+  // margin and 0.5 mm for the servos, not a straight line's finer margin.
+  // Sessions recorded before this field checked it with the line's
+  // (game/replay.cpp)
+  bool carry_start_checked = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

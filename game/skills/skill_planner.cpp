@@ -18,6 +18,8 @@ constexpr double kMotionSettle = 0.15;  // s after a trajectory's end before the
 // straight lines are checked like free moves, with a finer margin: they pass
 // a few mm from the blocks beside the one in play
 constexpr double kLineMargin = 0.001;
+// m the arm may stand off its plan when a free move starts (TurnDef::carry_start_checked)
+constexpr double kServoSlack = 0.0005;
 
 }  // namespace
 
@@ -217,7 +219,14 @@ bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_
   if (!held) return true;
   std::set<uint32_t> held_skip = skip;
   held_skip.insert(grip->block);
-  return LineChecker(*this, arm, held_skip, {*held}, other_arm).checker.is_valid(q);
+  const LineChecker with_block(*this, arm, held_skip, {*held}, other_arm);
+  if (!def_.carry_start_checked) return with_block.checker.is_valid(q);
+  // the carry starts here: checked as the free move will check its start,
+  // with room for the servos' error (a line's finer margin passed carries
+  // that then started "in collision: upper_arm against tool")
+  const planners::ArmChecker carry_start(with_block.spheres, world_.base_pose(arm), with_block.scene,
+                                         0.5 * planners::PlanOptions{}.margin + kServoSlack);
+  return carry_start.is_valid(q);
 }
 
 std::optional<SkillError> SkillPlanner::search_free(ArmId arm, const FreeMoveRequest& move,

@@ -96,6 +96,10 @@ TEST(Replay, ASessionFromBeforeTheRoomAtTheJointLimitsPlansAsItWasPlayed) {
   expect_off_when_recorded_before("limits", "limit_room", &TurnDef::limit_room);
 }
 
+TEST(Replay, ASessionFromBeforeTheCarryStartCheckTakesAsItWasPlayed) {
+  expect_off_when_recorded_before("carry", "carry_start_checked", &TurnDef::carry_start_checked);
+}
+
 TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
   GameOptions o;
   o.mode = Mode::kBuild;
