@@ -175,11 +175,11 @@ planners::ObstacleArm SkillPlanner::other_arm_obstacle(ArmId arm) const {
 }
 
 SkillPlanner::LineChecker::LineChecker(const SkillPlanner& p, ArmId arm, const std::set<uint32_t>& skip,
-                                       const std::vector<Capsule>& attached, bool other_arm)
+                                       const std::vector<Capsule>& attached, bool other_arm, double inflation)
     : spheres(planners::build_arm_spheres(p.world_.model(), p.world_.scene().arms[arm_index(arm)].tool, attached)),
       scene(p.obstacles(skip), other_arm ? std::vector<planners::ObstacleArm>{p.other_arm_obstacle(other(arm))}
                                          : std::vector<planners::ObstacleArm>{}),
-      checker(spheres, p.world_.base_pose(arm), scene, 0.5 * kLineMargin),
+      checker(spheres, p.world_.base_pose(arm), scene, inflation < 0.0 ? 0.5 * kLineMargin : inflation),
       motion(checker, kLineMargin) {}
 
 planners::PlanRequest SkillPlanner::free_move_request(ArmId arm, const std::vector<Capsule>& attached,
@@ -219,14 +219,11 @@ bool SkillPlanner::lines_feasible(ArmId arm, JointVector q, Eigen::Isometry3d X_
   if (!held) return true;
   std::set<uint32_t> held_skip = skip;
   held_skip.insert(grip->block);
-  const LineChecker with_block(*this, arm, held_skip, {*held}, other_arm);
-  if (!def_.carry_start_checked) return with_block.checker.is_valid(q);
   // the carry starts here: checked as the free move will check its start,
   // with room for the servos' error (a line's finer margin passed carries
   // that then started "in collision: upper_arm against tool")
-  const planners::ArmChecker carry_start(with_block.spheres, world_.base_pose(arm), with_block.scene,
-                                         0.5 * planners::PlanOptions{}.margin + kServoSlack);
-  return carry_start.is_valid(q);
+  const double inflation = def_.carry_start_checked ? 0.5 * planners::PlanOptions{}.margin + kServoSlack : -1.0;
+  return LineChecker(*this, arm, held_skip, {*held}, other_arm, inflation).checker.is_valid(q);
 }
 
 std::optional<SkillError> SkillPlanner::search_free(ArmId arm, const FreeMoveRequest& move,

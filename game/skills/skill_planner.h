@@ -56,11 +56,6 @@ struct ArmSchedule {
   Motion motion[kNumArms];
 };
 
-// the follow-up lines of a move that grips a block on the way: from line
-// `from_line` on, the block (lying at X_WB) hangs from the tool. The lines
-// are checked as usual (the block slides along its level, physics has it);
-// the configuration they end in, where the carry starts, is checked with the
-// block attached (and itself no obstacle)
 // room at the joint limits (TurnDef::limit_room). A goal with a joint within
 // kLimitRoom of a limit is taken 2 pi round where that has the room: a line
 // from there, such as the rise after a release, would run into the limit
@@ -71,6 +66,11 @@ JointVector off_limits(const ArmModel& model, JointVector q);
 constexpr double kLimitOvershoot = 0.005;  // rad
 JointVector back_to_limits(const ArmModel& model, JointVector q);
 
+// the follow-up lines of a move that grips a block on the way: from line
+// `from_line` on, the block (lying at X_WB) hangs from the tool. The lines
+// are checked as usual (the block slides along its level, physics has it);
+// the configuration they end in, where the carry starts, is checked with the
+// block attached (and itself no obstacle)
 struct FollowUpGrip {
   size_t from_line = 0;
   uint32_t block = 0;
@@ -175,8 +175,9 @@ class SkillPlanner {
   // a collision model for a straight line: this arm (with `attached`), every
   // block but `skip`, the other arm where it stands
   struct LineChecker {
+    // `inflation`: the checker's (by default a straight line's margin / 2)
     LineChecker(const SkillPlanner& p, ArmId arm, const std::set<uint32_t>& skip,
-                const std::vector<Capsule>& attached, bool other_arm = true);
+                const std::vector<Capsule>& attached, bool other_arm = true, double inflation = -1.0);
     planners::ArmSpheres spheres;
     planners::CollisionWorld scene;
     planners::ArmChecker checker;

@@ -75,8 +75,9 @@ TEST(Replay, ASessionFromBeforeTheFirstTryBudgetReadsTheBudgetItWasPlayedWith) {
 
 // a switch recorded on in a new session's header, and read as off from a
 // header written before the field existed
-void expect_off_when_recorded_before(const std::string& name, const char* field, bool TurnDef::*on) {
-  const Session s = read_session(record(name));
+// (one session, recorded once, serves every switch)
+void expect_off_when_recorded_before(const char* field, bool TurnDef::*on) {
+  static const Session s = read_session(record("switches"));
   ASSERT_TRUE(s.header.extra["turn"].contains(field));
   EXPECT_TRUE(options_from_header(s.header).turn.*on);
   SessionHeader old = s.header;
@@ -85,19 +86,19 @@ void expect_off_when_recorded_before(const std::string& name, const char* field,
 }
 
 TEST(Replay, ASessionFromBeforeTheTippingRefusalPushesThoseBlocksAsItWasPlayed) {
-  expect_off_when_recorded_before("tipping", "refuse_tipping", &TurnDef::refuse_tipping);
+  expect_off_when_recorded_before("refuse_tipping", &TurnDef::refuse_tipping);
 }
 
 TEST(Replay, ASessionFromBeforeTheSettleAfterABackOffEndsThoseTurnsAsItWasPlayed) {
-  expect_off_when_recorded_before("backoff", "settle_after_backoff", &TurnDef::settle_after_backoff);
+  expect_off_when_recorded_before("settle_after_backoff", &TurnDef::settle_after_backoff);
 }
 
 TEST(Replay, ASessionFromBeforeTheRoomAtTheJointLimitsPlansAsItWasPlayed) {
-  expect_off_when_recorded_before("limits", "limit_room", &TurnDef::limit_room);
+  expect_off_when_recorded_before("limit_room", &TurnDef::limit_room);
 }
 
 TEST(Replay, ASessionFromBeforeTheCarryStartCheckTakesAsItWasPlayed) {
-  expect_off_when_recorded_before("carry", "carry_start_checked", &TurnDef::carry_start_checked);
+  expect_off_when_recorded_before("carry_start_checked", &TurnDef::carry_start_checked);
 }
 
 TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {

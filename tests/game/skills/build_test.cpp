@@ -25,8 +25,8 @@ GameOptions build_options(uint64_t seed) {
   return o;
 }
 
-void run_build(Game& g) {
-  const auto limit = static_cast<uint64_t>(kBuildLimit / g.world().dt());
+void run_build(Game& g, double seconds = kBuildLimit) {
+  const auto limit = static_cast<uint64_t>(seconds / g.world().dt());
   for (uint64_t i = 0; i < limit && g.building(); ++i) g.step();
 }
 
@@ -118,11 +118,10 @@ TEST(Build, TwentyFourScatteredBlocksBecomeAStandingEightLevelTower) {
 TEST(Build, APickIsMadeWithACupRollThatCanPlaceTheBlock) {
   GameOptions o = build_options(36995);
   o.build.blocks = 54;
-  const auto limit = static_cast<uint64_t>(2.0 * kBuildLimit / 0.002);
   {
     o.build.pick_for_carry = false;
     Game g(default_arm_model(), default_scene_def(), o);
-    for (uint64_t i = 0; i < limit && g.building(); ++i) g.step();
+    run_build(g, 2.0 * kBuildLimit);
     const BuildProgress p = *g.build_progress();
     ASSERT_FALSE(p.ok) << "the case no longer picks a block it cannot place: this test checks nothing";
     EXPECT_EQ(p.placed, 32);
@@ -130,7 +129,7 @@ TEST(Build, APickIsMadeWithACupRollThatCanPlaceTheBlock) {
   }
   o.build.pick_for_carry = true;
   Game g(default_arm_model(), default_scene_def(), o);
-  for (uint64_t i = 0; i < limit && g.building(); ++i) g.step();
+  run_build(g, 2.0 * kBuildLimit);
   ASSERT_FALSE(g.building()) << "the build did not finish";
   const BuildProgress p = *g.build_progress();
   EXPECT_TRUE(p.ok) << p.failure << ": " << p.reason;
