@@ -252,7 +252,12 @@ std::function<int()> setup_replay(CLI::App& cmd) {
       throw BadInput(std::string(e.kind_name()) + ": " + e.what());
     }
     const auto wall0 = std::chrono::steady_clock::now();
-    const game::ReplayReport r = game::replay_session(s, default_arm_model(), scene);
+    game::ReplayReport r;
+    try {
+      r = game::replay_session(s, default_arm_model(), scene);
+    } catch (const game::SessionError& e) {
+      throw BadInput(std::string(e.kind_name()) + ": " + e.what());  // a header it cannot be played from
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     nlohmann::json out = {{"ok", r.ok},       {"steps", r.steps},     {"hashes_checked", r.hashes_checked},
                           {"commands", r.commands}, {"turns", r.turns.size()}, {"message", r.message},

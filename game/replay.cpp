@@ -52,8 +52,15 @@ GameOptions options_from_header(const SessionHeader& h) {
     o.build.blocks = b["blocks"].get<int>();
     if (o.build.blocks != 24 && o.build.blocks != 54)
       throw SessionError(SessionError::Kind::kCorrupt, "header: extra.build.blocks: must be 24 or 54");
-    o.autoplay_after_build = b.value("autoplay", false);
-    o.build.pick_for_carry = b.value("pick_for_carry", false);  // (off before it was recorded)
+    // a switch of the build: absent is off (pick_for_carry: off before it was recorded)
+    const auto flag = [&](const char* field) {
+      if (!b.contains(field)) return false;
+      if (!b[field].is_boolean())
+        throw SessionError(SessionError::Kind::kCorrupt, std::string("header: extra.build.") + field + ": expected true or false");
+      return b[field].get<bool>();
+    };
+    o.autoplay_after_build = flag("autoplay");
+    o.build.pick_for_carry = flag("pick_for_carry");
   }
   return o;
 }

@@ -111,6 +111,14 @@ TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
   EXPECT_TRUE(options_from_header(h).build.pick_for_carry);
   h.extra["build"].erase("pick_for_carry");
   EXPECT_FALSE(options_from_header(h).build.pick_for_carry);
+  // a value that is not a switch is a corrupt header, named
+  h.extra["build"]["pick_for_carry"] = "yes";
+  try {
+    options_from_header(h);
+    ADD_FAILURE() << "a string for pick_for_carry was read";
+  } catch (const SessionError& e) {
+    EXPECT_NE(std::string(e.what()).find("extra.build.pick_for_carry"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Replay, AChangedHashNamesTheFirstStepThatDiffers) {
