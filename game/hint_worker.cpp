@@ -46,6 +46,17 @@ uint64_t HintWorker::start(std::shared_ptr<const ForkSource> source, std::vector
     run = ++run_;
     source_ = std::move(source);
     blocks_ = std::move(blocks);
+    // the longest tries first, so that no thread is left with a long one
+    // while the others have nothing to do: a block's try takes about as long
+    // as it took on the state before (the tower changes by a block a turn);
+    // a block not tried before goes first. The order changes no hint
+    order_ = blocks_;
+    auto estimate = [this](uint32_t b) {
+      const auto it = last_seconds_.find(b);
+      return it == last_seconds_.end() ? kMaxHintSeconds : it->second;
+    };
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](uint32_t a, uint32_t b) { return estimate(a) > estimate(b); });
     next_ = 0;
     cancelled_ = false;
     started_ = std::chrono::steady_clock::now();
@@ -71,6 +82,7 @@ void HintWorker::cancel() {
     ++run_;  // the tries under way see their run is over
     source_.reset();
     blocks_.clear();
+    order_.clear();
     next_ = 0;
   }
   done_cv_.notify_all();
@@ -99,14 +111,16 @@ void HintWorker::thread_main() {
   std::shared_ptr<const ForkSource> source;
   std::unique_lock lock(mutex_);
   for (;;) {
-    cv_.wait(lock, [this] { return stop_ || (source_ && next_ < blocks_.size()); });
+    cv_.wait(lock, [this] { return stop_ || (source_ && next_ < order_.size()); });
     if (stop_) return;
     const uint64_t run = run_.load();
     source = source_;
-    const uint32_t block = blocks_[next_++];
+    const uint32_t block = order_[next_++];
     lock.unlock();
     if (fork_of != source.get()) {
-      fork = std::make_unique<HintFork>(model_, source);  // a world of this thread's own
+      // a world of this thread's own, kept from the run before when that was
+      // of the same live world (building one takes 0.17 s)
+      if (!fork || !fork->adopt(source)) fork = std::make_unique<HintFork>(model_, source);
       fork_of = source.get();
     }
     const std::optional<Hint> hint = fork->try_block(block, [this, run] { return run_.load() != run; });
@@ -115,6 +129,7 @@ void HintWorker::thread_main() {
       if (!hint) cancelled_tries_.fetch_add(1);
       continue;
     }
+    last_seconds_[block] = hint->sim_seconds;
     auto set = std::make_shared<HintSet>(*latest_);
     set->hints[block] = *hint;
     set->done = set->hints.size() == set->blocks.size();
@@ -122,14 +137,14 @@ void HintWorker::thread_main() {
     latest_ = set;
     const auto listener = listener_;
     if (set->done) {
-      source_.reset();  // the fork's world goes with the last reference
+      source_.reset();  // (the forks keep their worlds for the next run)
       done_cv_.notify_all();
     }
     lock.unlock();
     if (listener) listener(set);
     if (set->done) {
+      // the fork keeps its world for the next run, not the state it was of
       source.reset();
-      fork.reset();
       fork_of = nullptr;
     }
     lock.lock();

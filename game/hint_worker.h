@@ -76,7 +76,9 @@ class HintWorker {
   std::condition_variable cv_, done_cv_;
   std::shared_ptr<const ForkSource> source_;
   std::vector<uint32_t> blocks_;
-  size_t next_ = 0;  // the next block index to hand out
+  std::vector<uint32_t> order_;  // blocks_ in the order they are handed out
+  size_t next_ = 0;              // the next index of order_ to hand out
+  std::map<uint32_t, double> last_seconds_;  // each block's latest try, simulated s
   std::atomic<uint64_t> run_{0};
   bool stop_ = false, cancelled_ = false;
   std::chrono::steady_clock::time_point started_;

@@ -115,7 +115,8 @@ std::shared_ptr<const ForkSource> fork_source(const Game& game) {
                                                    .stacker = game.spheres(ArmId::kStacker),
                                                    .state_hash = w.state_hash(),
                                                    .step = w.step_count(),
-                                                   .rest_key = w.rest_key()});
+                                                   .rest_key = w.rest_key(),
+                                                   .world = w.instance()});
   return s;
 }
 
@@ -134,6 +135,12 @@ HintFork::HintFork(const ArmModel& model, std::shared_ptr<const ForkSource> sour
     : impl_(std::make_unique<Impl>(model, std::move(source))) {}
 
 HintFork::~HintFork() = default;
+
+bool HintFork::adopt(std::shared_ptr<const ForkSource> source) {
+  if (!source || source->world != impl_->source->world) return false;
+  impl_->source = std::move(source);  // (each try restores its state)
+  return true;
+}
 
 uint64_t HintFork::state_hash() const {
   return impl_->source->state_hash;

@@ -68,6 +68,7 @@ struct ForkSource {
   planners::ArmSpheres pusher, stacker;
   uint64_t state_hash = 0, step = 0;
   uint64_t rest_key = 0;  // World::rest_key: the tower as it rests
+  uint64_t world = 0;     // World::instance of the live world
 };
 // the game must have no turn under way (std::logic_error otherwise)
 std::shared_ptr<const ForkSource> fork_source(const Game& game);
@@ -82,6 +83,12 @@ class HintFork {
   ~HintFork();
   HintFork(const HintFork&) = delete;
   HintFork& operator=(const HintFork&) = delete;
+
+  // tries from `source` from now on, with this fork's world, when `source` is
+  // of the same live world as the fork's (World::instance): a later state of
+  // the same game, which the world restores exactly, and no world is built.
+  // False, and nothing changes, for another live world.
+  bool adopt(std::shared_ptr<const ForkSource> source);
 
   // the live state the hints are of (the world's state hash when forked)
   uint64_t state_hash() const;

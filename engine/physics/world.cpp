@@ -1,5 +1,6 @@
 #include "engine/physics/world.h"
 
+#include <atomic>
 #include <cmath>
 #include <mutex>
 
@@ -157,6 +158,8 @@ World::World(const ArmModel& model, const SceneDef& scene, const TowerDef& tower
 
   impl_ = std::make_unique<Impl>();
   Impl& w = *impl_;
+  static std::atomic<uint64_t> worlds_built{0};
+  w.instance = ++worlds_built;
   w.model = model;
   w.scene = scene;
   w.tower = tower;
@@ -277,6 +280,10 @@ void World::step() {
 
 void World::step(int n) {
   for (int i = 0; i < n; ++i) step();
+}
+
+uint64_t World::instance() const {
+  return impl_->instance;
 }
 
 double World::dt() const {

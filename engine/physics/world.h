@@ -99,6 +99,12 @@ class World {
   // quaternions back (every guard_snapshot_every steps). The hints (issue 20)
   // name the tower they are of with it.
   uint64_t rest_key() const;
+  // which world of this process this is: no two worlds built in one process
+  // get the same number (a moved world keeps its own). Worlds built from the
+  // same scene, tower and loose blocks restore each other's states; a fork
+  // (game/hints.h) keeps its world for the next state of the live world it
+  // was built for
+  uint64_t instance() const;
   WorldSnapshot snapshot() const;
   const std::vector<GuardEvent>& guard_events() const;
 

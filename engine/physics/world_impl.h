@@ -94,6 +94,7 @@ struct World::Impl {
   std::vector<physics_detail::Block> blocks;
   std::array<physics_detail::Arm, kNumArms> arms;
 
+  uint64_t instance = 0;  // World::instance
   uint64_t step = 0;
   double time = 0.0;
   double settle_time = 0.0;

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <mutex>
 
 #include "robots/model_io.h"
 
@@ -117,6 +119,83 @@ TEST(HintWorker, TheLookaheadChoiceIsACleanBlockWhenThereIsOne) {
   ASSERT_TRUE(choice);
   EXPECT_NE(*choice, clean);
   EXPECT_EQ(hints.at(*choice).prediction, Prediction::kTight);
+}
+
+// a try from a fork kept from the run before says what a new fork says
+void expect_fresh_fork_agrees(const Game& g, const HintSet& set) {
+  HintFork fork(default_arm_model(), g);
+  for (const auto& [b, w] : set.hints) {
+    const auto h = fork.try_block(b);
+    ASSERT_TRUE(h);
+    EXPECT_EQ(w.prediction, h->prediction) << "block " << b;
+    EXPECT_EQ(w.peak_force, h->peak_force) << "block " << b;
+    EXPECT_EQ(w.moved, h->moved) << "block " << b;
+    EXPECT_EQ(w.sim_seconds, h->sim_seconds) << "block " << b;
+  }
+}
+
+TEST(HintWorker, AForkKeepsItsWorldForTheSameGameOnly) {
+  Game g(default_arm_model(), default_scene_def(), six_levels(5347));
+  Game other(default_arm_model(), default_scene_def(), six_levels(5348));
+  HintFork fork(default_arm_model(), g);
+  EXPECT_FALSE(fork.adopt(fork_source(other)));  // another live world: nothing changes
+  EXPECT_EQ(fork.state_hash(), g.world().state_hash());
+  ASSERT_FALSE(g.select(4));
+  g.run_turn(static_cast<uint64_t>(120.0 / g.world().dt()));
+  ASSERT_FALSE(g.busy());
+  EXPECT_TRUE(fork.adopt(fork_source(g)));
+  EXPECT_EQ(fork.state_hash(), g.world().state_hash());
+
+  // one thread: the world of the first run is used for the second (a turn
+  // later) and not for a third of another game
+  HintWorker worker(default_arm_model(), normal_priority(1));
+  Game h(default_arm_model(), default_scene_def(), six_levels(5349));
+  worker.start(fork_source(h), {3, 7});
+  worker.wait();
+  ASSERT_FALSE(h.select(4));
+  h.run_turn(static_cast<uint64_t>(120.0 / h.world().dt()));
+  worker.start(fork_source(h), {9, 10});
+  const auto second = worker.wait();
+  ASSERT_TRUE(second->done);
+  expect_fresh_fork_agrees(h, *second);
+  worker.start(fork_source(other), {9, 10});
+  const auto third = worker.wait();
+  ASSERT_TRUE(third->done);
+  EXPECT_EQ(third->state_hash, other.world().state_hash());
+  expect_fresh_fork_agrees(other, *third);
+}
+
+TEST(HintWorker, TheLongestTriesOfTheStateBeforeGoFirst) {
+  Game g(default_arm_model(), default_scene_def(), six_levels(5351));
+  std::vector<uint32_t> blocks = legal_blocks(g);
+  blocks.resize(std::min<size_t>(blocks.size(), 6));
+  HintWorker worker(default_arm_model(), normal_priority(1));
+  std::mutex m;
+  std::vector<uint32_t> heard;  // one thread: the order the blocks were handed out
+  worker.set_listener([&](const std::shared_ptr<const HintSet>& set) {
+    std::lock_guard lock(m);
+    for (const auto& [b, h] : set->hints)
+      if (std::find(heard.begin(), heard.end(), b) == heard.end()) heard.push_back(b);
+  });
+  worker.start(fork_source(g), blocks);
+  const auto first = worker.wait();
+  ASSERT_TRUE(first->done);
+  EXPECT_EQ(heard, blocks);  // nothing known yet: as given
+  std::vector<uint32_t> expected = blocks;
+  std::stable_sort(expected.begin(), expected.end(), [&](uint32_t a, uint32_t b) {
+    return first->hints.at(a).sim_seconds > first->hints.at(b).sim_seconds;
+  });
+  ASSERT_NE(expected, blocks);  // (the tries differ in length)
+  {
+    std::lock_guard lock(m);
+    heard.clear();
+  }
+  worker.start(fork_source(g), blocks);
+  const auto second = worker.wait();
+  ASSERT_TRUE(second->done);
+  EXPECT_EQ(second->blocks, blocks);  // the set still lists them as given
+  std::lock_guard lock(m);
+  EXPECT_EQ(heard, expected);
 }
 
 }  // namespace
