@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <mutex>
 
 #include "robots/model_io.h"
@@ -171,31 +172,33 @@ TEST(HintWorker, TheLongestTriesOfTheStateBeforeGoFirst) {
   blocks.resize(std::min<size_t>(blocks.size(), 6));
   HintWorker worker(default_arm_model(), normal_priority(1));
   std::mutex m;
-  std::vector<uint32_t> heard;  // one thread: the order the blocks were handed out
+  std::condition_variable cv;
+  // one thread: the order each run's blocks were handed out (a run's last
+  // call may come after wait() has returned: each call names its run)
+  std::map<uint64_t, std::vector<uint32_t>> heard;
   worker.set_listener([&](const std::shared_ptr<const HintSet>& set) {
     std::lock_guard lock(m);
+    std::vector<uint32_t>& order = heard[set->run];
     for (const auto& [b, h] : set->hints)
-      if (std::find(heard.begin(), heard.end(), b) == heard.end()) heard.push_back(b);
+      if (std::find(order.begin(), order.end(), b) == order.end()) order.push_back(b);
+    cv.notify_all();
   });
-  worker.start(fork_source(g), blocks);
+  const uint64_t first_run = worker.start(fork_source(g), blocks);
   const auto first = worker.wait();
   ASSERT_TRUE(first->done);
-  EXPECT_EQ(heard, blocks);  // nothing known yet: as given
   std::vector<uint32_t> expected = blocks;
   std::stable_sort(expected.begin(), expected.end(), [&](uint32_t a, uint32_t b) {
     return first->hints.at(a).sim_seconds > first->hints.at(b).sim_seconds;
   });
   ASSERT_NE(expected, blocks);  // (the tries differ in length)
-  {
-    std::lock_guard lock(m);
-    heard.clear();
-  }
-  worker.start(fork_source(g), blocks);
+  const uint64_t second_run = worker.start(fork_source(g), blocks);
   const auto second = worker.wait();
   ASSERT_TRUE(second->done);
   EXPECT_EQ(second->blocks, blocks);  // the set still lists them as given
-  std::lock_guard lock(m);
-  EXPECT_EQ(heard, expected);
+  std::unique_lock lock(m);
+  cv.wait(lock, [&] { return heard[second_run].size() == blocks.size(); });  // its last call
+  EXPECT_EQ(heard[first_run], blocks);  // nothing known yet: as given
+  EXPECT_EQ(heard[second_run], expected);
 }
 
 }  // namespace
