@@ -56,11 +56,49 @@ bool wanted(const World::Impl& w, dGeomID a, dGeomID b) {
   return awake_a || awake_b;
 }
 
-void near_callback(void* data, dGeomID a, dGeomID b) {
-  auto& w = *static_cast<World::Impl*>(data);
+void add_pair(World::Impl& w, dGeomID a, dGeomID b) {
   if (!wanted(w, a, b)) return;
   if (tag(a).order > tag(b).order) std::swap(a, b);
   w.pairs.emplace_back(a, b);
+}
+
+// The candidate pairs of this step, as ODE's simple space finds them (every
+// pair of geoms whose boxes overlap, not both on one body) less those that are
+// never wanted, found without testing the pairs that cannot be: only a pair
+// with a geom on an awake body is wanted (two sleeping blocks, or a sleeping
+// block and the ground, are not collided), so each such geom is tested
+// against every geom, and the ~1,500 sleeping pairs of a resting tower are not
+// looked at. The same set as dSpaceCollide's (the pairs are sorted after), so
+// the same contacts, step for step. (No geom here sets ODE's category or
+// collide bits, nor is disabled: the simple space would let every pair
+// through those tests.)
+void candidate_pairs(World::Impl& w) {
+  const int n = dSpaceGetNumGeoms(w.space);
+  if (static_cast<int>(w.geoms.size()) != n) {
+    w.geoms.clear();
+    for (int i = 0; i < n; ++i) w.geoms.push_back(dSpaceGetGeom(w.space, i));
+    std::sort(w.geoms.begin(), w.geoms.end(), [](dGeomID a, dGeomID b) { return tag(a).order < tag(b).order; });
+  }
+  const auto count = static_cast<size_t>(n);
+  w.geom_aabbs.resize(6 * count);
+  w.geom_awake.resize(count);
+  for (size_t i = 0; i < count; ++i) {
+    dGeomGetAABB(w.geoms[i], &w.geom_aabbs[6 * i]);  // (ODE recomputes a moved geom's box)
+    const dBodyID body = dGeomGetBody(w.geoms[i]);
+    w.geom_awake[i] = body && dBodyIsEnabled(body);
+  }
+  for (size_t i = 0; i < count; ++i) {
+    if (!w.geom_awake[i]) continue;
+    const double* a = &w.geom_aabbs[6 * i];
+    const dBodyID body_a = dGeomGetBody(w.geoms[i]);
+    for (size_t j = 0; j < count; ++j) {
+      if (j == i || (w.geom_awake[j] && j < i)) continue;  // (an awake pair once)
+      const double* b = &w.geom_aabbs[6 * j];
+      if (a[0] > b[1] || a[1] < b[0] || a[2] > b[3] || a[3] < b[2] || a[4] > b[5] || a[5] < b[4]) continue;
+      if (dGeomGetBody(w.geoms[j]) == body_a) continue;
+      add_pair(w, w.geoms[i], w.geoms[j]);
+    }
+  }
 }
 
 const ContactDef& surface_for(const PhysicsDef& p, const GeomTag& a, const GeomTag& b) {
@@ -109,7 +147,7 @@ void collide(World::Impl& w) {
   w.pairs.clear();
   w.tool_contacts.clear();
   w.touches.clear();
-  dSpaceCollide(w.space, &w, &near_callback);
+  candidate_pairs(w);
   std::sort(w.pairs.begin(), w.pairs.end(), [](const auto& x, const auto& y) {
     const int xa = tag(x.first).order, ya = tag(y.first).order;
     return xa != ya ? xa < ya : tag(x.second).order < tag(y.second).order;

@@ -101,6 +101,9 @@ struct World::Impl {
   unsigned long rand_seed = 0;
 
   // per-step scratch
+  std::vector<dGeomID> geoms;      // every geom of the space, by GeomTag::order
+  std::vector<double> geom_aabbs;  // 6 a geom: min x, max x, min y, max y, min z, max z
+  std::vector<char> geom_awake;    // on an awake body
   std::vector<std::pair<dGeomID, dGeomID>> pairs;
   std::deque<physics_detail::ToolContact> tool_contacts;
   std::vector<Touch> touches;
