@@ -23,8 +23,8 @@ void TowerWatch::arm(const World& world, const std::set<uint32_t>& ignore) {
 Disturbance TowerWatch::worst(const World& world, const WatchLimits& l) const {
   Disturbance out;
   for (const auto& [id, X_WB0] : reference_) {
-    const Eigen::Isometry3d X_WB = world.block(BlockId{id}).X_WB;
-    const double moved = travelled(world, id, X_WB0);
+    const Eigen::Isometry3d X_WB = world.block(BlockId{id}).X_WB;  // (read once: every step of a turn)
+    const double moved = (X_WB.translation() - X_WB0.translation()).norm();
     const double c = std::clamp(X_WB.linear().col(2).dot(X_WB0.linear().col(2)), -1.0, 1.0);
     const double tilt = std::acos(c);
     if (std::max(moved / l.moved, tilt / l.tilt) > std::max(out.moved / l.moved, out.tilt / l.tilt))
