@@ -13,6 +13,7 @@ constexpr std::pair<const char*, bool TurnDef::*> kSwitchedOnLater[] = {
     {"settle_after_backoff", &TurnDef::settle_after_backoff},  // a backed-off push ended unsettled
     {"limit_room", &TurnDef::limit_room},                      // plans ran up to the joint limits
     {"carry_start_checked", &TurnDef::carry_start_checked},    // a carry's start had a line's margin
+    {"astray_is_risky", &TurnDef::astray_is_risky},            // a block the push turned ended failed
 };
 }  // namespace
 

@@ -267,8 +267,27 @@ void Turn::enter(Phase p) {
       // take the block so, the pusher goes home and the stacker tries again
       if (take_.started()) break;
       const auto error = take_.approach();
-      if (error && error->code != kWaitForOtherArm && !push_.cleared()) enter(Phase::kPusherClear);
-      else check(error);
+      if (error && error->code != kWaitForOtherArm && !push_.cleared()) {
+        enter(Phase::kPusherClear);
+      } else if (const auto astray = error && error->code != kWaitForOtherArm && def_.astray_is_risky
+                                         ? pushed_astray(opening_.block.X_WB, world_.block(BlockId{result_.block}).X_WB,
+                                                         opening_.line.dir_W, opening_.line.depth, def_.push_slide)
+                                         : std::nullopt) {
+        // the pusher is home, the stacker has not moved, the block lies where
+        // the push left it: the tower settles (as after a back-off) and the
+        // turn ends risky
+        const Verdict v{Outcome::kRisky, "block " + std::to_string(result_.block) + " lies astray: the push " + *astray +
+                                             ", and the stacker cannot take it there (" + error->message +
+                                             "); choose another"};
+        if (def_.settle_after_backoff) {
+          backed_off_ = v;
+          enter(Phase::kSettling);
+        } else {
+          finish(v.outcome, v.reason);
+        }
+      } else {
+        check(error);
+      }
       break;
     }
     case Phase::kPusherClear:

@@ -113,6 +113,13 @@ struct TurnDef {
   // Sessions recorded before this field checked it with the line's
   // (game/replay.cpp)
   bool carry_start_checked = true;
+  // a push that left the block turned or shifted from where the take was
+  // planned for it (game/skills/take_skill.h, pushed_astray), after which the
+  // stacker cannot take it, ends risky with the words of both (the tower
+  // moved under the robots: no penalty, choose another), both arms home, not
+  // failed. Sessions recorded before this field ended such turns failed
+  // (game/replay.cpp)
+  bool astray_is_risky = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

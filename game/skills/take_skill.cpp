@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include "game/skills/take.h"
 
@@ -51,6 +54,33 @@ std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const
   move.skip = {block};  // (it is not yet where it will be)
   move.grip = FollowUpGrip{1, block, pushed, b.size};
   return planner.can_plan_free(ArmId::kStacker, move, world.scene().arms[arm_index(ArmId::kPusher)].q_home);
+}
+
+std::optional<std::string> pushed_astray(const Eigen::Isometry3d& X_WB0, const Eigen::Isometry3d& X_WB,
+                                         const Eigen::Vector3d& push_dir_W, double depth, double slide) {
+  constexpr double kTurn = 2.0 * M_PI / 180.0;  // rad
+  constexpr double kSideways = 0.0015;          // m
+  constexpr double kAlong = 0.002;              // m short of or past the planned range
+  const double turned = Eigen::AngleAxisd(X_WB0.linear().transpose() * X_WB.linear()).angle();
+  const Eigen::Vector3d moved = X_WB.translation() - X_WB0.translation();
+  const double along = moved.dot(push_dir_W);
+  const double sideways = (moved - along * push_dir_W).norm();
+  const bool off_range = along < depth - kAlong || along > depth + slide + kAlong;
+  if (turned <= kTurn && sideways <= kSideways && !off_range) return std::nullopt;
+  auto fixed1 = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+    return std::string(buf);
+  };
+  std::vector<std::string> parts;
+  if (turned > kTurn) parts.push_back("turned it " + fixed1(turned * 180.0 / M_PI) + " degrees");
+  if (sideways > kSideways) parts.push_back("moved it " + fixed1(sideways * 1000.0) + " mm sideways");
+  if (off_range)
+    parts.push_back("left it " + fixed1(along * 1000.0) + " mm out where " + fixed1(depth * 1000.0) + "-" +
+                    fixed1((depth + slide) * 1000.0) + " mm was planned");
+  std::string out = parts[0];
+  for (size_t i = 1; i < parts.size(); ++i) out += (i + 1 == parts.size() ? " and " : ", ") + parts[i];
+  return out;
 }
 
 std::optional<double> support_reach(const World& world, const TowerRules& rules, uint32_t block,

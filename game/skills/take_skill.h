@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <set>
+#include <string>
 
 #include "engine/physics/world.h"
 #include "game/skills/skill_planner.h"
@@ -33,6 +34,15 @@ std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const
                                               const TowerRules& rules_after, const TurnDef& def, uint32_t block,
                                               const BlockState& b, const Eigen::Vector3d& push_dir_W, double depth,
                                               const std::set<uint32_t>& line_skip);
+
+// where the push left the block, against the poses can_take_pushed planned
+// the take for (its start pose `X_WB0` moved `depth` to `depth + slide`
+// along `push_dir_W`, not turned): the words for a block turned more than
+// 2 degrees, moved more than 1.5 mm sideways, or pushed 2 mm short of or
+// past that range (e.g. "turned it 8.6 degrees and moved it 3.2 mm sideways");
+// nullopt when it lies as planned
+std::optional<std::string> pushed_astray(const Eigen::Isometry3d& X_WB0, const Eigen::Isometry3d& X_WB,
+                                         const Eigen::Vector3d& push_dir_W, double depth, double slide);
 
 // how far along `push_dir_W` the level under `block` holds it up: the
 // furthest edge of that level's blocks (where they lie), from the block's

@@ -101,6 +101,10 @@ TEST(Replay, ASessionFromBeforeTheCarryStartCheckTakesAsItWasPlayed) {
   expect_off_when_recorded_before("carry_start_checked", &TurnDef::carry_start_checked);
 }
 
+TEST(Replay, ASessionFromBeforeTheAstrayCheckEndsThoseTurnsFailedAsItWasPlayed) {
+  expect_off_when_recorded_before("astray_is_risky", &TurnDef::astray_is_risky);
+}
+
 TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
   GameOptions o;
   o.mode = Mode::kBuild;

@@ -23,6 +23,37 @@ struct TakeFixture {
   }
 };
 
+TEST(TakeSkill, APushedBlockLyingAsPlannedIsNotAstrayAndOneTurnedOrShiftedIs) {
+  const Eigen::Vector3d dir(0, 1, 0);
+  Eigen::Isometry3d X_WB0 = Eigen::Isometry3d::Identity();
+  X_WB0.translation() << 0.01, -0.02, 0.3;
+  X_WB0.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double depth = 0.031, slide = 0.005;
+  auto pushed = [&](double along, double sideways, double yaw_deg) {
+    Eigen::Isometry3d X = X_WB0;
+    X.translation() += along * dir + sideways * Eigen::Vector3d::UnitX();
+    X.linear() = Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()) * X.linear();
+    return X;
+  };
+  // anywhere in the planned range, with the tolerances' jiggle
+  EXPECT_FALSE(pushed_astray(X_WB0, pushed(0.031, 0.0, 0.0), dir, depth, slide));
+  EXPECT_FALSE(pushed_astray(X_WB0, pushed(0.0355, 0.001, 1.5), dir, depth, slide));
+  EXPECT_FALSE(pushed_astray(X_WB0, pushed(0.0295, -0.001, -1.5), dir, depth, slide));
+  // turned, shifted, short or past
+  EXPECT_EQ(pushed_astray(X_WB0, pushed(0.033, 0.0, 8.6), dir, depth, slide), "turned it 8.6 degrees");
+  EXPECT_EQ(pushed_astray(X_WB0, pushed(0.033, -0.0032, 0.0), dir, depth, slide), "moved it 3.2 mm sideways");
+  EXPECT_EQ(pushed_astray(X_WB0, pushed(0.033, 0.0032, -8.6), dir, depth, slide),
+            "turned it 8.6 degrees and moved it 3.2 mm sideways");
+  EXPECT_EQ(pushed_astray(X_WB0, pushed(0.045, 0.0, 0.0), dir, depth, slide),
+            "left it 45.0 mm out where 31.0-36.0 mm was planned");
+  EXPECT_EQ(pushed_astray(X_WB0, pushed(0.020, 0.002, 3.0), dir, depth, slide),
+            "turned it 3.0 degrees, moved it 2.0 mm sideways and left it 20.0 mm out where 31.0-36.0 mm was planned");
+  // a tilt counts as a turn too
+  Eigen::Isometry3d tilted = pushed(0.033, 0.0, 0.0);
+  tilted.linear() = Eigen::AngleAxisd(0.1, dir) * tilted.linear();
+  EXPECT_TRUE(pushed_astray(X_WB0, tilted, dir, depth, slide));
+}
+
 TEST(TakeSkill, AMiddleBlockPushedOutCanBeTaken) {
   TakeFixture f;
   EXPECT_TRUE(f.can_take(f.w.def));
