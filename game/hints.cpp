@@ -107,6 +107,7 @@ std::shared_ptr<const ForkSource> fork_source(const Game& game) {
                                                    .tower = w.tower(),
                                                    .loose = loose_of(w),
                                                    .state = w.peek(),
+                                                   .fallback = w.guard_fallback(),
                                                    .rules = game.rules(),
                                                    .schedule = game.schedule(),
                                                    .def = game.options().turn,
@@ -123,7 +124,12 @@ std::shared_ptr<const ForkSource> fork_source(const Game& game) {
 struct HintFork::Impl {
   Impl(const ArmModel& model, std::shared_ptr<const ForkSource> s)
       : source(std::move(s)), world(model, source->scene, source->tower, source->loose) {
+    restore_source();
+  }
+  // the forked state, and the guard's fallback as the live world's
+  void restore_source() {
     world.restore(source->state);
+    world.set_guard_fallback(source->fallback);
   }
   std::shared_ptr<const ForkSource> source;
   World world;
@@ -137,7 +143,7 @@ HintFork::HintFork(const ArmModel& model, std::shared_ptr<const ForkSource> sour
 HintFork::~HintFork() = default;
 
 bool HintFork::adopt(std::shared_ptr<const ForkSource> source) {
-  if (!source || source->world != impl_->source->world) return false;
+  if (!source || source->world == 0 || source->world != impl_->source->world) return false;
   impl_->source = std::move(source);  // (each try restores its state)
   return true;
 }
@@ -152,7 +158,7 @@ uint64_t HintFork::step() const {
 TurnResult HintFork::play_block(uint32_t block, double max_seconds) {
   Impl& f = *impl_;
   const ForkSource& src = *f.source;
-  f.world.restore(src.state);
+  f.restore_source();
   TowerRules rules = src.rules;
   ArmSchedule schedule = src.schedule;
   Turn turn(TurnContext{f.world, rules, src.pusher, src.stacker, src.def, &schedule}, TurnStart{block, src.seed, false});
@@ -173,7 +179,7 @@ TurnResult HintFork::play_block(uint32_t block, double max_seconds) {
 std::optional<Hint> HintFork::try_block(uint32_t block, const std::function<bool()>& cancelled) {
   Impl& f = *impl_;
   const ForkSource& src = *f.source;
-  f.world.restore(src.state);
+  f.restore_source();
   TowerRules rules = src.rules;
   ArmSchedule schedule = src.schedule;
   Hint h;

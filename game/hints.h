@@ -60,7 +60,8 @@ struct ForkSource {
   SceneDef scene;
   TowerDef tower;
   std::vector<BlockPose> loose;
-  WorldState state;  // the live world's state, read (World::peek)
+  WorldState state;     // the live world's state, read (World::peek)
+  WorldState fallback;  // and its guard's fallback (World::guard_fallback)
   TowerRules rules;
   ArmSchedule schedule;
   TurnDef def;

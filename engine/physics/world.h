@@ -91,6 +91,13 @@ class World {
   // ulp of a quaternion. For forks (game/hints.h) that must not change the
   // live game.
   WorldState peek() const;
+  // the guard's fallback (the latest capture), and one set in its place: a
+  // fork (game/hints.h) takes the live world's with its state, so that its
+  // guard, should it fire, falls back where the live world's would (a
+  // restore leaves the fallback as it was). The setter checks the state is
+  // of this world, as restore does
+  WorldState guard_fallback() const;
+  void set_guard_fallback(const WorldState& state);
   // 64-bit FNV-1a over the exact bytes of every body's pose and velocity
   uint64_t state_hash() const;
   // the same over every body's pose rounded to 1 um and its quaternion to

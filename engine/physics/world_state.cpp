@@ -141,6 +141,16 @@ WorldState World::capture() {
 
 WorldState World::peek() const { return read_state(*impl_); }
 
+WorldState World::guard_fallback() const { return impl_->last_good; }
+
+void World::set_guard_fallback(const WorldState& s) {
+  const Impl& w = *impl_;
+  if (s.blocks.size() != w.blocks.size() || s.arm_bodies.size() != kNumArms * kNumJoints)
+    throw std::invalid_argument("guard fallback: captured from a different world (" + std::to_string(s.blocks.size()) +
+                                " blocks, this world has " + std::to_string(w.blocks.size()) + ")");
+  impl_->last_good = s;
+}
+
 void World::restore(const WorldState& s) {
   Impl& w = *impl_;
   if (s.blocks.size() != w.blocks.size() || s.arm_bodies.size() != kNumArms * kNumJoints)

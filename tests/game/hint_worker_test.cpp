@@ -155,6 +155,7 @@ TEST(HintWorker, AForkKeepsItsWorldForTheSameGameOnly) {
   worker.wait();
   ASSERT_FALSE(h.select(4));
   h.run_turn(static_cast<uint64_t>(120.0 / h.world().dt()));
+  ASSERT_FALSE(h.busy());
   worker.start(fork_source(h), {9, 10});
   const auto second = worker.wait();
   ASSERT_TRUE(second->done);
@@ -170,12 +171,12 @@ TEST(HintWorker, TheLongestTriesOfTheStateBeforeGoFirst) {
   Game g(default_arm_model(), default_scene_def(), six_levels(5351));
   std::vector<uint32_t> blocks = legal_blocks(g);
   blocks.resize(std::min<size_t>(blocks.size(), 6));
-  HintWorker worker(default_arm_model(), normal_priority(1));
   std::mutex m;
   std::condition_variable cv;
   // one thread: the order each run's blocks were handed out (a run's last
   // call may come after wait() has returned: each call names its run)
   std::map<uint64_t, std::vector<uint32_t>> heard;
+  HintWorker worker(default_arm_model(), normal_priority(1));  // (joined before what its listener uses goes)
   worker.set_listener([&](const std::shared_ptr<const HintSet>& set) {
     std::lock_guard lock(m);
     std::vector<uint32_t>& order = heard[set->run];

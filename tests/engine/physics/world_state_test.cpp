@@ -160,5 +160,34 @@ TEST(WorldState, GuardRestoresTheLastGoodStateWhenABodyExplodes) {
   EXPECT_EQ(w.guard_events().size(), 1u);
 }
 
+TEST(WorldState, AFallbackTakenFromAnotherWorldIsWhereItsGuardFallsBack) {
+  // a fork: another world, given the live world's state and its fallback
+  const SceneDef scene = default_scene_def();
+  World live(default_arm_model(), scene, small_tower());
+  live.step(10);
+  live.capture();  // the guard's fallback
+  const uint64_t fallback_hash = live.state_hash();
+  live.step(7);    // the state forked, later than the fallback
+  World fork(default_arm_model(), scene, small_tower());
+  WorldState bad = live.peek();
+  bad.blocks[5].lvel = {1e4, 0.0, 0.0};
+  bad.blocks[5].enabled = true;
+  fork.restore(bad);
+  fork.set_guard_fallback(live.guard_fallback());
+  fork.step();
+  ASSERT_EQ(fork.guard_events().size(), 1u);
+  EXPECT_EQ(fork.state_hash(), fallback_hash);  // where the live world's guard would have gone
+  EXPECT_EQ(fork.step_count(), 10u);
+  // a fallback of another world is refused, naming the counts
+  WorldState foreign = live.guard_fallback();
+  foreign.blocks.pop_back();
+  try {
+    fork.set_guard_fallback(foreign);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("guard fallback"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace jenga
