@@ -279,6 +279,7 @@ void Turn::enter(Phase p) {
         const Verdict v{Outcome::kRisky, "block " + std::to_string(result_.block) + " lies astray: the push " + *astray +
                                              ", and the stacker cannot take it there (" + error->message +
                                              "); choose another"};
+        astray_ = true;
         if (def_.settle_after_backoff) {
           backed_off_ = v;
           enter(Phase::kSettling);
@@ -573,7 +574,14 @@ void Turn::after_step() {
           (world_.awake_blocks() == 0 || t > def_.settle_max)) {
         std::map<uint32_t, Eigen::Isometry3d> poses;
         for (const BlockState& b : world_.blocks()) poses[b.id.index] = b.X_WB;
-        const FallReport fall = rules_.check_fall(poses);
+        // a block left astray goes back into the books where it came from:
+        // the referee looks at it too (it may have tipped or be out too far)
+        std::optional<TowerRules> with_block;
+        if (astray_) {
+          with_block = rules_;
+          with_block->place(result_.block, result_.from);
+        }
+        const FallReport fall = (with_block ? *with_block : rules_).check_fall(poses);
         if (fall.fallen) {
           finish(Outcome::kFallen, (backed_off_ ? "the tower fell after the pusher backed off: " : "the tower fell: ") +
                                        fall.reason);

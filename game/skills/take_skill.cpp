@@ -63,10 +63,11 @@ std::optional<std::string> pushed_astray(const Eigen::Isometry3d& X_WB0, const E
   constexpr double kAlong = 0.002;              // m short of or past the planned range
   const double turned = Eigen::AngleAxisd(X_WB0.linear().transpose() * X_WB.linear()).angle();
   const Eigen::Vector3d moved = X_WB.translation() - X_WB0.translation();
-  const double along = moved.dot(push_dir_W);
-  const double sideways = (moved - along * push_dir_W).norm();
+  const double along = moved.dot(push_dir_W);  // (the push is horizontal)
+  const double vertical = moved.z();
+  const double sideways = (moved - along * push_dir_W - vertical * Eigen::Vector3d::UnitZ()).norm();
   const bool off_range = along < depth - kAlong || along > depth + slide + kAlong;
-  if (turned <= kTurn && sideways <= kSideways && !off_range) return std::nullopt;
+  if (turned <= kTurn && sideways <= kSideways && std::abs(vertical) <= kSideways && !off_range) return std::nullopt;
   auto fixed1 = [](double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.1f", v);
@@ -75,6 +76,8 @@ std::optional<std::string> pushed_astray(const Eigen::Isometry3d& X_WB0, const E
   std::vector<std::string> parts;
   if (turned > kTurn) parts.push_back("turned it " + fixed1(turned * 180.0 / M_PI) + " degrees");
   if (sideways > kSideways) parts.push_back("moved it " + fixed1(sideways * 1000.0) + " mm sideways");
+  if (std::abs(vertical) > kSideways)
+    parts.push_back((vertical < 0 ? "dropped it " : "lifted it ") + fixed1(std::abs(vertical) * 1000.0) + " mm");
   if (off_range)
     parts.push_back("left it " + fixed1(along * 1000.0) + " mm out where " + fixed1(depth * 1000.0) + "-" +
                     fixed1((depth + slide) * 1000.0) + " mm was planned");

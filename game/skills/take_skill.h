@@ -38,7 +38,7 @@ std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const
 // where the push left the block, against the poses can_take_pushed planned
 // the take for (its start pose `X_WB0` moved `depth` to `depth + slide`
 // along `push_dir_W`, not turned): the words for a block turned more than
-// 2 degrees, moved more than 1.5 mm sideways, or pushed 2 mm short of or
+// 2 degrees, moved more than 1.5 mm sideways or up or down, or pushed 2 mm short of or
 // past that range (e.g. "turned it 8.6 degrees and moved it 3.2 mm sideways");
 // nullopt when it lies as planned
 std::optional<std::string> pushed_astray(const Eigen::Isometry3d& X_WB0, const Eigen::Isometry3d& X_WB,

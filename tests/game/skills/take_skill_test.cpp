@@ -48,6 +48,9 @@ TEST(TakeSkill, APushedBlockLyingAsPlannedIsNotAstrayAndOneTurnedOrShiftedIs) {
             "left it 45.0 mm out where 31.0-36.0 mm was planned");
   EXPECT_EQ(pushed_astray(X_WB0, pushed(0.020, 0.002, 3.0), dir, depth, slide),
             "turned it 3.0 degrees, moved it 2.0 mm sideways and left it 20.0 mm out where 31.0-36.0 mm was planned");
+  Eigen::Isometry3d sunk = pushed(0.033, 0.0, 0.0);
+  sunk.translation().z() -= 0.004;
+  EXPECT_EQ(pushed_astray(X_WB0, sunk, dir, depth, slide), "dropped it 4.0 mm");
   // a tilt counts as a turn too
   Eigen::Isometry3d tilted = pushed(0.033, 0.0, 0.0);
   tilted.linear() = Eigen::AngleAxisd(0.1, dir) * tilted.linear();
