@@ -73,6 +73,8 @@ void add_pair(World::Impl& w, dGeomID a, dGeomID b) {
 // collide bits, nor is disabled: the simple space would let every pair
 // through those tests.)
 void candidate_pairs(World::Impl& w) {
+  // (every geom is made with the world and none is removed: the list is
+  // read once; a world that replaced a geom would have to clear it)
   const int n = dSpaceGetNumGeoms(w.space);
   if (static_cast<int>(w.geoms.size()) != n) {
     w.geoms.clear();
