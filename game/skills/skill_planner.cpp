@@ -379,10 +379,16 @@ std::optional<SkillError> SkillPlanner::plan_line(ArmId arm, const Eigen::Isomet
   opt.accel = 4.0 * speed;
   const planners::CartesianResult r = planners::plan_cartesian(
       model, world_.base_pose(arm), tool.X_FT, start_q(arm), X_WT, &lc.checker, &lc.motion, opt);
-  if (!r.ok())
+  if (!r.ok()) {
+    std::string why = r.message;
+    // a start in collision says with what (the line's checker, as it judged)
+    if (r.status == planners::CartesianStatus::kCollision && r.failed_sample == 0)
+      if (const planners::CollisionReport c = lc.checker.first_collision(start_q(arm)); c.collision())
+        why += ": " + planners::describe(c, model, lc.scene);
     return failure_or_wait(arm, SkillError{std::string("line_") + planners::to_string(r.status),
                                            std::string(to_string(arm)) + " cannot " + what +
-                                               " in a straight line: " + r.message});
+                                               " in a straight line: " + why});
+  }
   if (!start_motion(arm, r.trajectory, std::make_shared<const planners::ArmSpheres>(lc.spheres)))
     return wait_error(arm, "to " + what);
   return std::nullopt;
