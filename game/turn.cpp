@@ -255,7 +255,21 @@ void Turn::enter(Phase p) {
       check(push_.push_out());
       break;
     case Phase::kPusherRetract:
-      if (!check(push_.back_off())) break;
+      if (const auto error = push_.back_off()) {
+        // a push found tight or risky whose straight back-off cannot be
+        // planned (its start against a block the push moved) backs out as
+        // after a failure, the blocks left out of the check (physics has
+        // them), and ends with its verdict once the pusher is home
+        if (error->code != kWaitForOtherArm && def_.backoff_recovers && (push_.tight() || push_.risky())) {
+          const Verdict v = *decided();
+          backoff_verdict_ = Verdict{v.outcome, v.reason + " (the pusher backed out with the blocks left out of the check: " +
+                                                    error->message + ")"};
+          enter(Phase::kPusherRecovering);
+        } else {
+          check(error);
+        }
+        break;
+      }
       if (push_.tight() || push_.risky() || !owns(ArmId::kStacker)) break;
       // the stacker sets off while the pusher backs out, unless their timed
       // motions would meet (the planner checks them against each other); if
@@ -564,6 +578,16 @@ void Turn::after_step() {
         // free and home: now the turn's own approach
         freeing_ = false;
         enter(Phase::kPusherApproach);
+        break;
+      }
+      if (backoff_verdict_) {
+        // home after backing out of a tight or risky push: as any back-off
+        if (def_.settle_after_backoff) {
+          backed_off_ = backoff_verdict_;
+          enter(Phase::kSettling);
+        } else {
+          finish(backoff_verdict_->outcome, backoff_verdict_->reason);
+        }
         break;
       }
       result_.failure = recover_failure_;

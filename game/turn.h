@@ -240,6 +240,8 @@ class Turn {
   Recovery recovery_ = Recovery::kRising;
   std::string recover_failure_, recover_reason_;  // why the turn failed, reported once recovered
   Outcome recover_outcome_ = Outcome::kFailed;    // (risky: the block was put back)
+  // a tight or risky push backing out as after a failure (its straight back-off could not be planned)
+  std::optional<Verdict> backoff_verdict_;
   bool astray_ = false;  // the push left the block where the stacker cannot take it (risky)
   std::optional<Verdict> backed_off_;  // tight or risky: the tower settles before the turn ends with it
   std::string pull_disturbed_;                    // what moved while the block was pulled

@@ -120,6 +120,12 @@ struct TurnDef {
   // failed. Sessions recorded before this field ended such turns failed
   // (game/replay.cpp)
   bool astray_is_risky = true;
+  // a push found tight or risky whose straight back-off cannot be planned
+  // (it would start against a block the push moved) backs out along the
+  // push with the blocks left out of the check, as after a failure, and ends
+  // tight or risky once the pusher is home. Sessions recorded before this
+  // field ended such turns failed (game/replay.cpp)
+  bool backoff_recovers = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

@@ -105,6 +105,10 @@ TEST(Replay, ASessionFromBeforeTheAstrayCheckEndsThoseTurnsFailedAsItWasPlayed) 
   expect_off_when_recorded_before("astray_is_risky", &TurnDef::astray_is_risky);
 }
 
+TEST(Replay, ASessionFromBeforeTheBackOffRecoveryEndsThoseTurnsFailedAsItWasPlayed) {
+  expect_off_when_recorded_before("backoff_recovers", &TurnDef::backoff_recovers);
+}
+
 TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
   GameOptions o;
   o.mode = Mode::kBuild;

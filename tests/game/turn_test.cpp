@@ -464,5 +464,34 @@ TEST(Turn, WithoutAGameAMiddleBlockEndsOnTop) {
   EXPECT_EQ(r.phases.back().first, Phase::kSettling);
 }
 
+// issue 17's recovery: in the honest autoplay game of seed 14351 (18
+// levels), turn 35 pushes block 27 (level 9) and tilts block 33 two levels
+// up against the stick; the straight back-off then starts against block 33.
+// The pusher backs out as after a failure, the turn ends risky (it failed
+// before TurnDef::backoff_recovers), and both arms are home
+TEST(Turn, ARiskyPushWhoseBackOffStartsAgainstABlockBacksOutAndEndsRisky) {
+  GameOptions o;
+  o.levels = 18;
+  o.seed = 14351;
+  o.mode = Mode::kAutoplay;
+  Game g(default_arm_model(), default_scene_def(), o);
+  const auto max_steps = static_cast<uint64_t>(400.0 / g.world().dt());
+  for (uint64_t i = 0; i < max_steps && g.history().size() < 35 && !g.over(); ++i) g.step();
+  ASSERT_GE(g.history().size(), 35u);
+  for (size_t k = 0; k < 35; ++k)
+    EXPECT_NE(g.history()[k].outcome, Outcome::kFailed) << "turn " << k + 1 << ": " << g.history()[k].reason;
+  const TurnResult& r = g.history()[34];
+  EXPECT_EQ(r.block, 27u);
+  EXPECT_EQ(r.outcome, Outcome::kRisky) << r.reason;
+  EXPECT_NE(r.reason.find("the pusher backed out with the blocks left out of the check"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("start in collision: tool against box 'block 33'"), std::string::npos) << r.reason;
+  EXPECT_TRUE(r.failure.empty()) << r.failure;
+  // home, both of them (the servos within a mrad)
+  for (const ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
+    const JointVector q = g.world().joint_state(arm).q;
+    EXPECT_LT((q - default_scene_def().arms[arm_index(arm)].q_home).cwiseAbs().maxCoeff(), 1e-3) << to_string(arm);
+  }
+}
+
 }  // namespace
 }  // namespace jenga::game
