@@ -232,6 +232,17 @@ void Turn::finish(Outcome outcome, const std::string& reason) {
   runner_.end(Phase::kDone);
 }
 
+void Turn::end_backed_off(const Verdict& v) {
+  // the tower settles and the referee looks before the turn ends with the
+  // verdict (sessions from before settle_after_backoff ended it at once)
+  if (def_.settle_after_backoff) {
+    backed_off_ = v;
+    enter(Phase::kSettling);
+  } else {
+    finish(v.outcome, v.reason);
+  }
+}
+
 bool Turn::check(const std::optional<SkillError>& error) {
   if (!error) return true;
   if (error->code == kWaitForOtherArm) runner_.wait();
@@ -294,12 +305,7 @@ void Turn::enter(Phase p) {
                                              ", and the stacker cannot take it there (" + error->message +
                                              "); choose another"};
         astray_ = true;
-        if (def_.settle_after_backoff) {
-          backed_off_ = v;
-          enter(Phase::kSettling);
-        } else {
-          finish(v.outcome, v.reason);
-        }
+        end_backed_off(v);
       } else {
         check(error);
       }
@@ -489,11 +495,8 @@ void Turn::after_step() {
         const auto v = decided();
         if (!v) {
           enter(Phase::kStackerApproach);
-        } else if (def_.settle_after_backoff) {
-          backed_off_ = v;
-          enter(Phase::kSettling);
         } else {
-          finish(v->outcome, v->reason);
+          end_backed_off(*v);
         }
       }
       break;
@@ -581,13 +584,7 @@ void Turn::after_step() {
         break;
       }
       if (backoff_verdict_) {
-        // home after backing out of a tight or risky push: as any back-off
-        if (def_.settle_after_backoff) {
-          backed_off_ = backoff_verdict_;
-          enter(Phase::kSettling);
-        } else {
-          finish(backoff_verdict_->outcome, backoff_verdict_->reason);
-        }
+        end_backed_off(*backoff_verdict_);  // home after backing out of a tight or risky push
         break;
       }
       result_.failure = recover_failure_;

@@ -212,6 +212,8 @@ class Turn {
   std::set<uint32_t> all_blocks() const;  // every block of the world (the recovery leaves them out)
   void fail(const std::string& failure, const std::string& reason);
   void finish(Outcome outcome, const std::string& reason);
+  // a push backed off from (tight, risky, or its block left astray): the turn ends with `v`
+  void end_backed_off(const Verdict& v);
   bool motion_done(ArmId arm) const { return planner_.motion_done(arm); }
   // false on an error: a wait (the other arm is in the way) plans the phase
   // again once the other arm rests; anything else fails the turn

@@ -83,21 +83,21 @@ void candidate_pairs(World::Impl& w) {
   }
   const auto count = static_cast<size_t>(n);
   w.geom_aabbs.resize(6 * count);
+  w.geom_bodies.resize(count);
   w.geom_awake.resize(count);
   for (size_t i = 0; i < count; ++i) {
     dGeomGetAABB(w.geoms[i], &w.geom_aabbs[6 * i]);  // (ODE recomputes a moved geom's box)
-    const dBodyID body = dGeomGetBody(w.geoms[i]);
-    w.geom_awake[i] = body && dBodyIsEnabled(body);
+    w.geom_bodies[i] = dGeomGetBody(w.geoms[i]);
+    w.geom_awake[i] = w.geom_bodies[i] && dBodyIsEnabled(w.geom_bodies[i]);
   }
   for (size_t i = 0; i < count; ++i) {
     if (!w.geom_awake[i]) continue;
     const double* a = &w.geom_aabbs[6 * i];
-    const dBodyID body_a = dGeomGetBody(w.geoms[i]);
     for (size_t j = 0; j < count; ++j) {
       if (j == i || (w.geom_awake[j] && j < i)) continue;  // (an awake pair once)
       const double* b = &w.geom_aabbs[6 * j];
       if (a[0] > b[1] || a[1] < b[0] || a[2] > b[3] || a[3] < b[2] || a[4] > b[5] || a[5] < b[4]) continue;
-      if (dGeomGetBody(w.geoms[j]) == body_a) continue;
+      if (w.geom_bodies[j] == w.geom_bodies[i]) continue;
       add_pair(w, w.geoms[i], w.geoms[j]);
     }
   }

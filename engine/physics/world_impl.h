@@ -103,6 +103,7 @@ struct World::Impl {
   // per-step scratch
   std::vector<dGeomID> geoms;      // every geom of the space, by GeomTag::order
   std::vector<double> geom_aabbs;  // 6 a geom: min x, max x, min y, max y, min z, max z
+  std::vector<dBodyID> geom_bodies;  // each geom's body (null: static)
   std::vector<char> geom_awake;    // on an awake body
   std::vector<std::pair<dGeomID, dGeomID>> pairs;
   std::deque<physics_detail::ToolContact> tool_contacts;

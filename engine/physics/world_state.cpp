@@ -143,20 +143,26 @@ WorldState World::peek() const { return read_state(*impl_); }
 
 WorldState World::guard_fallback() const { return impl_->last_good; }
 
-void World::set_guard_fallback(const WorldState& s) {
-  const Impl& w = *impl_;
+namespace {
+
+// std::invalid_argument("<what>: captured from a different world (...)") unless `s` has this world's bodies
+void check_of_this_world(const World::Impl& w, const WorldState& s, const char* what) {
   if (s.blocks.size() != w.blocks.size() || s.arm_bodies.size() != kNumArms * kNumJoints)
-    throw std::invalid_argument("guard fallback: captured from a different world (" + std::to_string(s.blocks.size()) +
-                                " blocks, this world has " + std::to_string(w.blocks.size()) + ")");
+    throw std::invalid_argument(std::string(what) + ": captured from a different world (" +
+                                std::to_string(s.blocks.size()) + " blocks, this world has " +
+                                std::to_string(w.blocks.size()) + ")");
+}
+
+}  // namespace
+
+void World::set_guard_fallback(const WorldState& s) {
+  check_of_this_world(*impl_, s, "guard fallback");
   impl_->last_good = s;
 }
 
 void World::restore(const WorldState& s) {
   Impl& w = *impl_;
-  if (s.blocks.size() != w.blocks.size() || s.arm_bodies.size() != kNumArms * kNumJoints)
-    throw std::invalid_argument("state: captured from a different world (" +
-                                std::to_string(s.blocks.size()) + " blocks, this world has " +
-                                std::to_string(w.blocks.size()) + ")");
+  check_of_this_world(w, s, "state");
   // a non-finite state would reach ODE's collision code, which aborts on NaN
   auto finite = [](const BodyState& b) {
     for (double x : b.pos)
