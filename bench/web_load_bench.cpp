@@ -76,7 +76,7 @@ struct RoomResult {
   double events_per_s = 0;
   std::vector<double> rest_ms;
   int rest_errors = 0;
-  double renders_per_s = 0, draws_per_s = 0;
+  double renders_per_s = 0, draws_per_s = 0, redrawn = 0;
   int frame_w = 0, frame_h = 0;
   int turns = 0;
 };
@@ -148,7 +148,7 @@ LoadResult load_run(const Args& args, const std::vector<RoomPlan>& plans,
   out.load = load_average();
   std::vector<std::vector<long>> frames0(plans.size());
   std::vector<long> events0(plans.size(), 0);
-  std::vector<uint64_t> renders0, draws0;
+  std::vector<uint64_t> renders0, draws0, redrawn0;
   std::vector<double> sim0;
   for (size_t r = 0; r < plans.size(); ++r) {
     for (auto& t : tabs[r]) {
@@ -157,6 +157,7 @@ LoadResult load_run(const Args& args, const std::vector<RoomPlan>& plans,
       t->reset_gap();
     }
     renders0.push_back(rts[r]->renders());
+    redrawn0.push_back(rts[r]->redrawn_ppm());
     draws0.push_back(rts[r]->draws());
     sim0.push_back(rts[r]->published()->snapshot.time);
   }
@@ -191,6 +192,9 @@ LoadResult load_run(const Args& args, const std::vector<RoomPlan>& plans,
     rr.turns = static_cast<int>(p->game.turns());
     rr.renders_per_s = static_cast<double>(rts[r]->renders() - renders0[r]) / wall;
     rr.draws_per_s = static_cast<double>(rts[r]->draws() - draws0[r]) / wall;
+    if (rts[r]->renders() > renders0[r])
+      rr.redrawn = 1e-6 * static_cast<double>(rts[r]->redrawn_ppm() - redrawn0[r]) /
+                   static_cast<double>(rts[r]->renders() - renders0[r]);
     long events = 0;
     for (size_t i = 0; i < tabs[r].size(); ++i) {
       const Tab& t = *tabs[r][i];
@@ -298,6 +302,8 @@ void print_rooms(const Args& args, const LoadResult& anchor, const LoadResult& r
   t.push_back(row(
       "renders / draws a second",
       [](const RoomResult& r) { return fmt("%.1f / %.1f", r.renders_per_s, r.draws_per_s); }, ""));
+  t.push_back(row(
+      "pixels drawn a render", [](const RoomResult& r) { return fmt("%.0f %%", 100.0 * r.redrawn); }, ""));
   t.push_back(row(
       "picture served",
       [](const RoomResult& r) {

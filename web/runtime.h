@@ -138,6 +138,9 @@ struct StreamSlot {
   double drawn_t = -1;                       // s into it
   bool drawn = false;
   std::chrono::steady_clock::time_point due{};
+  // the renderer's canvas of the frames it is the first stream of (a view
+  // drawn on a canvas of its own redraws only what changed); never 0
+  uint64_t canvas = 0;
 };
 
 // a frame that went out (for picking with the camera of the frame a user clicked)
@@ -283,6 +286,9 @@ class GameRuntime {
   uint64_t draws() const { return draws_.load(); }
   // frames sent again because nothing in the picture changed (a tower at rest)
   uint64_t repeats() const { return repeats_.load(); }
+  // the share of a render's pixels drawn again, summed over the renders (in
+  // millionths): a view drawn on its own canvas redraws what changed only
+  uint64_t redrawn_ppm() const { return redrawn_ppm_.load(); }
   Presence& presence() { return presence_; }
 
   // one picture on the render thread (for /frame.jpg and /frame.png); waits
@@ -378,7 +384,7 @@ class GameRuntime {
   mutable std::mutex streams_mutex_;
   std::vector<std::shared_ptr<StreamSlot>> streams_;
   std::deque<FrameRecord> sent_frames_;
-  std::atomic<uint64_t> renders_{0}, draws_{0}, repeats_{0};
+  std::atomic<uint64_t> renders_{0}, draws_{0}, repeats_{0}, redrawn_ppm_{0};
   // render thread: what the live picture shows, apart from the camera and the
   // overlays. A new generation when the published state differs from the
   // last one in what is drawn (the bodies beyond the rest key's micrometre,
@@ -402,6 +408,9 @@ class GameRuntime {
   // raised when drawing takes longer than the frame period, so that the default
   // view keeps its rate and the simulation its CPU
   int own_view_stride_ = 1;
+  std::atomic<uint64_t> next_canvas_{1};
+  // render thread: the canvases drawn on, dropped once their stream closes
+  std::vector<uint64_t> drawn_canvases_;
 
   std::mutex render_mutex_;
   std::deque<std::shared_ptr<RenderJob>> render_jobs_;

@@ -63,6 +63,7 @@ std::shared_ptr<StreamSlot> GameRuntime::open_stream(const std::string& viewer, 
   auto slot = std::make_shared<StreamSlot>();
   slot->viewer = viewer;
   slot->size = size;
+  slot->canvas = next_canvas_.fetch_add(1);
   if (!viewer.empty()) viewers_.opened(viewer, size.width, size.height);
   {
     std::lock_guard lock(streams_mutex_);
@@ -144,6 +145,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
   struct Group {
     OrbitView view;
     StreamSize size;
+    uint64_t canvas = 0;  // its first stream's
     bool own = false;
     std::vector<StreamSlot*> slots;
     std::shared_ptr<Playback> playback;  // nullptr: the live game
@@ -175,7 +177,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
              x.playback == playback && x.t == t;
     });
     if (g == groups.end()) {
-      groups.push_back({v, slot->size, distinct, {}, playback, t});
+      groups.push_back({v, slot->size, slot->canvas, distinct, {}, playback, t});
       g = groups.end() - 1;
     }
     g->slots.push_back(slot.get());
@@ -185,8 +187,12 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
   for (const Group& g : groups) {
     try {
       const Camera cam = picture_camera(g.view, g.size.width, g.size.height);
-      const FrameView fv = renderer.render_frame(build_scene(
-          g.playback ? motion_scene_input(g.playback->frame_at(g.t), scene_, model_, cam) : scene_input(*p, cam)));
+      const FrameView fv = renderer.render_frame(
+          build_scene(g.playback ? motion_scene_input(g.playback->frame_at(g.t), scene_, model_, cam)
+                                 : scene_input(*p, cam)),
+          g.canvas);
+      if (std::find(drawn_canvases_.begin(), drawn_canvases_.end(), g.canvas) == drawn_canvases_.end())
+        drawn_canvases_.push_back(g.canvas);
       auto frame = std::make_shared<Frame>();
       frame->jpeg = encoder.encode_pixels(fv.rgba, fv.width, fv.height, 4, true, jpeg);
       frame->width = fv.width;
@@ -195,6 +201,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
       record_sent({frame->seq, cam, p, g.playback != nullptr});
       // counted before a viewer can have the frame
       renders_.fetch_add(1);
+      redrawn_ppm_.fetch_add(static_cast<uint64_t>(std::lround(renderer.last_timings().redrawn * 1e6)));
       draws_.fetch_add(g.slots.size());
       for (StreamSlot* s : g.slots) {
         s->hub.publish(frame);
@@ -229,6 +236,12 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     draws_.fetch_add(1);
     s->hub.publish(it->second);
   }
+  // the canvases of streams that closed
+  std::erase_if(drawn_canvases_, [&](uint64_t c) {
+    const bool open = std::any_of(slots.begin(), slots.end(), [&](const auto& s) { return s->canvas == c; });
+    if (!open) renderer.drop_canvas(c);
+    return !open;
+  });
   const std::chrono::duration<double> took = Clock::now() - start;
   // own views give way first: drawing that overran the period spaces them out
   if (any_own) {

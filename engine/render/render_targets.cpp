@@ -68,6 +68,14 @@ void RenderTargets::ensure_size(int w, int h, int msaa_samples) {
   } else {
     color_fbo = resolve_fbo;
   }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void RenderTargets::ensure_id_size(int w, int h) {
+  if (w == id_width && h == id_height) return;
+  destroy_id();
+  id_width = w;
+  id_height = h;
   id_rb = renderbuffer(GL_RGBA8, w, h, 0);
   id_depth_rb = renderbuffer(GL_DEPTH_COMPONENT24, w, h, 0);
   id_fbo = framebuffer(id_rb, id_depth_rb, "id");
@@ -75,19 +83,28 @@ void RenderTargets::ensure_size(int w, int h, int msaa_samples) {
 }
 
 void RenderTargets::destroy_sized() {
-  if (color_fbo != resolve_fbo) glDeleteFramebuffers(1, &color_fbo);
-  for (GLuint* f : {&resolve_fbo, &id_fbo}) glDeleteFramebuffers(1, f);
-  for (GLuint* r : {&color_rb, &depth_rb, &resolve_rb, &resolve_depth_rb, &id_rb, &id_depth_rb})
+  if (color_fbo != resolve_fbo && color_fbo != 0) glDeleteFramebuffers(1, &color_fbo);
+  if (resolve_fbo != 0) glDeleteFramebuffers(1, &resolve_fbo);
+  for (GLuint* r : {&color_rb, &depth_rb, &resolve_rb, &resolve_depth_rb})
     if (*r != 0) glDeleteRenderbuffers(1, r);
-  color_fbo = color_rb = depth_rb = resolve_fbo = resolve_rb = resolve_depth_rb = id_fbo = id_rb = id_depth_rb = 0;
+  color_fbo = color_rb = depth_rb = resolve_fbo = resolve_rb = resolve_depth_rb = 0;
   width = height = 0;
   samples = -1;
 }
 
+void RenderTargets::destroy_id() {
+  if (id_fbo != 0) glDeleteFramebuffers(1, &id_fbo);
+  for (GLuint* r : {&id_rb, &id_depth_rb})
+    if (*r != 0) glDeleteRenderbuffers(1, r);
+  id_fbo = id_rb = id_depth_rb = 0;
+  id_width = id_height = 0;
+}
+
 void RenderTargets::destroy() {
   destroy_sized();
-  glDeleteFramebuffers(1, &shadow_fbo);
-  glDeleteTextures(1, &shadow_tex);
+  destroy_id();
+  if (shadow_fbo != 0) glDeleteFramebuffers(1, &shadow_fbo);
+  if (shadow_tex != 0) glDeleteTextures(1, &shadow_tex);
   shadow_fbo = shadow_tex = 0;
 }
 

@@ -84,6 +84,7 @@ Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(
     throw std::invalid_argument("RenderOptions.shadow_map_size: must be 16..8192");
   if (options.pcf_taps != 1 && options.pcf_taps != 2 && options.pcf_taps != 4)
     throw std::invalid_argument("RenderOptions.pcf_taps: must be 1, 2 or 4");
+  if (options.max_canvases < 1) throw std::invalid_argument("RenderOptions.max_canvases: must be at least 1");
   const int attribs[] = {OSMESA_FORMAT,     OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
   m.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
@@ -108,6 +109,7 @@ Renderer::~Renderer() {
   if (m.ctx == nullptr) return;
   m.make_current();
   m.targets.destroy();
+  for (auto& [id, c] : m.canvases) c.targets.destroy();
   for (auto& mesh : m.meshes) gl::destroy(mesh);
   for (auto& mesh : m.shadow_meshes) gl::destroy(mesh);
   glDeleteVertexArrays(1, &m.empty_vao);
@@ -117,6 +119,29 @@ Renderer::~Renderer() {
 }
 
 const RenderOptions& Renderer::options() const { return impl_->options; }
+
+void Renderer::drop_canvas(uint64_t canvas) {
+  Impl& m = *impl_;
+  const auto it = m.canvases.find(canvas);
+  if (it == m.canvases.end()) return;
+  m.make_current();
+  it->second.targets.destroy();
+  m.canvases.erase(it);
+}
+
+size_t Renderer::canvases() const { return impl_->canvases.size(); }
+
+Renderer::Impl::Canvas& Renderer::Impl::canvas(uint64_t id) {
+  const auto it = canvases.find(id);
+  if (it != canvases.end()) return it->second;
+  if (static_cast<int>(canvases.size()) >= options.max_canvases) {
+    auto oldest = std::min_element(canvases.begin(), canvases.end(),
+                                   [](const auto& a, const auto& b) { return a.second.last_used < b.second.last_used; });
+    oldest->second.targets.destroy();
+    canvases.erase(oldest);
+  }
+  return canvases[id];
+}
 const RenderTimings& Renderer::last_timings() const { return impl_->timings; }
 
 std::string Renderer::gl_renderer() const {
@@ -277,11 +302,11 @@ void Renderer::Impl::measure_reach(const RenderScene& scene, double texel_m) {
   }
 }
 
-std::vector<PixelRect> Renderer::Impl::changed_rects() const {
+std::vector<PixelRect> Renderer::Impl::changed_rects(const Canvas& last) const {
   std::vector<PixelRect> parts;
   for (size_t i = 0; i < drawn.size(); ++i)
-    if (std::memcmp(&drawn[i], &last_drawn[i], sizeof(gl::Instance)) != 0)
-      for (const PixelRect& r : {reach[i], last_reach[i]})
+    if (std::memcmp(&drawn[i], &last.drawn[i], sizeof(gl::Instance)) != 0)
+      for (const PixelRect& r : {reach[i], last.reach[i]})
         if (!r.empty()) parts.push_back(r);
   if (parts.empty()) return {};
   PixelRect all;
@@ -403,9 +428,9 @@ void Renderer::Impl::set_lit_uniforms(GLuint prog, const RenderScene& scene, con
   glUniform1i(glGetUniformLocation(prog, "u_shadow_map"), 0);
 }
 
-void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp) {
+void Renderer::Impl::shaded_pass(const RenderScene& scene, const Mat4f& light_vp, GLuint fbo) {
   const Camera& cam = scene.camera;
-  glBindFramebuffer(GL_FRAMEBUFFER, targets.color_fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
   glViewport(0, 0, cam.width, cam.height);
   glDisable(GL_BLEND);
   glDepthMask(GL_TRUE);
@@ -499,29 +524,30 @@ void Renderer::Impl::read_back_rect(GLuint fbo, int w, const PixelRect& r, std::
 }
 
 void Renderer::Impl::read_back(GLuint fbo, int w, int h) {
-  frame_valid = false;  // the caller's frame, kept until then, is gone
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   pixels.resize(static_cast<size_t>(w) * h * 4);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
 }
 
-FrameView Renderer::render_frame(const RenderScene& scene) {
+FrameView Renderer::render_frame(const RenderScene& scene, uint64_t canvas) {
   Impl& m = *impl_;
   scene.camera.validate();
   const auto t_start = std::chrono::steady_clock::now();
   m.make_current();
   const int w = scene.camera.width, h = scene.camera.height;
-  m.targets.ensure_size(w, h, m.options.msaa_samples);
+  Impl::Canvas& c = m.canvas(canvas);
+  c.last_used = ++m.frames;
+  c.targets.ensure_size(w, h, m.options.msaa_samples);
   m.sort_instances(scene);
   m.make_frame_key(scene);
   // the view of the picture in hand, and the same drawables: nothing to draw
-  const bool same_view = m.frame_valid && m.frame_key == m.last_frame_key && m.drawn_kinds == m.last_drawn_kinds;
-  if (same_view && same_instances(m.drawn, m.last_drawn)) {
+  const bool same_view = c.valid && m.frame_key == c.frame_key && m.drawn_kinds == c.drawn_kinds;
+  if (same_view && same_instances(m.drawn, c.drawn)) {
     m.timings = RenderTimings{};
     m.timings.reused = true;
     m.timings.redrawn = 0.0;
-    return {w, h, m.pixels.data()};
+    return {w, h, c.pixels.data()};
   }
   Mat4f light_vp = Mat4f::Identity();
   if (m.caster_bounds.isEmpty()) m.caster_bounds.extend(scene.shadow_bounds_W.center());  // nothing casts: an empty map
@@ -532,23 +558,23 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   // the same view and shadow map frame: only the pixels the changes reach
   const PixelRect whole{0, 0, w, h};
   std::vector<PixelRect> rects{whole};
-  const bool partial = m.options.partial_redraw && same_view && light_vp == m.frame_light_vp &&
-                       m.targets.color_fbo == m.targets.resolve_fbo;
+  const bool partial = m.options.partial_redraw && same_view && light_vp == c.light_vp &&
+                       c.targets.color_fbo == c.targets.resolve_fbo;
   auto area_of = [](const std::vector<PixelRect>& rs) {
     long area = 0;
     for (const PixelRect& r : rs) area += r.area();
     return area;
   };
   if (partial) {
-    rects = m.changed_rects();
+    rects = m.changed_rects(c);
     if (area_of(rects) > whole.area() * 4 / 5) rects = {whole};  // cheaper in one go
   }
   const bool whole_frame = rects.size() == 1 && rects[0].area() == whole.area();
-  m.frame_valid = false;
+  c.valid = false;
   if (!rects.empty() && m.options.shadows && !scene.lights.empty() && scene.lights[0].casts_shadow)
     m.shadow_pass(scene, light_vp);
   if (whole_frame) {
-    m.shaded_pass(scene, light_vp);
+    m.shaded_pass(scene, light_vp, c.targets.color_fbo);
   } else {
     struct ScissorOff {  // also when a pass throws: later frames draw whole
       ~ScissorOff() { glDisable(GL_SCISSOR_TEST); }
@@ -557,38 +583,38 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
     for (const PixelRect& r : rects) {
       m.sort_instances(scene, &r);
       glScissor(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
-      m.shaded_pass(scene, light_vp);
+      m.shaded_pass(scene, light_vp, c.targets.color_fbo);
     }
   }
   // resolve the samples into the single-sample target and read it
-  if (m.targets.color_fbo != m.targets.resolve_fbo) {
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.targets.color_fbo);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.targets.resolve_fbo);
+  if (c.targets.color_fbo != c.targets.resolve_fbo) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, c.targets.color_fbo);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, c.targets.resolve_fbo);
     glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   const auto t_submit = std::chrono::steady_clock::now();
   const size_t bytes = static_cast<size_t>(w) * h * 4;
-  m.raw.resize(bytes);
-  m.pixels.resize(bytes);
+  c.raw.resize(bytes);
+  c.pixels.resize(bytes);
   // a whole frame is read into `pixels` and anti-aliased there, `raw` getting
   // a copy on the way; a partial one is read into `raw`, its rectangles then
   // anti-aliased into `pixels`
-  for (const PixelRect& r : rects) m.read_back_rect(m.targets.resolve_fbo, w, r, whole_frame ? m.pixels : m.raw);
+  for (const PixelRect& r : rects) m.read_back_rect(c.targets.resolve_fbo, w, r, whole_frame ? c.pixels : c.raw);
   gl::check("render_frame");
   const auto t_read = std::chrono::steady_clock::now();
   if (whole_frame) {
     if (m.options.post_aa)
-      post_aa(m.pixels.data(), w, h, m.aa_scratch, {}, m.raw.data());
+      post_aa(c.pixels.data(), w, h, m.aa_scratch, {}, c.raw.data());
     else
-      m.raw.assign(m.pixels.begin(), m.pixels.end());
+      c.raw.assign(c.pixels.begin(), c.pixels.end());
   } else {
     for (const PixelRect& r : rects) {
       if (m.options.post_aa) {
-        post_aa_region(m.raw.data(), m.pixels.data(), w, h, r.x0, r.y0, r.x1, r.y1, m.aa_piece, m.aa_scratch);
+        post_aa_region(c.raw.data(), c.pixels.data(), w, h, r.x0, r.y0, r.x1, r.y1, m.aa_piece, m.aa_scratch);
       } else {
         for (int y = r.y0; y < r.y1; ++y) {
           const size_t at = 4 * (static_cast<size_t>(y) * w + r.x0);
-          std::memcpy(m.pixels.data() + at, m.raw.data() + at, 4 * static_cast<size_t>(r.x1 - r.x0));
+          std::memcpy(c.pixels.data() + at, c.raw.data() + at, 4 * static_cast<size_t>(r.x1 - r.x0));
         }
       }
     }
@@ -600,13 +626,13 @@ FrameView Renderer::render_frame(const RenderScene& scene) {
   m.timings.reused = false;
   m.timings.regions = static_cast<int>(rects.size());
   m.timings.redrawn = static_cast<double>(area_of(rects)) / static_cast<double>(whole.area());
-  std::swap(m.last_frame_key, m.frame_key);
-  std::swap(m.last_drawn, m.drawn);
-  std::swap(m.last_drawn_kinds, m.drawn_kinds);
-  std::swap(m.last_reach, m.reach);
-  m.frame_light_vp = light_vp;
-  m.frame_valid = true;
-  return {w, h, m.pixels.data()};
+  std::swap(c.frame_key, m.frame_key);
+  std::swap(c.drawn, m.drawn);
+  std::swap(c.drawn_kinds, m.drawn_kinds);
+  std::swap(c.reach, m.reach);
+  c.light_vp = light_vp;
+  c.valid = true;
+  return {w, h, c.pixels.data()};
 }
 
 Image Renderer::render(const RenderScene& scene) { return to_image(render_frame(scene)); }
@@ -616,7 +642,7 @@ IdImage Renderer::render_ids(const RenderScene& scene) {
   scene.camera.validate();
   m.make_current();
   const int w = scene.camera.width, h = scene.camera.height;
-  m.targets.ensure_size(w, h, m.options.msaa_samples);
+  m.targets.ensure_id_size(w, h);
   m.sort_instances(scene);
   glBindFramebuffer(GL_FRAMEBUFFER, m.targets.id_fbo);
   glViewport(0, 0, w, h);

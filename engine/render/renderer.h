@@ -48,6 +48,8 @@ struct RenderOptions {
   // their shadows, then or now), at most two rectangles, and keeps the rest:
   // the same pixels as drawing it all (tests compare them). Without MSAA only
   bool partial_redraw = true;
+  // canvases kept (render_frame): beyond it, the least recently drawn is dropped
+  int max_canvases = 8;
 
   static RenderOptions still() {
     RenderOptions o;
@@ -60,7 +62,8 @@ struct RenderOptions {
   }
 };
 
-// pixels owned by the renderer, valid until its next call: RGBA8 rows
+// pixels owned by the renderer (render_frame: until its canvas is drawn on
+// again; the others: until the next id or baseline pass): RGBA8 rows
 // bottom-up, as GL reads them (the JPEG encoder takes them as they are)
 struct FrameView {
   int width = 0;
@@ -94,8 +97,17 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // the shaded picture, at scene.camera's size
-  FrameView render_frame(const RenderScene& scene);
+  // the shaded picture, at scene.camera's size, drawn on a canvas: each
+  // canvas keeps its last picture and what it showed, so a view drawn on a
+  // canvas of its own (one per stream that looks its own way) redraws only
+  // what changed since its last frame (partial_redraw) however many other
+  // views the renderer draws in between. Any id will do; a new id makes a
+  // canvas (beyond options.max_canvases the least recently drawn is
+  // dropped), and a frame's pixels stay valid until its canvas is drawn on
+  // again or dropped
+  FrameView render_frame(const RenderScene& scene, uint64_t canvas = 0);
+  void drop_canvas(uint64_t canvas);  // frees its buffers; unknown ids are ignored
+  size_t canvases() const;
   Image render(const RenderScene& scene);  // the same as an RGB image, rows top-down
   IdImage render_ids(const RenderScene& scene);
   // fixed-function lighting, no shadows, no AA: the benchmark's anchor

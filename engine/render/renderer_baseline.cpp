@@ -10,7 +10,7 @@ FrameView Renderer::render_baseline_frame(const RenderScene& scene) {
   m.make_current();
   const Camera& cam = scene.camera;
   const int w = cam.width, h = cam.height;
-  m.targets.ensure_size(w, h, m.options.msaa_samples);
+  m.targets.ensure_id_size(w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, m.targets.id_fbo);
   glViewport(0, 0, w, h);
   glUseProgram(0);

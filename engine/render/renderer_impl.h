@@ -46,8 +46,9 @@ struct Renderer::Impl {
   // the lit program per variant (see lit_variant), compiled on first use
   std::map<int, GLuint> lit;
   std::array<gl::Mesh, 3> meshes, shadow_meshes;
+  // the shadow map, and the id pass's and the baseline's targets
   gl::RenderTargets targets;
-  std::vector<uint8_t> pixels;
+  std::vector<uint8_t> pixels;  // the id pass's and the baseline's read-back
   std::vector<uint8_t> aa_scratch;
   RenderTimings timings;
   // the instance lists of one frame, kept to reuse their memory
@@ -56,26 +57,39 @@ struct Renderer::Impl {
   std::array<std::vector<gl::Instance>, 3> casters;
   // what the shadow map holds: the casters and light it was drawn from
   // (a frame whose casters did not move reuses it; llvmpipe's depth pass is
-  // about a millisecond)
+  // about a millisecond). One map for every canvas: it does not depend on the camera
   std::array<std::vector<gl::Instance>, 3> map_casters;
   Mat4f map_light_vp = Mat4f::Zero();
   bool map_valid = false;
-  // what `pixels` shows when frame_valid: the view's key (camera, lights,
-  // background, overlays) and every drawable's instance in scene order. The
-  // same key and instances are not drawn again (an idle game, a paused
-  // export); the same key with some instances changed draws again only the
-  // pixels those can reach (partial_redraw)
-  std::vector<float> frame_key, last_frame_key;
-  std::vector<gl::Instance> drawn, last_drawn;
-  std::vector<uint8_t> drawn_kinds, last_drawn_kinds;  // shape kind | 4 if it casts
-  // per drawable, in scene order: the pixels its shape covers, and those it
-  // can change (the shape, and its shadow down to the shadow bounds' floor)
-  std::vector<PixelRect> covers, reach, last_reach;
-  Mat4f frame_light_vp = Mat4f::Zero();
-  bool frame_valid = false;
-  // the read-back before anti-aliasing (pixels is it after), kept whole so
-  // that a partial frame's anti-aliasing reads the pixels around its rectangles
-  std::vector<uint8_t> raw;
+  // the frame being drawn: its view's key (camera, lights, background,
+  // overlays) and every drawable's instance in scene order, the shape kinds,
+  // and per drawable the pixels its shape covers and those it can change (the
+  // shape, and its shadow down to the shadow bounds' floor)
+  std::vector<float> frame_key;
+  std::vector<gl::Instance> drawn;
+  std::vector<uint8_t> drawn_kinds;  // shape kind | 4 if it casts
+  std::vector<PixelRect> covers, reach;
+  // one view's picture, kept between frames. What `pixels` shows when valid:
+  // the key, instances, kinds and reach of the frame that drew it. The same
+  // key and instances are not drawn again (an idle game, a paused export);
+  // the same key with some instances changed draws again only the pixels
+  // those can reach (partial_redraw)
+  struct Canvas {
+    gl::RenderTargets targets;  // the colour targets (no shadow map, no id pass)
+    std::vector<uint8_t> pixels;
+    // the read-back before anti-aliasing (pixels is it after), kept whole so
+    // that a partial frame's anti-aliasing reads the pixels around its rectangles
+    std::vector<uint8_t> raw;
+    std::vector<float> frame_key;
+    std::vector<gl::Instance> drawn;
+    std::vector<uint8_t> drawn_kinds;
+    std::vector<PixelRect> reach;
+    Mat4f light_vp = Mat4f::Zero();
+    bool valid = false;
+    uint64_t last_used = 0;  // the frame count when it was last drawn
+  };
+  std::map<uint64_t, Canvas> canvases;
+  uint64_t frames = 0;
   std::vector<uint8_t> aa_piece;
   Eigen::AlignedBox3d caster_bounds;  // world box around every shadow caster
   double shadow_texel_m = 0.002;      // world size of a shadow-map texel
@@ -90,12 +104,15 @@ struct Renderer::Impl {
   // covers and reach of every drawable for this camera and light
   void measure_reach(const RenderScene& scene, double texel_m);
   // the rectangles (at most two) that hold every pixel a changed drawable can
-  // reach, then or now; none when nothing visible changed
-  std::vector<PixelRect> changed_rects() const;
+  // reach, now or in the canvas' last frame; none when nothing visible changed
+  std::vector<PixelRect> changed_rects(const Canvas& last) const;
+  // the canvas of that id, made (and the least recently drawn one dropped
+  // beyond options.max_canvases) if it is new
+  Canvas& canvas(uint64_t id);
   GLuint lit_program(int variant);
   void set_lit_uniforms(GLuint prog, const RenderScene& scene, const Mat4f& light_vp);
   void shadow_pass(const RenderScene& scene, const Mat4f& light_vp);
-  void shaded_pass(const RenderScene& scene, const Mat4f& light_vp);
+  void shaded_pass(const RenderScene& scene, const Mat4f& light_vp, GLuint fbo);
   void read_back(GLuint fbo, int w, int h);
   void read_back_rect(GLuint fbo, int w, const PixelRect& r, std::vector<uint8_t>& into);
   void make_frame_key(const RenderScene& scene);

@@ -242,10 +242,74 @@ TEST(Renderer, PartialRedrawGivesTheWholeFramesPixels) {
   EXPECT_GE(small, 3);
 }
 
+// Two views drawn in turn while an arm moves (a viewer with a camera of its
+// own beside the shared view): on a canvas each, every frame after the first
+// redraws only what the arm reaches and gives the whole frame's pixels; on
+// one canvas, every frame is drawn whole (the canvas showed the other view)
+TEST(Renderer, EachCanvasKeepsItsOwnViewBetweenFramesOfAnother) {
+  SceneInput in = default_input(400, 300);
+  ASSERT_FALSE(in.arms.empty());
+  OrbitView other;
+  other.azimuth += 0.7;
+  other.distance *= 0.8;
+  const Camera cams[2] = {in.camera, orbit_camera(other, 400, 300)};
+  Renderer canvases, one_canvas;
+  RenderOptions whole_options;
+  whole_options.partial_redraw = false;
+  Renderer whole(whole_options);
+  int partial_frames = 0;
+  for (int k = 0; k < 4; ++k) {
+    in.arms[0].q[4] += 0.05;
+    for (int v = 0; v < 2; ++v) {
+      in.camera = cams[v];
+      const RenderScene scene = build_scene(in);
+      const FrameView p = canvases.render_frame(scene, 10 + v);
+      const std::vector<uint8_t> got(p.rgba, p.rgba + static_cast<size_t>(p.width) * p.height * 4);
+      const double redrawn = canvases.last_timings().redrawn;
+      const FrameView f = whole.render_frame(scene);
+      EXPECT_EQ(got, std::vector<uint8_t>(f.rgba, f.rgba + got.size())) << "frame " << k << " view " << v;
+      if (k == 0) {
+        EXPECT_EQ(redrawn, 1.0) << "view " << v;  // a new canvas
+      } else {
+        EXPECT_LT(redrawn, 0.5) << "frame " << k << " view " << v;
+        ++partial_frames;
+      }
+      one_canvas.render_frame(scene);
+      EXPECT_EQ(one_canvas.last_timings().redrawn, 1.0) << "frame " << k << " view " << v;
+    }
+  }
+  EXPECT_EQ(partial_frames, 6);
+  EXPECT_EQ(canvases.canvases(), 2u);
+}
+
+// beyond max_canvases the least recently drawn canvas is dropped (its view
+// is drawn whole next time); drop_canvas frees one, unknown ids do nothing
+TEST(Renderer, KeepsAtMostMaxCanvasesAndDropsTheLeastRecent) {
+  RenderOptions o;
+  o.max_canvases = 2;
+  Renderer r(o);
+  const RenderScene scene = build_scene(default_input(160, 120));
+  const Image first = r.render(scene);
+  r.render_frame(scene, 1);
+  EXPECT_EQ(r.canvases(), 2u);     // canvas 0 (render's) and 1
+  r.render_frame(scene, 2);        // drops canvas 0, the least recently drawn
+  EXPECT_EQ(r.canvases(), 2u);
+  r.render_frame(scene, 1);
+  EXPECT_TRUE(r.last_timings().reused);  // canvas 1 was kept
+  EXPECT_EQ(r.render(scene).rgb, first.rgb);  // canvas 0 drawn again (dropping 2)
+  EXPECT_FALSE(r.last_timings().reused);
+  r.drop_canvas(1);
+  r.drop_canvas(77);
+  EXPECT_EQ(r.canvases(), 1u);
+}
+
 TEST(Renderer, RejectsBadOptions) {
   RenderOptions o;
   o.pcf_taps = 3;
   EXPECT_THROW(Renderer{o}, std::invalid_argument);
+  RenderOptions no_canvas;
+  no_canvas.max_canvases = 0;
+  EXPECT_THROW(Renderer{no_canvas}, std::invalid_argument);
 }
 
 }  // namespace
