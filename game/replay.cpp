@@ -15,6 +15,7 @@ constexpr std::pair<const char*, bool TurnDef::*> kSwitchedOnLater[] = {
     {"carry_start_checked", &TurnDef::carry_start_checked},    // a carry's start had a line's margin
     {"astray_is_risky", &TurnDef::astray_is_risky},            // a block the push turned ended failed
     {"backoff_recovers", &TurnDef::backoff_recovers},          // a back-off that started against a block failed
+    {"place_check_margin", &TurnDef::place_check_margin},      // rolls placeable by a hair were taken
 };
 }  // namespace
 

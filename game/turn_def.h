@@ -126,6 +126,14 @@ struct TurnDef {
   // tight or risky once the pusher is home. Sessions recorded before this
   // field ended such turns failed (game/replay.cpp)
   bool backoff_recovers = true;
+  // a cup roll counts as one that can place the block (plan_take) only if
+  // the carry's hover over the slot has a non-singular IK solution with the
+  // block also turned 2 degrees and shifted 2 mm along its length in the cup
+  // either way: near the edge of the stacker's reach a roll whose exact pose
+  // just has a solution lost it once the push had turned the block a degree.
+  // Sessions recorded before this field counted any solution of the exact pose
+  // (game/replay.cpp)
+  bool place_check_margin = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

@@ -12,6 +12,10 @@ namespace {
 
 constexpr double kCupRadius = 0.0105;  // m, the suction cup's lip (assets/ur3.json)
 constexpr int kCupRolls = 8;           // the cup is round: before it holds a block any roll will do
+// how far the block may lie from the planned grip in the cup and the place
+// still be reachable (TurnDef::place_check_margin)
+constexpr double kPlaceYawMargin = 2.0 * std::numbers::pi / 180.0;  // rad
+constexpr double kPlaceShiftMargin = 0.002;                           // m along the block
 const Eigen::Vector3d kUp_W(0, 0, 1);
 
 }  // namespace
@@ -46,13 +50,28 @@ TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& d
   // the cup comes down onto the end from above and outside, away from the
   // levels above the block
   const Eigen::Vector3d approach = kUp_W * def.hover + push_dir_W * def.approach_out;
-  for (const Eigen::Isometry3d& hover : rolled(translated(t.grip_X_WT, approach), kCupRolls)) {
-    const Eigen::Isometry3d X_TB = translated(hover, -approach).inverse() * X_WB;
-    bool placeable = false;
+  // the hover over the slot, either way round, reachable with the block at
+  // X_TB in the cup
+  const auto can_place = [&](const Eigen::Isometry3d& X_TB) {
     for (double turn : {0.0, std::numbers::pi}) {
       const Eigen::Isometry3d place =
           X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * X_TB.inverse();
-      placeable = placeable || !ik.solve(X_BW * translated(place, kUp_W * def.hover), X_FT).solutions.empty();
+      const AnalyticIkResult r = ik.solve(X_BW * translated(place, kUp_W * def.hover), X_FT);
+      if (!def.place_check_margin && !r.solutions.empty()) return true;
+      for (const IkSolution& s : r.solutions)
+        if (!s.singular) return true;
+    }
+    return false;
+  };
+  for (const Eigen::Isometry3d& hover : rolled(translated(t.grip_X_WT, approach), kCupRolls)) {
+    const Eigen::Isometry3d X_TB = translated(hover, -approach).inverse() * X_WB;
+    bool placeable = can_place(X_TB);
+    if (placeable && def.place_check_margin) {
+      // the block as the push and the grip may leave it in the cup
+      for (const double yaw : {-kPlaceYawMargin, kPlaceYawMargin})
+        placeable = placeable && can_place(X_TB * Eigen::Isometry3d(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
+      for (const double shift : {-kPlaceShiftMargin, kPlaceShiftMargin})
+        placeable = placeable && can_place(X_TB * Eigen::Translation3d(shift, 0.0, 0.0));
     }
     (placeable ? t.goals : fallback).push_back(hover);
   }

@@ -109,6 +109,10 @@ TEST(Replay, ASessionFromBeforeTheBackOffRecoveryEndsThoseTurnsFailedAsItWasPlay
   expect_off_when_recorded_before("backoff_recovers", &TurnDef::backoff_recovers);
 }
 
+TEST(Replay, ASessionFromBeforeThePlaceCheckMarginTakesAsItWasPlayed) {
+  expect_off_when_recorded_before("place_check_margin", &TurnDef::place_check_margin);
+}
+
 TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
   GameOptions o;
   o.mode = Mode::kBuild;

@@ -474,6 +474,7 @@ TEST(Turn, ARiskyPushWhoseBackOffStartsAgainstABlockBacksOutAndEndsRisky) {
   o.levels = 18;
   o.seed = 14351;
   o.mode = Mode::kAutoplay;
+  o.turn.place_check_margin = false;  // the game of this seed as it was played when the case was found
   Game g(default_arm_model(), default_scene_def(), o);
   const auto max_steps = static_cast<uint64_t>(400.0 / g.world().dt());
   for (uint64_t i = 0; i < max_steps && g.history().size() < 35 && !g.over(); ++i) g.step();
@@ -490,6 +491,43 @@ TEST(Turn, ARiskyPushWhoseBackOffStartsAgainstABlockBacksOutAndEndsRisky) {
   for (const ArmId arm : {ArmId::kPusher, ArmId::kStacker}) {
     const JointVector q = g.world().joint_state(arm).q;
     EXPECT_LT((q - default_scene_def().arms[arm_index(arm)].q_home).cwiseAbs().maxCoeff(), 1e-3) << to_string(arm);
+  }
+}
+
+// Seed 15831, the blocks its autoplay took: the 25th, block 7 of level 2,
+// pushed out against 1.85 N, was gripped a degree and a half turned from
+// where the take planned the grip, and from there the cup's roll could not
+// reach the place on level 23 ("stacker cannot carry the block over the
+// tower: no IK solution reaches it"), though the roll had passed the take's
+// place check. With the check's margin (TurnDef::place_check_margin) the take
+// leaves that roll out and the block is placed; without it the turn fails
+TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
+  const uint32_t blocks[] = {22, 34, 40, 28, 10, 16, 25, 31, 13, 43, 37, 19, 46,
+                             27, 41, 49, 33, 47, 52, 53, 39, 51, 4,  23, 7};
+  for (const bool margin : {true, false}) {
+    GameOptions o;
+    o.levels = 18;
+    o.seed = 15831;
+    o.turn.place_check_margin = margin;
+    Game g(default_arm_model(), default_scene_def(), o);
+    const auto max_steps = static_cast<uint64_t>(60.0 / g.world().dt());
+    for (const uint32_t block : blocks) {
+      ASSERT_FALSE(g.select(block)) << "block " << block;
+      g.run_turn(max_steps);
+      ASSERT_FALSE(g.busy());
+      ASSERT_FALSE(g.over()) << g.over_reason();
+    }
+    ASSERT_EQ(g.history().size(), std::size(blocks));
+    for (size_t k = 0; k + 1 < std::size(blocks); ++k)
+      EXPECT_NE(g.history()[k].outcome, Outcome::kFailed) << "turn " << k + 1 << ": " << g.history()[k].reason;
+    const TurnResult& r = g.history().back();
+    EXPECT_EQ(r.block, 7u);
+    if (margin) {
+      EXPECT_EQ(r.outcome, Outcome::kStanding) << r.reason;
+    } else {
+      EXPECT_EQ(r.outcome, Outcome::kFailed);
+      EXPECT_NE(r.reason.find("carry the block over the tower: no IK solution"), std::string::npos) << r.reason;
+    }
   }
 }
 

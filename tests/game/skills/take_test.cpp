@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "game/game.h"
+#include "game/skills/skill_planner.h"
+#include "robots/ik.h"
 #include "robots/model_io.h"
 
 namespace jenga::game {
@@ -71,6 +73,80 @@ TEST(Take, APushedOutBlockIsGrippedOnItsEndAndPulledClear) {
   EXPECT_GT(pull, 0.05);
   EXPECT_NEAR(pull_length(f.game.world(), f.def, f.dir, f.pushed(f.def.push_depth + pull), f.b.size.x()), 0.0, 1e-9);
   EXPECT_NEAR(t.lines[2].z(), f.def.hover + f.def.lift_extra, 1e-12);
+}
+
+// Near the top of the stacker's reach a roll of the cup may place the block
+// with the grip exactly as planned and not with the block a degree turned in
+// the cup (seed 15831, turn 25: "cannot carry the block over the tower: no IK
+// solution reaches it"). With place_check_margin a roll counts as placing
+// only if it still does with the block turned 2 degrees or shifted 2 mm in
+// the cup: on towers up to the scene's highest, for blocks pushed out
+// straight or turned a little, those rolls are a subset of the exact
+// check's and every one of them has a non-singular solution for each such
+// block pose (the game case is Turn.ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken)
+TEST(Take, ARollCountsAsPlacingOnlyWithAMarginForHowTheBlockLiesInTheCup) {
+  int checked = 0;
+  for (const int levels : {19, 21, 23}) {
+    const Game game{default_arm_model(), default_scene_def(), [&] {
+                      GameOptions o;
+                      o.levels = levels;
+                      o.seed = 11;
+                      return o;
+                    }()};
+    const World& world = game.world();
+    TurnDef exact;
+    exact.place_check_margin = false;
+    const TurnDef margin;
+    const AnalyticIk ik(world.model());
+    const Eigen::Isometry3d X_BW = world.base_pose(ArmId::kStacker).inverse();
+    const Eigen::Isometry3d X_FT = world.model().tool(world.scene().arms[arm_index(ArmId::kStacker)].tool).X_FT;
+    const Eigen::Isometry3d X_slot = game.rules().slot_pose(game.rules().next_placement());
+    for (int level = 2; level < levels - 3; level += 2) {
+      const BlockState b = world.block(BlockId{static_cast<uint32_t>(3 * level + 1)});
+      Eigen::Vector3d dir = b.X_WB.linear().col(0);
+      dir.z() = 0;
+      dir.normalize();
+      const Eigen::Vector3d across = world.base_pose(ArmId::kStacker).translation() - world.base_pose(ArmId::kPusher).translation();
+      if (dir.dot(across) < 0) dir = -dir;
+      for (const double yaw : {-0.04, 0.0, 0.04}) {  // rad: as a push may leave it turned
+      Eigen::Isometry3d X_WB = b.X_WB;
+      X_WB.translation() += dir * margin.push_depth;
+      X_WB.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * X_WB.linear();
+      const TakePlan with = plan_take(world, game.rules(), margin, dir, X_WB, b.size);
+      const TakePlan without = plan_take(world, game.rules(), exact, dir, X_WB, b.size);
+      // the goals are the same rolls, each in its tier
+      auto tier_of = [](const TakePlan& t, const Eigen::Isometry3d& g) {
+        for (size_t i = 0; i < t.goals.size(); ++i)
+          if (t.goals[i].isApprox(g, 1e-12)) return t.tiers[i];
+        return -1;
+      };
+      for (size_t i = 0; i < with.goals.size(); ++i) {
+        const int exact_tier = tier_of(without, with.goals[i]);
+        ASSERT_GE(exact_tier, 0);
+        if (with.tiers[i] != 0) continue;
+        EXPECT_EQ(exact_tier, 0) << "levels " << levels << ", block of level " << level;
+        const Eigen::Vector3d approach = Eigen::Vector3d::UnitZ() * margin.hover + dir * margin.approach_out;
+        const Eigen::Isometry3d X_TB = translated(with.goals[i], -approach).inverse() * X_WB;
+        for (const Eigen::Isometry3d& lies :
+             {Eigen::Isometry3d(Eigen::AngleAxisd(0.035, Eigen::Vector3d::UnitZ())),
+              Eigen::Isometry3d(Eigen::AngleAxisd(-0.035, Eigen::Vector3d::UnitZ())),
+              Eigen::Isometry3d(Eigen::Translation3d(0.002, 0, 0)), Eigen::Isometry3d(Eigen::Translation3d(-0.002, 0, 0))}) {
+          bool found = false;
+          for (const double turn : {0.0, M_PI}) {
+            const Eigen::Isometry3d place =
+                X_slot * Eigen::Isometry3d(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * (X_TB * lies).inverse();
+            for (const IkSolution& sol :
+                 ik.solve(X_BW * translated(place, Eigen::Vector3d::UnitZ() * margin.hover), X_FT).solutions)
+              found = found || !sol.singular;
+          }
+          EXPECT_TRUE(found) << "levels " << levels << ", block of level " << level << ", roll " << i;
+          ++checked;
+        }
+      }
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
 }
 
 TEST(Take, TheApproachGoesOnlyToRollsThatCanPlaceWhenThereAreAny) {
