@@ -16,6 +16,7 @@ constexpr std::pair<const char*, bool TurnDef::*> kSwitchedOnLater[] = {
     {"astray_is_risky", &TurnDef::astray_is_risky},            // a block the push turned ended failed
     {"backoff_recovers", &TurnDef::backoff_recovers},          // a back-off that started against a block failed
     {"place_check_margin", &TurnDef::place_check_margin},      // rolls placeable by a hair were taken
+    {"pull_can_shorten", &TurnDef::pull_can_shorten},          // a pull that jumped at its end failed
 };
 }  // namespace
 

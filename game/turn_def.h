@@ -134,6 +134,13 @@ struct TurnDef {
   // Sessions recorded before this field counted any solution of the exact pose
   // (game/replay.cpp)
   bool place_check_margin = true;
+  // a straight pull that meets a branch change, a joint limit or a
+  // singularity near its end (it starts where the servos left the arm on the
+  // block, not where the take's check planned it) is planned again a little
+  // shorter, 4 then 8 mm, while the block's trailing end still clears the
+  // tower by most of pull_clearance. Sessions recorded before this field
+  // failed such turns (game/replay.cpp)
+  bool pull_can_shorten = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

@@ -15,6 +15,8 @@ namespace {
 const Eigen::Vector3d kUp_W(0, 0, 1);
 // m: a block that moved this far while the block in play was pulled came along with it
 constexpr double kDraggedAlong = 0.001;
+// m a pull is cut short by, once or twice, when its end cannot be done (TurnDef::pull_can_shorten)
+constexpr double kPullCut = 0.004;
 
 }  // namespace
 
@@ -170,8 +172,22 @@ std::optional<SkillError> TakeSkill::pull() {
   Eigen::Isometry3d out = world_.snapshot().arms[arm_index(ArmId::kStacker)].X_WT;
   pull_start_X_WT_ = out;
   const BlockState b = world_.block(BlockId{block_});
-  out.translation() += push_dir_W_ * pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
-  return planner_.plan_line(ArmId::kStacker, out, def_.pull_speed, "pull the block out", skip_);
+  const double length = pull_length(world_, def_, push_dir_W_, b.X_WB, b.size.x());
+  auto error = planner_.plan_line(ArmId::kStacker, translated(out, push_dir_W_ * length), def_.pull_speed,
+                                  "pull the block out", skip_);
+  if (!error || !def_.pull_can_shorten) return error;
+  if (error->code != "line_joint jump" && error->code != "line_joint limit" && error->code != "line_singularity")
+    return error;
+  // the end of the line is what the arm cannot do: a little shorter, the
+  // block still clear of the footprint by most of the clearance
+  for (const double cut : {kPullCut, 2 * kPullCut}) {
+    if (cut > 0.5 * def_.pull_clearance || cut >= length) break;
+    auto shorter = planner_.plan_line(ArmId::kStacker, translated(out, push_dir_W_ * (length - cut)), def_.pull_speed,
+                                      "pull the block out", skip_);
+    if (!shorter) return std::nullopt;
+    if (shorter->code == kWaitForOtherArm) return shorter;
+  }
+  return error;
 }
 
 std::optional<Disturbance> TakeSkill::pull_disturbed() const {

@@ -113,6 +113,10 @@ TEST(Replay, ASessionFromBeforeThePlaceCheckMarginTakesAsItWasPlayed) {
   expect_off_when_recorded_before("place_check_margin", &TurnDef::place_check_margin);
 }
 
+TEST(Replay, ASessionFromBeforeTheShorterPullEndsThoseTurnsFailedAsItWasPlayed) {
+  expect_off_when_recorded_before("pull_can_shorten", &TurnDef::pull_can_shorten);
+}
+
 TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
   GameOptions o;
   o.mode = Mode::kBuild;

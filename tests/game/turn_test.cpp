@@ -531,5 +531,40 @@ TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
   }
 }
 
+// Seed 16515, the blocks its autoplay took: the straight pull of the 14th,
+// block 14 of level 4, met a branch change at its last sample ("stacker cannot
+// pull the block out in a straight line: joint jump at sample 70 of 71"),
+// from where the servos had left the arm on the block. With
+// TurnDef::pull_can_shorten the pull is planned again 4 mm shorter and the
+// block is placed; without it the turn fails
+TEST(Turn, APullWhoseEndTheArmCannotDoIsCutShortAndTheBlockPlaced) {
+  const uint32_t blocks[] = {37, 19, 25, 31, 13, 40, 22, 16, 34, 10, 23, 43, 32, 14};
+  for (const bool shorten : {true, false}) {
+    GameOptions o;
+    o.levels = 18;
+    o.seed = 16515;
+    o.turn.pull_can_shorten = shorten;
+    Game g(default_arm_model(), default_scene_def(), o);
+    const auto max_steps = static_cast<uint64_t>(60.0 / g.world().dt());
+    for (const uint32_t block : blocks) {
+      ASSERT_FALSE(g.select(block)) << "block " << block;
+      g.run_turn(max_steps);
+      ASSERT_FALSE(g.busy());
+      ASSERT_FALSE(g.over()) << g.over_reason();
+    }
+    ASSERT_EQ(g.history().size(), std::size(blocks));
+    for (size_t k = 0; k + 1 < std::size(blocks); ++k)
+      EXPECT_NE(g.history()[k].outcome, Outcome::kFailed) << "turn " << k + 1 << ": " << g.history()[k].reason;
+    const TurnResult& r = g.history().back();
+    EXPECT_EQ(r.block, 14u);
+    if (shorten) {
+      EXPECT_EQ(r.outcome, Outcome::kStanding) << r.reason;
+    } else {
+      EXPECT_EQ(r.outcome, Outcome::kFailed);
+      EXPECT_NE(r.reason.find("pull the block out in a straight line: joint jump"), std::string::npos) << r.reason;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace jenga::game
