@@ -1,6 +1,7 @@
 #include "game/skills/take.h"
 
 #include <algorithm>
+#include <array>
 #include <numbers>
 
 #include "game/skills/skill_planner.h"
@@ -46,7 +47,6 @@ TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& d
   const AnalyticIk ik(world.model());
   const Eigen::Isometry3d X_BW = world.base_pose(ArmId::kStacker).inverse();
   const Eigen::Isometry3d X_FT = world.model().tool(world.scene().arms[arm_index(ArmId::kStacker)].tool).X_FT;
-  std::vector<Eigen::Isometry3d> fallback;
   // the cup comes down onto the end from above and outside, away from the
   // levels above the block
   const Eigen::Vector3d approach = kUp_W * def.hover + push_dir_W * def.approach_out;
@@ -63,29 +63,37 @@ TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& d
     }
     return false;
   };
+  // tier 0: the rolls that place with the margin; 1: those that place only
+  // with the grip exactly as planned (with place_check_margin); 2: the rest
+  std::array<std::vector<Eigen::Isometry3d>, 3> by_tier;
   for (const Eigen::Isometry3d& hover : rolled(translated(t.grip_X_WT, approach), kCupRolls)) {
     const Eigen::Isometry3d X_TB = translated(hover, -approach).inverse() * X_WB;
-    bool placeable = can_place(X_TB);
-    if (placeable && def.place_check_margin) {
+    int tier = can_place(X_TB) ? 0 : 2;
+    if (tier == 0 && def.place_check_margin) {
       // the block as the push and the grip may leave it in the cup
+      bool margin = true;
       for (const double yaw : {-kPlaceYawMargin, kPlaceYawMargin})
-        placeable = placeable && can_place(X_TB * Eigen::Isometry3d(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
+        margin = margin && can_place(X_TB * Eigen::Isometry3d(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ())));
       for (const double shift : {-kPlaceShiftMargin, kPlaceShiftMargin})
-        placeable = placeable && can_place(X_TB * Eigen::Translation3d(shift, 0.0, 0.0));
+        margin = margin && can_place(X_TB * Eigen::Translation3d(shift, 0.0, 0.0));
+      if (!margin) tier = 1;
     }
-    (placeable ? t.goals : fallback).push_back(hover);
+    by_tier[static_cast<size_t>(tier)].push_back(hover);
   }
-  t.tiers.assign(t.goals.size(), 0);
-  t.goals.insert(t.goals.end(), fallback.begin(), fallback.end());
-  t.tiers.resize(t.goals.size(), 1);
+  for (int tier = 0; tier < 3; ++tier)
+    for (const Eigen::Isometry3d& g : by_tier[static_cast<size_t>(tier)]) {
+      t.goals.push_back(g);
+      t.tiers.push_back(tier);
+    }
   return t;
 }
 
 std::vector<Eigen::Isometry3d> approach_goals(const TakePlan& take) {
   std::vector<Eigen::Isometry3d> goals;
+  if (take.tiers.empty()) return goals;
+  const int best = *std::min_element(take.tiers.begin(), take.tiers.end());
   for (size_t g = 0; g < take.goals.size(); ++g)
-    if (take.tiers[g] == 0) goals.push_back(take.goals[g]);
-  if (goals.empty()) goals = take.goals;
+    if (take.tiers[g] == best) goals.push_back(take.goals[g]);
   return goals;
 }
 

@@ -17,7 +17,10 @@ namespace jenga::game {
 struct TakePlan {
   Eigen::Isometry3d grip_X_WT = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Isometry3d> goals;  // hover poses over the end, one per cup roll
-  std::vector<int> tiers;                // per goal: 0 when the next slot is reachable with that roll
+  // per goal: 0 when the next slot is reachable with that roll (with the
+  // margin of TurnDef::place_check_margin), 1 only with the grip exactly as
+  // planned, 2 not at all; the goals go by tier
+  std::vector<int> tiers;
   std::vector<Eigen::Vector3d> lines;    // the descent, the pull and the lift, in the world
   double cup_out = 0.0;  // m the cup's lip clears the footprint (< 0: the block is not out enough)
   double end_out = 0.0;  // m the block's end sticks out
@@ -33,9 +36,8 @@ double pull_length(const World& world, const TurnDef& def, const Eigen::Vector3d
 TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& def, const Eigen::Vector3d& push_dir_W,
                    const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& size);
 
-// the hover poses the stacker comes to: only the cup rolls from which the
-// next slot is reachable, if there are any (a block taken with another could
-// not be placed), else every roll
+// the hover poses the stacker comes to: the cup rolls of the best tier there
+// is (a block taken with a roll of a worse tier may not be placed)
 std::vector<Eigen::Isometry3d> approach_goals(const TakePlan& take);
 
 }  // namespace jenga::game

@@ -123,13 +123,18 @@ TEST(Take, ARollCountsAsPlacingOnlyWithAMarginForHowTheBlockLiesInTheCup) {
       for (size_t i = 0; i < with.goals.size(); ++i) {
         const int exact_tier = tier_of(without, with.goals[i]);
         ASSERT_GE(exact_tier, 0);
+        // the exact check has two tiers: it places (0) or not (2)
+        EXPECT_TRUE(exact_tier == 0 || exact_tier == 2) << exact_tier;
+        // a roll the margin leaves out but the exact check keeps is tier 1
+        EXPECT_EQ(with.tiers[i] == 1, exact_tier == 0 && with.tiers[i] != 0) << "levels " << levels;
         if (with.tiers[i] != 0) continue;
         EXPECT_EQ(exact_tier, 0) << "levels " << levels << ", block of level " << level;
         const Eigen::Vector3d approach = Eigen::Vector3d::UnitZ() * margin.hover + dir * margin.approach_out;
         const Eigen::Isometry3d X_TB = translated(with.goals[i], -approach).inverse() * X_WB;
+        const double two_degrees = 2.0 * M_PI / 180.0;
         for (const Eigen::Isometry3d& lies :
-             {Eigen::Isometry3d(Eigen::AngleAxisd(0.035, Eigen::Vector3d::UnitZ())),
-              Eigen::Isometry3d(Eigen::AngleAxisd(-0.035, Eigen::Vector3d::UnitZ())),
+             {Eigen::Isometry3d(Eigen::AngleAxisd(two_degrees, Eigen::Vector3d::UnitZ())),
+              Eigen::Isometry3d(Eigen::AngleAxisd(-two_degrees, Eigen::Vector3d::UnitZ())),
               Eigen::Isometry3d(Eigen::Translation3d(0.002, 0, 0)), Eigen::Isometry3d(Eigen::Translation3d(-0.002, 0, 0))}) {
           bool found = false;
           for (const double turn : {0.0, M_PI}) {
@@ -162,6 +167,13 @@ TEST(Take, TheApproachGoesOnlyToRollsThatCanPlaceWhenThereAreAny) {
   goals = approach_goals(t);
   ASSERT_EQ(goals.size(), 4u);
   for (size_t k = 0; k < goals.size(); ++k) EXPECT_DOUBLE_EQ(goals[k].translation().x(), 0.01 * static_cast<double>(k));
+  // none with the margin: those that place with the grip as planned, before
+  // those that cannot place at all
+  t.tiers = {1, 2, 1, 2};
+  goals = approach_goals(t);
+  ASSERT_EQ(goals.size(), 2u);
+  EXPECT_DOUBLE_EQ(goals[0].translation().x(), 0.0);
+  EXPECT_DOUBLE_EQ(goals[1].translation().x(), 0.02);
 }
 
 }  // namespace
