@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "game/skills/take.h"
+#include "planners/cartesian.h"
 
 namespace jenga::game {
 
@@ -176,7 +177,10 @@ std::optional<SkillError> TakeSkill::pull() {
   auto error = planner_.plan_line(ArmId::kStacker, translated(out, push_dir_W_ * length), def_.pull_speed,
                                   "pull the block out", skip_);
   if (!error || !def_.pull_can_shorten) return error;
-  if (error->code != "line_joint jump" && error->code != "line_joint limit" && error->code != "line_singularity")
+  // (SkillPlanner::plan_line's codes: "line_" and the planner's status)
+  const auto is = [&](planners::CartesianStatus st) { return error->code == std::string("line_") + planners::to_string(st); };
+  if (!is(planners::CartesianStatus::kJump) && !is(planners::CartesianStatus::kJointLimit) &&
+      !is(planners::CartesianStatus::kSingular))
     return error;
   // the end of the line is what the arm cannot do: a little shorter, the
   // block still clear of the footprint by most of the clearance

@@ -494,21 +494,18 @@ TEST(Turn, ARiskyPushWhoseBackOffStartsAgainstABlockBacksOutAndEndsRisky) {
   }
 }
 
-// Seed 15831, the blocks its autoplay took: the 25th, block 7 of level 2,
-// pushed out against 1.85 N, was gripped a degree and a half turned from
-// where the take planned the grip, and from there the cup's roll could not
-// reach the place on level 23 ("stacker cannot carry the block over the
-// tower: no IK solution reaches it"), though the roll had passed the take's
-// place check. With the check's margin (TurnDef::place_check_margin) the take
-// leaves that roll out and the block is placed; without it the turn fails
-TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
-  const uint32_t blocks[] = {22, 34, 40, 28, 10, 16, 25, 31, 13, 43, 37, 19, 46,
-                             27, 41, 49, 33, 47, 52, 53, 39, 51, 4,  23, 7};
-  for (const bool margin : {true, false}) {
+// Plays `blocks` in order on an 18-level tower of `seed`, once with the
+// TurnDef switch `mends` on and once off: every turn before the last stands
+// (or ends tight or risky) either way; the last, `blocks`' final one, stands
+// with the switch on and fails with `failure` in its reason without it
+void expect_the_switch_mends_the_last_turn(uint64_t seed, const std::vector<uint32_t>& blocks, bool TurnDef::* mends,
+                                           const std::string& failure) {
+  for (const bool on : {true, false}) {
+    SCOPED_TRACE(on ? "switch on" : "switch off");
     GameOptions o;
     o.levels = 18;
-    o.seed = 15831;
-    o.turn.place_check_margin = margin;
+    o.seed = seed;
+    o.turn.*mends = on;
     Game g(default_arm_model(), default_scene_def(), o);
     const auto max_steps = static_cast<uint64_t>(60.0 / g.world().dt());
     for (const uint32_t block : blocks) {
@@ -517,18 +514,31 @@ TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
       ASSERT_FALSE(g.busy());
       ASSERT_FALSE(g.over()) << g.over_reason();
     }
-    ASSERT_EQ(g.history().size(), std::size(blocks));
-    for (size_t k = 0; k + 1 < std::size(blocks); ++k)
+    ASSERT_EQ(g.history().size(), blocks.size());
+    for (size_t k = 0; k + 1 < blocks.size(); ++k)
       EXPECT_NE(g.history()[k].outcome, Outcome::kFailed) << "turn " << k + 1 << ": " << g.history()[k].reason;
     const TurnResult& r = g.history().back();
-    EXPECT_EQ(r.block, 7u);
-    if (margin) {
+    EXPECT_EQ(r.block, blocks.back());
+    if (on) {
       EXPECT_EQ(r.outcome, Outcome::kStanding) << r.reason;
     } else {
       EXPECT_EQ(r.outcome, Outcome::kFailed);
-      EXPECT_NE(r.reason.find("carry the block over the tower: no IK solution"), std::string::npos) << r.reason;
+      EXPECT_NE(r.reason.find(failure), std::string::npos) << r.reason;
     }
   }
+}
+
+// Seed 15831, the blocks its autoplay took: the 25th, block 7 of level 2,
+// pushed out against 1.85 N, was gripped a degree and a half turned from
+// where the take planned the grip, and from there the cup's roll could not
+// reach the place on level 23 ("stacker cannot carry the block over the
+// tower: no IK solution reaches it"), though the roll had passed the take's
+// place check. With the check's margin (TurnDef::place_check_margin) the take
+// leaves that roll out and the block is placed; without it the turn fails
+TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
+  expect_the_switch_mends_the_last_turn(
+      15831, {22, 34, 40, 28, 10, 16, 25, 31, 13, 43, 37, 19, 46, 27, 41, 49, 33, 47, 52, 53, 39, 51, 4, 23, 7},
+      &TurnDef::place_check_margin, "carry the block over the tower: no IK solution");
 }
 
 // Seed 16515, the blocks its autoplay took: the straight pull of the 14th,
@@ -538,32 +548,8 @@ TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
 // TurnDef::pull_can_shorten the pull is planned again 4 mm shorter and the
 // block is placed; without it the turn fails
 TEST(Turn, APullWhoseEndTheArmCannotDoIsCutShortAndTheBlockPlaced) {
-  const uint32_t blocks[] = {37, 19, 25, 31, 13, 40, 22, 16, 34, 10, 23, 43, 32, 14};
-  for (const bool shorten : {true, false}) {
-    GameOptions o;
-    o.levels = 18;
-    o.seed = 16515;
-    o.turn.pull_can_shorten = shorten;
-    Game g(default_arm_model(), default_scene_def(), o);
-    const auto max_steps = static_cast<uint64_t>(60.0 / g.world().dt());
-    for (const uint32_t block : blocks) {
-      ASSERT_FALSE(g.select(block)) << "block " << block;
-      g.run_turn(max_steps);
-      ASSERT_FALSE(g.busy());
-      ASSERT_FALSE(g.over()) << g.over_reason();
-    }
-    ASSERT_EQ(g.history().size(), std::size(blocks));
-    for (size_t k = 0; k + 1 < std::size(blocks); ++k)
-      EXPECT_NE(g.history()[k].outcome, Outcome::kFailed) << "turn " << k + 1 << ": " << g.history()[k].reason;
-    const TurnResult& r = g.history().back();
-    EXPECT_EQ(r.block, 14u);
-    if (shorten) {
-      EXPECT_EQ(r.outcome, Outcome::kStanding) << r.reason;
-    } else {
-      EXPECT_EQ(r.outcome, Outcome::kFailed);
-      EXPECT_NE(r.reason.find("pull the block out in a straight line: joint jump"), std::string::npos) << r.reason;
-    }
-  }
+  expect_the_switch_mends_the_last_turn(16515, {37, 19, 25, 31, 13, 40, 22, 16, 34, 10, 23, 43, 32, 14},
+                                        &TurnDef::pull_can_shorten, "pull the block out in a straight line: joint jump");
 }
 
 }  // namespace
