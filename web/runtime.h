@@ -137,7 +137,7 @@ struct StreamSlot {
   const Playback* drawn_playback = nullptr;  // the recording it showed (nullptr: live)
   double drawn_t = -1;                       // s into it
   bool drawn = false;
-  std::chrono::steady_clock::time_point due{};
+  std::chrono::steady_clock::time_point last_drawn{};  // when its latest frame's drawing began
   // the renderer's canvas of the frames it is the first stream of (a view
   // drawn on a canvas of its own redraws only what changed); never 0
   uint64_t canvas = 0;
@@ -402,12 +402,15 @@ class GameRuntime {
   uint64_t picture_generation(const Published& p);
   // a frame that went out, kept for picking (the last kKeptFrames)
   void record_sent(FrameRecord record);
-  // render thread: draws the streams that are due; how long that took
-  std::chrono::duration<double> draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_t& frame_seq);
-  // frames of viewers with their own camera come this many periods apart (1, 2, ...):
-  // raised when drawing takes longer than the frame period, so that the default
-  // view keeps its rate and the simulation its CPU
-  int own_view_stride_ = 1;
+  // render thread: draws what is due. On a tick of the stream rate, the
+  // shared views' new frames and the unchanged pictures' frames sent again;
+  // then, tick or not, the own view (a viewer's camera or recording) that has
+  // waited longest, if it has no frame since the last tick (`ticked`). Own
+  // views so take the time the shared views leave, up to the stream rate and
+  // down to one frame in kMaxOwnViewWait periods, drawn on a tick if need be.
+  // Returns whether it drew an own view (then another may be due at once).
+  bool draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_t& frame_seq, bool tick,
+                    std::chrono::steady_clock::time_point ticked);
   std::atomic<uint64_t> next_canvas_{1};
   // render thread: the canvases drawn on, dropped once their stream closes
   std::vector<uint64_t> drawn_canvases_;

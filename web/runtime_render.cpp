@@ -26,8 +26,9 @@ using Clock = std::chrono::steady_clock;
 // the render threads run at a lower priority than the simulations: when the
 // CPU runs short, frames drop, and the sims keep real time
 constexpr int kRenderNice = 10;
-// own-camera frames at most this many periods apart (5 fps at 30)
-constexpr int kMaxOwnViewStride = 6;
+// an own view's frames: at least one in this many periods (5 fps at 30)
+// however short the CPU
+constexpr double kMaxOwnViewWait = 6.0;
 
 bool same_view(const OrbitView& a, const OrbitView& b) {
   return a.target_W == b.target_W && a.azimuth == b.azimuth && a.elevation == b.elevation &&
@@ -126,10 +127,10 @@ uint64_t GameRuntime::picture_generation(const Published& p) {
   return picture_gen_;
 }
 
-std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, JpegEncoder& encoder,
-                                                        uint64_t& frame_seq) {
+bool GameRuntime::draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_t& frame_seq, bool tick,
+                               Clock::time_point ticked) {
   const auto start = Clock::now();
-  const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
+  const std::chrono::duration<double> period(1.0 / options_.stream_fps);
   std::vector<std::shared_ptr<StreamSlot>> slots;
   {
     std::lock_guard lock(streams_mutex_);
@@ -150,13 +151,13 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     std::vector<StreamSlot*> slots;
     std::shared_ptr<Playback> playback;  // nullptr: the live game
     double t = 0;                        // s into the recording
+    Clock::time_point last_drawn;        // the longest-waiting stream's last frame
   };
   std::vector<Group> groups;
   // the streams whose picture has not changed since their last frame: that
   // frame again, under a new id (the stream keeps its rate, a click on it
   // picks with its camera), without drawing or encoding
   std::vector<StreamSlot*> repeats;
-  bool any_own = false;
   for (const auto& slot : slots) {
     const std::optional<OrbitView> own = slot->viewer.empty() ? std::nullopt : viewers_.view_of(slot->viewer);
     const OrbitView v = own ? *own : room_view;
@@ -164,27 +165,39 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     const double t = playback ? playback->position(start) : 0.0;
     // a render of its own (a camera or a recording of its own): gives way first
     const bool distinct = own.has_value() || playback != nullptr;
-    any_own = any_own || distinct;
     const bool stale = !slot->drawn || slot->drawn_playback != playback.get() || !same_view(v, slot->drawn_view) ||
                        (playback ? slot->drawn_t != t : slot->drawn_picture != picture || slot->drawn_overlay != overlay);
+    // a frame a period: the shared views' on the tick, an own view's when
+    // its turn comes (a new picture on a tick only if it has waited too long)
+    const bool due = distinct ? slot->last_drawn < ticked : tick;
     if (!stale) {
-      repeats.push_back(slot.get());
+      if (due) repeats.push_back(slot.get());
       continue;
     }
-    if (distinct && start < slot->due) continue;
+    if (!due || (distinct && tick && start - slot->last_drawn < kMaxOwnViewWait * period)) continue;
     auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) {
       return x.size.width == slot->size.width && x.size.height == slot->size.height && same_view(x.view, v) &&
              x.playback == playback && x.t == t;
     });
     if (g == groups.end()) {
-      groups.push_back({v, slot->size, slot->canvas, distinct, {}, playback, t});
+      groups.push_back({v, slot->size, slot->canvas, distinct, {}, playback, t, slot->last_drawn});
       g = groups.end() - 1;
     }
     g->slots.push_back(slot.get());
+    g->last_drawn = std::min(g->last_drawn, slot->last_drawn);
   }
+  // the shared views, then of the own ones the longest waiting (between
+  // ticks; on a tick all those overdue)
+  std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) {
+    if (a.own != b.own) return !a.own;
+    return a.own && a.last_drawn < b.last_drawn;
+  });
+  if (!tick && groups.size() > 1) groups.resize(1);
+  bool drew_own = false;
   JpegOptions jpeg;
   jpeg.quality = options_.jpeg_quality;
   for (const Group& g : groups) {
+    drew_own = drew_own || g.own;
     try {
       const Camera cam = picture_camera(g.view, g.size.width, g.size.height);
       const FrameView fv = renderer.render_frame(
@@ -212,8 +225,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
         s->drawn_camera = cam;
         s->drawn_playback = g.playback.get();
         s->drawn_t = g.t;
-        if (g.own)
-          s->due = start + std::chrono::duration_cast<Clock::duration>(period * (own_view_stride_ - 0.5));
+        s->last_drawn = start;
       }
     } catch (const std::exception& e) {
       events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
@@ -235,6 +247,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     }
     draws_.fetch_add(1);
     s->hub.publish(it->second);
+    s->last_drawn = start;
   }
   // the canvases of streams that closed
   std::erase_if(drawn_canvases_, [&](uint64_t c) {
@@ -242,13 +255,7 @@ std::chrono::duration<double> GameRuntime::draw_streams(Renderer& renderer, Jpeg
     if (!open) renderer.drop_canvas(c);
     return !open;
   });
-  const std::chrono::duration<double> took = Clock::now() - start;
-  // own views give way first: drawing that overran the period spaces them out
-  if (any_own) {
-    if (took > 0.9 * period) own_view_stride_ = std::min(own_view_stride_ + 1, kMaxOwnViewStride);
-    else if (took < 0.5 * period) own_view_stride_ = std::max(own_view_stride_ - 1, 1);
-  }
-  return took;
+  return drew_own;
 }
 
 std::future<Image> GameRuntime::render_once(const OrbitView& view, int width, int height) {
@@ -372,6 +379,7 @@ void GameRuntime::render_loop() {
   uint64_t frame_seq = 0;
   const auto period = std::chrono::duration<double>(1.0 / options_.stream_fps);
   auto next = Clock::now();
+  Clock::time_point ticked{};  // the latest tick
   while (true) {
     // one-off pictures first
     std::shared_ptr<RenderJob> job;
@@ -398,10 +406,15 @@ void GameRuntime::render_loop() {
       continue;
     }
     if (!frames_.wait_for_viewer(std::chrono::milliseconds(100))) continue;
-    std::this_thread::sleep_until(next);
-    next += std::chrono::duration_cast<Clock::duration>(period);
-    if (next < Clock::now()) next = Clock::now();
-    draw_streams(*renderer, encoder, frame_seq);
+    // the shared views on the ticks of the stream rate, the own views in the time between
+    const auto now = Clock::now();
+    const bool tick = now >= next;
+    if (tick) {
+      ticked = now;
+      next += std::chrono::duration_cast<Clock::duration>(period);
+      if (next < now) next = now;
+    }
+    if (!draw_streams(*renderer, encoder, frame_seq, tick, ticked) && !tick) std::this_thread::sleep_until(next);
   }
   end_rendering("the server is stopping");
 }

@@ -110,6 +110,31 @@ TEST(Playback, AViewerWatchesARecordingAtItsOwnClockAndGoesBackToLive) {
   EXPECT_NE(code_of(refused), "frame_is_recording");
 }
 
+TEST(Playback, AViewersOwnPictureComesAtTheStreamRateAtMost) {
+  // a recording playing changes its picture all the time: the render thread
+  // draws it between the ticks of the shared view, once a tick at most
+  TestServer s("playback_rate", paused_runtime(), {});
+  record(s.dir, "rec.jsonl");
+  const std::string v = new_viewer(s);
+  const auto [status, st] = post_json(s, "/api/playback",
+                                      R"({"viewer":")" + v + R"(","session":"rec.jsonl","speed":0.1,"playing":true})");
+  ASSERT_EQ(status, 200) << st.dump();
+  testing::StreamReader shared(s.port(), "/stream.mjpg?width=320&height=240");
+  ASSERT_TRUE(shared.next());
+  testing::StreamReader own(s.port(), "/stream.mjpg?viewer=" + v + "&width=320&height=240");
+  ASSERT_TRUE(own.next());
+  const auto begin = std::chrono::steady_clock::now();
+  const uint64_t renders0 = s.runtime->renders();
+  constexpr int kFrames = 45;
+  for (int i = 0; i < kFrames; ++i) ASSERT_TRUE(own.next()) << "frame " << i;
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  // every frame drawn for this viewer (the live game stands still: its
+  // frames are sent again, not drawn)
+  EXPECT_GE(s.runtime->renders() - renders0, static_cast<uint64_t>(kFrames - 2));
+  // and no more than the stream rate (30 a second)
+  EXPECT_LE(kFrames, paused_runtime().stream_fps * took + 2) << kFrames << " frames in " << took << " s";
+}
+
 TEST(Playback, BadRequestsAreTypedErrorsAndChangeNothing) {
   TestServer s("playback_bad", paused_runtime(), {});
   record(s.dir, "rec.jsonl");
