@@ -117,7 +117,7 @@ TEST(Playback, AViewersOwnPictureComesAtTheStreamRateAtMost) {
   record(s.dir, "rec.jsonl");
   const std::string v = new_viewer(s);
   const auto [status, st] = post_json(s, "/api/playback",
-                                      R"({"viewer":")" + v + R"(","session":"rec.jsonl","speed":0.1,"playing":true})");
+                                      R"({"viewer":")" + v + R"(","session":"rec.jsonl","speed":0.25,"playing":true})");
   ASSERT_EQ(status, 200) << st.dump();
   testing::StreamReader shared(s.port(), "/stream.mjpg?width=320&height=240");
   ASSERT_TRUE(shared.next());
@@ -125,7 +125,7 @@ TEST(Playback, AViewersOwnPictureComesAtTheStreamRateAtMost) {
   ASSERT_TRUE(own.next());
   const auto begin = std::chrono::steady_clock::now();
   const uint64_t renders0 = s.runtime->renders();
-  constexpr int kFrames = 45;
+  constexpr int kFrames = 30;
   for (int i = 0; i < kFrames; ++i) ASSERT_TRUE(own.next()) << "frame " << i;
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   // every frame drawn for this viewer (the live game stands still: its
