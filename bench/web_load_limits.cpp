@@ -217,7 +217,7 @@ void print_flood(const Args& args, const FloodResult& burst, const FloodResult& 
 // ---- 4: cycles ----
 
 struct CycleResult {
-  ProcessStats before, after;
+  ProcessStats before, half, after;  // half: after half the cycles
   std::vector<double> first_ms, second_ms;  // create / close, or connect-to-first-frame / settle
   int failed = 0;
   int streams_checked = 0, streams_ended = 0;  // room cycles: a tab open as its room closes
@@ -273,6 +273,7 @@ CycleResult room_cycles(Harness& h, int cycles) {
   out.before = process_stats();
   for (int i = 0; i < cycles; ++i) {
     out.failed += one(i % 20 == 10) ? 0 : 1;
+    if (i + 1 == cycles / 2) out.half = process_stats();
     if (std::getenv("WEB_LOAD_TRACE") && i % 10 == 9) {
       const auto s = process_stats();
       const struct mallinfo2 m = mallinfo2();
@@ -341,6 +342,7 @@ CycleResult viewer_cycles(Harness& h, const Args& args, int cycles) {
   const long kept_frames_kb = out.before.heap_kb - heap0;
   for (int i = 0; i < cycles; ++i) {
     out.failed += one() ? 0 : 1;
+    if (i + 1 == cycles / 2) out.half = process_stats();
     if (std::getenv("WEB_LOAD_TRACE") && i % 20 == 19) {
       const auto s = process_stats();
       std::fprintf(stderr, "viewer cycle %d: threads %d, RSS %ld kB, heap %ld kB, fds %d\n", i + 1,
@@ -381,6 +383,8 @@ void print_cycles(const Args& args, const CycleResult& rooms, const CycleResult&
       {"threads", r[0], v[0], std::string("+").append(std::to_string(kThreadMargin))},
       {"RSS", r[1], v[1],
        std::string("<= +").append(std::to_string(kRssMarginKb / 1024)).append(" MB")},
+      {"  RSS over the second half of the cycles", fmt("%+.0f kB", static_cast<double>(rooms.after.rss_kb - rooms.half.rss_kb)),
+       fmt("%+.0f kB", static_cast<double>(viewers.after.rss_kb - viewers.half.rss_kb)), ""},
       {"  RSS after, once malloc_trim(0) gave free memory back",
        std::to_string(rooms.rss_trimmed_kb) + " kB", std::to_string(viewers.rss_trimmed_kb) + " kB",
        ""},

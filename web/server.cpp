@@ -1,6 +1,7 @@
 #include "web/server.h"
 
 #include <httplib.h>
+#include <malloc.h>
 
 #include <cmath>
 #include <filesystem>
@@ -27,6 +28,7 @@ constexpr auto kStreamPoll = std::chrono::milliseconds(100);  // streams notice 
 // render thread is stuck or gone and the request answers 503 instead of waiting
 constexpr auto kRenderWait = std::chrono::seconds(2);
 constexpr int kMaxFrameSide = 2048;                           // px, /frame.jpg size limit
+constexpr int kMmapThreshold = 256 * 1024;                    // bytes: see Server::Server
 
 const char* mime_of(const std::string& ext) {
   if (ext == ".html") return "text/html; charset=utf-8";
@@ -47,6 +49,12 @@ Server::Server(GameRuntime& runtime, const ServerOptions& options)
       rooms_(std::make_unique<Rooms>(runtime, options.rooms)),
       router_(std::make_unique<Router>(*http_)) {
   if (options_.ui_dir.empty()) options_.ui_dir = JENGA_UI_DIR;
+  // blocks of this size and up (pictures, meshes, worlds) get pages of their
+  // own and give them back when freed. glibc's threshold otherwise rises to
+  // the largest block freed so far, and then a closed room's pictures and
+  // worlds are freed into the arenas of the threads that made them, which
+  // keep the pages (200 room cycles: RSS +29 MB, +15 MB with it fixed)
+  mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
   const size_t workers = static_cast<size_t>(options_.max_pictures + options_.max_events + options_.rest_threads);
   http_->new_task_queue = [this, workers] { return http_->make_pool(workers); };
   http_->set_limits(options_.connections);
