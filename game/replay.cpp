@@ -17,6 +17,7 @@ constexpr std::pair<const char*, bool TurnDef::*> kSwitchedOnLater[] = {
     {"backoff_recovers", &TurnDef::backoff_recovers},          // a back-off that started against a block failed
     {"place_check_margin", &TurnDef::place_check_margin},      // rolls placeable by a hair were taken
     {"pull_can_shorten", &TurnDef::pull_can_shorten},          // a pull that jumped at its end failed
+    {"take_checks_carry", &TurnDef::take_checks_carry},        // a take whose carry met the top level was started
 };
 }  // namespace
 

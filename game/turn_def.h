@@ -141,6 +141,14 @@ struct TurnDef {
   // tower by most of pull_clearance. Sessions recorded before this field
   // failed such turns (game/replay.cpp)
   bool pull_can_shorten = true;
+  // before anything moves, a take also needs, from the cup roll it would
+  // grip with, the carry's hover over the slot (either way round) and the
+  // straight lines down into it clear of the tower as it stands, as the
+  // carry will check them; a block without such a roll is refused. Sessions
+  // recorded before this field took such blocks, and the carry failed ("no
+  // IK solution from which the following straight moves stay clear of
+  // singularities": the forearm met the top level at level 24)
+  bool take_checks_carry = true;
 };
 
 // (recorded in a session's header: game/session_codec.h)

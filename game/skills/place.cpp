@@ -77,6 +77,11 @@ Eigen::Isometry3d placement_pose(const World& world, const TowerRules& rules, Le
   return X;
 }
 
+Eigen::Isometry3d carry_release_pose(const World& world, const TowerRules& rules, LevelSlot place,
+                                     const Eigen::Vector3d& size, double drop) {
+  return release_pose(placement_pose(world, rules, place, size, kPlaceGap), drop);
+}
+
 PlacementError placement_error(const Eigen::Isometry3d& X_WS, const Eigen::Isometry3d& X_WB) {
   PlacementError e;
   const Eigen::Vector3d d = X_WB.translation() - X_WS.translation();

@@ -28,6 +28,10 @@ Eigen::Isometry3d release_pose(const Eigen::Isometry3d& X_WS, double drop);
 // (TowerRules::slot_pose) where the level below is missing
 Eigen::Isometry3d placement_pose(const World& world, const TowerRules& rules, LevelSlot place,
                                  const Eigen::Vector3d& size, double extra_gap);
+// where the carry lets go of a block of `size` for `place` (PlaceSkill::carry):
+// `drop` above its placement_pose
+Eigen::Isometry3d carry_release_pose(const World& world, const TowerRules& rules, LevelSlot place,
+                                     const Eigen::Vector3d& size, double drop);
 // how far a block at X_WB lies from where it was put down (X_WS): its centre's
 // horizontal and vertical offsets (m) and the turn of its long axis (rad, mod pi)
 struct PlacementError {

@@ -65,7 +65,7 @@ TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& d
   };
   // tier 0: the rolls that place with the margin; 1: those that place only
   // with the grip exactly as planned (with place_check_margin); 2: the rest
-  std::array<std::vector<Eigen::Isometry3d>, 3> by_tier;
+  std::array<std::vector<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>>, 3> by_tier;  // hover, X_TB
   for (const Eigen::Isometry3d& hover : rolled(translated(t.grip_X_WT, approach), kCupRolls)) {
     const Eigen::Isometry3d X_TB = translated(hover, -approach).inverse() * X_WB;
     int tier = can_place(X_TB) ? 0 : 2;
@@ -78,12 +78,13 @@ TakePlan plan_take(const World& world, const TowerRules& rules, const TurnDef& d
         margin = margin && can_place(X_TB * Eigen::Translation3d(shift, 0.0, 0.0));
       if (!margin) tier = 1;
     }
-    by_tier[static_cast<size_t>(tier)].push_back(hover);
+    by_tier[static_cast<size_t>(tier)].emplace_back(hover, X_TB);
   }
   for (int tier = 0; tier < 3; ++tier)
-    for (const Eigen::Isometry3d& g : by_tier[static_cast<size_t>(tier)]) {
+    for (const auto& [g, X_TB] : by_tier[static_cast<size_t>(tier)]) {
       t.goals.push_back(g);
       t.tiers.push_back(tier);
+      t.held_X_TB.push_back(X_TB);
     }
   return t;
 }

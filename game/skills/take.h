@@ -21,6 +21,7 @@ struct TakePlan {
   // margin of TurnDef::place_check_margin), 1 only with the grip exactly as
   // planned, 2 not at all; the goals go by tier
   std::vector<int> tiers;
+  std::vector<Eigen::Isometry3d> held_X_TB;  // per goal: the block in the tool frame once gripped with it
   std::vector<Eigen::Vector3d> lines;    // the descent, the pull and the lift, in the world
   double cup_out = 0.0;  // m the cup's lip clears the footprint (< 0: the block is not out enough)
   double end_out = 0.0;  // m the block's end sticks out

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "game/skills/place.h"
 #include "game/skills/take.h"
 #include "planners/cartesian.h"
 
@@ -21,6 +22,29 @@ constexpr double kPullCut = 0.004;
 
 }  // namespace
 
+bool can_carry_from(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
+                    const TurnDef& def, uint32_t block, const Eigen::Vector3d& size, const TakePlan& take,
+                    size_t goal) {
+  const Eigen::Isometry3d X_WR =
+      carry_release_pose(world, rules_after, rules_after.next_placement(), size, def.place_drop);
+  for (const Eigen::Isometry3d& hover : carry_goals(X_WR, take.held_X_TB[goal], take.goals[goal], def.hover))
+    if (planner.reachable(ArmId::kStacker, hover, carry_follow_up(def.hover), {block}, false)) return true;
+  return false;
+}
+
+std::vector<Eigen::Isometry3d> take_goals(const SkillPlanner& planner, const World& world,
+                                          const TowerRules& rules_after, const TurnDef& def, uint32_t block,
+                                          const Eigen::Vector3d& size, const TakePlan& take) {
+  std::vector<Eigen::Isometry3d> goals = approach_goals(take);
+  if (!def.take_checks_carry || goals.empty()) return goals;
+  std::vector<Eigen::Isometry3d> clear;
+  const int best = *std::min_element(take.tiers.begin(), take.tiers.end());
+  for (size_t g = 0; g < take.goals.size(); ++g)
+    if (take.tiers[g] == best && can_carry_from(planner, world, rules_after, def, block, size, take, g))
+      clear.push_back(take.goals[g]);
+  return clear.empty() ? goals : clear;
+}
+
 bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
                      const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
                      double depth, const std::set<uint32_t>& line_skip) {
@@ -35,7 +59,8 @@ bool can_take_pushed(const SkillPlanner& planner, const World& world, const Towe
     const FollowUpGrip grip{1, block, pushed, b.size};
     bool any = false;
     for (size_t g = 0; g < take.goals.size() && !any; ++g)
-      any = take.tiers[g] == 0 && planner.reachable(ArmId::kStacker, take.goals[g], take.lines, line_skip, false, grip);
+      any = take.tiers[g] == 0 && planner.reachable(ArmId::kStacker, take.goals[g], take.lines, line_skip, false, grip) &&
+            (!def.take_checks_carry || can_carry_from(planner, world, rules_after, def, block, b.size, take, g));
     takeable = takeable && any;
     if (!takeable) break;
   }
@@ -50,7 +75,7 @@ std::optional<SkillError> can_approach_pushed(const SkillPlanner& planner, const
   pushed.translation() += push_dir_W * depth;
   const TakePlan t = plan_take(world, rules_after, def, push_dir_W, pushed, b.size);
   FreeMoveRequest move;
-  move.goals = approach_goals(t);
+  move.goals = take_goals(planner, world, rules_after, def, block, b.size, t);
   move.what = "reach the protruding end";
   move.follow_up = t.lines;
   move.line_skip = line_skip;
@@ -130,7 +155,7 @@ std::optional<SkillError> TakeSkill::approach() {
   // the levels next to the block (physics has them)
   // (the pull and the lift carry the block: checked with it in the cup)
   FreeMoveRequest move;
-  move.goals = approach_goals(t);
+  move.goals = take_goals(planner_, world_, rules_, def_, block_, b.size, t);
   move.what = "reach the protruding end";
   move.follow_up = t.lines;
   move.line_skip = skip_;

@@ -13,6 +13,7 @@
 
 #include "engine/physics/world.h"
 #include "game/skills/skill_planner.h"
+#include "game/skills/take.h"
 #include "game/skills/tower_watch.h"
 #include "game/tower_rules.h"
 #include "game/turn_def.h"
@@ -27,6 +28,18 @@ namespace jenga::game {
 bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
                      const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
                      double depth, const std::set<uint32_t>& line_skip);
+// from the cup roll of take.goals[goal], the carry's hover over the next slot
+// of `rules_after` (either way round) and its straight lines into the slot,
+// clear of the tower as it stands, as the carry will check them
+// (TurnDef::take_checks_carry)
+bool can_carry_from(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
+                    const TurnDef& def, uint32_t block, const Eigen::Vector3d& size, const TakePlan& take,
+                    size_t goal);
+// the hover poses the stacker's approach goes to: approach_goals, and of
+// those (with take_checks_carry) the ones can_carry_from passes, when any does
+std::vector<Eigen::Isometry3d> take_goals(const SkillPlanner& planner, const World& world,
+                                          const TowerRules& rules_after, const TurnDef& def, uint32_t block,
+                                          const Eigen::Vector3d& size, const TakePlan& take);
 // and can the stacker's free move over the pushed-out end be planned from
 // where it stands now, the pusher at home (the search of the approach, with
 // nothing started)? nullopt: it can; else why not

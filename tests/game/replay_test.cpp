@@ -117,6 +117,10 @@ TEST(Replay, ASessionFromBeforeTheShorterPullEndsThoseTurnsFailedAsItWasPlayed) 
   expect_off_when_recorded_before("pull_can_shorten", &TurnDef::pull_can_shorten);
 }
 
+TEST(Replay, ASessionFromBeforeTheTakesCarryCheckTakesAsItWasPlayed) {
+  expect_off_when_recorded_before("take_checks_carry", &TurnDef::take_checks_carry);
+}
+
 TEST(Replay, ABuildFromBeforeThePickForTheCarryPicksAsItWasBuilt) {
   GameOptions o;
   o.mode = Mode::kBuild;

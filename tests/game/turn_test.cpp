@@ -499,7 +499,7 @@ TEST(Turn, ARiskyPushWhoseBackOffStartsAgainstABlockBacksOutAndEndsRisky) {
 // (or ends tight or risky) either way; the last, `blocks`' final one, stands
 // with the switch on and fails with `failure` in its reason without it
 void expect_the_switch_mends_the_last_turn(uint64_t seed, const std::vector<uint32_t>& blocks, bool TurnDef::* mends,
-                                           const std::string& failure) {
+                                           const std::string& failure, Outcome mended = Outcome::kStanding) {
   for (const bool on : {true, false}) {
     SCOPED_TRACE(on ? "switch on" : "switch off");
     GameOptions o;
@@ -520,7 +520,7 @@ void expect_the_switch_mends_the_last_turn(uint64_t seed, const std::vector<uint
     const TurnResult& r = g.history().back();
     EXPECT_EQ(r.block, blocks.back());
     if (on) {
-      EXPECT_EQ(r.outcome, Outcome::kStanding) << r.reason;
+      EXPECT_EQ(r.outcome, mended) << r.reason;
     } else {
       EXPECT_EQ(r.outcome, Outcome::kFailed);
       EXPECT_NE(r.reason.find(failure), std::string::npos) << r.reason;
@@ -550,6 +550,20 @@ TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
 TEST(Turn, APullWhoseEndTheArmCannotDoIsCutShortAndTheBlockPlaced) {
   expect_the_switch_mends_the_last_turn(16515, {37, 19, 25, 31, 13, 40, 22, 16, 34, 10, 23, 43, 32, 14},
                                         &TurnDef::pull_can_shorten, "pull the block out in a straight line: joint jump");
+}
+
+// Seed 17992, the blocks its autoplay took: the 35th, block 6 of level 2,
+// was gripped with a cup roll from which the carry's hover over level 24 put
+// the forearm into the top level ("stacker cannot carry the block over the
+// tower: no IK solution from which the following straight moves stay clear
+// of singularities"); the take's checks had found another roll that could
+// carry. With TurnDef::take_checks_carry the approach goes only to rolls that
+// can carry: none is reachable with the block as the push left it (turned 7
+// degrees), and the turn ends risky before the cup touches it
+TEST(Turn, ATakeGripsOnlyWithARollFromWhichTheCarryIsClearOfTheTower) {
+  expect_the_switch_mends_the_last_turn(17992, {28, 16, 22, 34, 40, 19, 25, 31, 13, 37, 43, 42, 32, 18, 46, 21, 45, 47, 39, 23, 14, 12, 30, 52, 17, 44, 28, 3, 23, 21, 45, 47, 32, 0, 6},
+                                        &TurnDef::take_checks_carry,
+                                        "carry the block over the tower: no IK solution from which", Outcome::kRisky);
 }
 
 }  // namespace
