@@ -498,14 +498,18 @@ TEST(Turn, ARiskyPushWhoseBackOffStartsAgainstABlockBacksOutAndEndsRisky) {
 // TurnDef switch `mends` on and once off: every turn before the last stands
 // (or ends tight or risky) either way; the last, `blocks`' final one, stands
 // with the switch on and fails with `failure` in its reason without it
+// (`later`: switches added since that also mend it, off with it)
 void expect_the_switch_mends_the_last_turn(uint64_t seed, const std::vector<uint32_t>& blocks, bool TurnDef::* mends,
-                                           const std::string& failure, Outcome mended = Outcome::kStanding) {
+                                           const std::string& failure, Outcome mended = Outcome::kStanding,
+                                           const std::vector<bool TurnDef::*>& later = {}) {
   for (const bool on : {true, false}) {
     SCOPED_TRACE(on ? "switch on" : "switch off");
     GameOptions o;
     o.levels = 18;
     o.seed = seed;
     o.turn.*mends = on;
+    if (!on)
+      for (bool TurnDef::* s : later) o.turn.*s = false;
     Game g(default_arm_model(), default_scene_def(), o);
     const auto max_steps = static_cast<uint64_t>(60.0 / g.world().dt());
     for (const uint32_t block : blocks) {
@@ -534,11 +538,14 @@ void expect_the_switch_mends_the_last_turn(uint64_t seed, const std::vector<uint
 // reach the place on level 23 ("stacker cannot carry the block over the
 // tower: no IK solution reaches it"), though the roll had passed the take's
 // place check. With the check's margin (TurnDef::place_check_margin) the take
-// leaves that roll out and the block is placed; without it the turn fails
+// leaves that roll out and the block is placed; without it (and without the
+// later carry check, take_checks_carry, which leaves that roll out too) the
+// turn fails
 TEST(Turn, ARollThatCanPlaceOnlyWithTheGripExactlyAsPlannedIsNotTaken) {
   expect_the_switch_mends_the_last_turn(
       15831, {22, 34, 40, 28, 10, 16, 25, 31, 13, 43, 37, 19, 46, 27, 41, 49, 33, 47, 52, 53, 39, 51, 4, 23, 7},
-      &TurnDef::place_check_margin, "carry the block over the tower: no IK solution");
+      &TurnDef::place_check_margin, "carry the block over the tower: no IK solution", Outcome::kStanding,
+      {&TurnDef::take_checks_carry});
 }
 
 // Seed 16515, the blocks its autoplay took: the straight pull of the 14th,
