@@ -197,7 +197,6 @@ bool GameRuntime::draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_
   JpegOptions jpeg;
   jpeg.quality = options_.jpeg_quality;
   for (const Group& g : groups) {
-    drew_own = drew_own || g.own;
     try {
       const Camera cam = picture_camera(g.view, g.size.width, g.size.height);
       const FrameView fv = renderer.render_frame(
@@ -227,7 +226,10 @@ bool GameRuntime::draw_streams(Renderer& renderer, JpegEncoder& encoder, uint64_
         s->drawn_t = g.t;
         s->last_drawn = start;
       }
+      drew_own = drew_own || g.own;
     } catch (const std::exception& e) {
+      // tried again next period, not at once
+      for (StreamSlot* s : g.slots) s->last_drawn = start;
       events_.publish("error", nlohmann::json({{"message", std::string("render: ") + e.what()}}).dump());
     }
   }
@@ -412,6 +414,8 @@ void GameRuntime::render_loop() {
     if (tick) {
       ticked = now;
       next += std::chrono::duration_cast<Clock::duration>(period);
+      // more than a period late: the next tick at once (it makes up the one
+      // missed, so the rate holds on average), then on the period again
       if (next < now) next = now;
     }
     if (!draw_streams(*renderer, encoder, frame_seq, tick, ticked) && !tick) std::this_thread::sleep_until(next);
