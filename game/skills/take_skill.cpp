@@ -22,11 +22,8 @@ constexpr double kPullCut = 0.004;
 
 }  // namespace
 
-bool can_carry_from(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
-                    const TurnDef& def, uint32_t block, const Eigen::Vector3d& size, const TakePlan& take,
-                    size_t goal) {
-  const Eigen::Isometry3d X_WR =
-      carry_release_pose(world, rules_after, rules_after.next_placement(), size, def.place_drop);
+bool can_carry_from(const SkillPlanner& planner, const TurnDef& def, uint32_t block, const Eigen::Isometry3d& X_WR,
+                    const TakePlan& take, size_t goal) {
   for (const Eigen::Isometry3d& hover : carry_goals(X_WR, take.held_X_TB[goal], take.goals[goal], def.hover))
     if (planner.reachable(ArmId::kStacker, hover, carry_follow_up(def.hover), {block}, false)) return true;
   return false;
@@ -38,9 +35,11 @@ std::vector<Eigen::Isometry3d> take_goals(const SkillPlanner& planner, const Wor
   std::vector<Eigen::Isometry3d> goals = approach_goals(take);
   if (!def.take_checks_carry || goals.empty()) return goals;
   std::vector<Eigen::Isometry3d> clear;
+  const Eigen::Isometry3d X_WR =
+      carry_release_pose(world, rules_after, rules_after.next_placement(), size, def.place_drop);
   const int best = *std::min_element(take.tiers.begin(), take.tiers.end());
   for (size_t g = 0; g < take.goals.size(); ++g)
-    if (take.tiers[g] == best && can_carry_from(planner, world, rules_after, def, block, size, take, g))
+    if (take.tiers[g] == best && can_carry_from(planner, def, block, X_WR, take, g))
       clear.push_back(take.goals[g]);
   return clear.empty() ? goals : clear;
 }
@@ -51,6 +50,8 @@ bool can_take_pushed(const SkillPlanner& planner, const World& world, const Towe
   // where the block's end will be is known to a few mm (it slides on after
   // the stick stops): the take must work from either end of that range
   bool takeable = true;
+  const Eigen::Isometry3d X_WR =
+      carry_release_pose(world, rules_after, rules_after.next_placement(), b.size, def.place_drop);
   for (double slide : {0.0, def.push_slide}) {
     Eigen::Isometry3d pushed = b.X_WB;
     pushed.translation() += push_dir_W * (depth + slide);
@@ -60,7 +61,7 @@ bool can_take_pushed(const SkillPlanner& planner, const World& world, const Towe
     bool any = false;
     for (size_t g = 0; g < take.goals.size() && !any; ++g)
       any = take.tiers[g] == 0 && planner.reachable(ArmId::kStacker, take.goals[g], take.lines, line_skip, false, grip) &&
-            (!def.take_checks_carry || can_carry_from(planner, world, rules_after, def, block, b.size, take, g));
+            (!def.take_checks_carry || can_carry_from(planner, def, block, X_WR, take, g));
     takeable = takeable && any;
     if (!takeable) break;
   }

@@ -28,13 +28,12 @@ namespace jenga::game {
 bool can_take_pushed(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
                      const TurnDef& def, uint32_t block, const BlockState& b, const Eigen::Vector3d& push_dir_W,
                      double depth, const std::set<uint32_t>& line_skip);
-// from the cup roll of take.goals[goal], the carry's hover over the next slot
-// of `rules_after` (either way round) and its straight lines into the slot,
-// clear of the tower as it stands, as the carry will check them
-// (TurnDef::take_checks_carry)
-bool can_carry_from(const SkillPlanner& planner, const World& world, const TowerRules& rules_after,
-                    const TurnDef& def, uint32_t block, const Eigen::Vector3d& size, const TakePlan& take,
-                    size_t goal);
+// from the cup roll of take.goals[goal], the carry's hover over the release
+// pose X_WR (carry_release_pose of the next slot; either way round) and its
+// straight lines into the slot, clear of the tower as it stands, as the carry
+// will check them (TurnDef::take_checks_carry)
+bool can_carry_from(const SkillPlanner& planner, const TurnDef& def, uint32_t block, const Eigen::Isometry3d& X_WR,
+                    const TakePlan& take, size_t goal);
 // the hover poses the stacker's approach goes to: approach_goals, and of
 // those (with take_checks_carry) the ones can_carry_from passes, when any does
 std::vector<Eigen::Isometry3d> take_goals(const SkillPlanner& planner, const World& world,
